@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.18)
+project(polyellipsoid CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+# Hidden visibility: our Eigen instantiations must never interpose on YADE's.
+set(CMAKE_CXX_VISIBILITY_PRESET hidden)
+set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
+find_package(Python3 3.11 EXACT REQUIRED COMPONENTS Interpreter Development)
+find_package(Boost 1.74 REQUIRED COMPONENTS python311)
+find_package(GTest REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# YADE builds Eigen with EIGEN_DONT_ALIGN; objects it hands us through Boost.Python need not be
+# 16-byte aligned, so we assume no static alignment either (unaligned loads are as fast here).
+add_compile_definitions(EIGEN_MAX_STATIC_ALIGN_BYTES=0)
+
+file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS
+     pkg/shape/*.cpp pkg/bound/*.cpp pkg/geom/*.cpp pkg/law/*.cpp pkg/engine/*.cpp)
+add_library(pe_core STATIC ${CORE_SOURCES})
+target_include_directories(pe_core PUBLIC pkg)
+target_link_libraries(pe_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX Boost::headers)
+
+# The Python module goes straight into the package folder, so py/ is all a .pth file must name.
+file(GLOB_RECURSE PY_SOURCES CONFIGURE_DEPENDS pkg/python/*.cpp)
+add_library(_polyellipsoid MODULE ${PY_SOURCES})
+target_link_libraries(_polyellipsoid PRIVATE pe_core Boost::python311 Python3::Module)
+set_target_properties(_polyellipsoid PROPERTIES PREFIX "" SUFFIX ".so"
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_SOURCE_DIR}/py/polyellipsoid)
+
+enable_testing()
+file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS tests/cpp/*.cpp)
+add_executable(pe_tests ${TEST_SOURCES})
+target_include_directories(pe_tests PRIVATE tests/cpp)
+target_link_libraries(pe_tests PRIVATE pe_core GTest::gtest GTest::gtest_main)
+include(GoogleTest)
+gtest_discover_tests(pe_tests DISCOVERY_TIMEOUT 60)
+
+file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS scripts/bench/*.cpp)
+foreach(src ${BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE pe_core)
+endforeach()
