@@ -9,6 +9,7 @@
 #include <boost/python.hpp>
 #include <cmath>
 #include <memory>
+#include <sstream>
 
 namespace bp = boost::python;
 
@@ -79,6 +80,13 @@ bp::tuple aabb(const PyPolyEllipsoid& p, const Eigen::Quaterniond& ori, const Ve
     const Aabb b = Bo1_PolyEllipsoid_Aabb::go(p.shape, pos, ori.normalized());
     return bp::make_tuple(b.min, b.max);
 }
+std::string repr(const PyPolyEllipsoid& p) {
+    const auto& a = p.shape.semiAxes();
+    std::ostringstream s;
+    s.precision(17);
+    s << "PolyEllipsoid((" << a[0] << ", " << a[1] << ", " << a[2] << ", " << a[3] << ", " << a[4] << ", " << a[5] << "))";
+    return s.str();
+}
 Real volume(const PyPolyEllipsoid& p) { return p.mass.volume; }
 Vector3r centroid(const PyPolyEllipsoid& p) { return p.mass.centroid; }
 Matrix3r inertiaTensor(const PyPolyEllipsoid& p) { return p.mass.inertia; }
@@ -104,6 +112,7 @@ void exportShape() {
         .def("__init__", bp::make_constructor(&makeShape, bp::default_call_policies(), bp::arg("semiAxes")),
              "PolyEllipsoid((a+, a-, b+, b-, c+, c-)) [m]; ValueError names a non-positive, NaN or "
              "infinite semi-axis.")
+        .def("__repr__", &repr)
         .add_property("semiAxes", &semiAxes, "(a+, a-, b+, b-, c+, c-) [m]")
         .add_property("isSymmetric", &symmetric, "True for an ellipsoid (a+ = a-, b+ = b-, c+ = c-).")
         .add_property("minSemiAxis", &minAxis, "Smallest semi-axis [m].")

@@ -1,0 +1,33 @@
+# The commands people type. Each installs what it needs on a fresh Debian 12 machine first.
+PY      := /usr/bin/python3
+BUILD   := build
+JOBS    ?= 2
+
+.PHONY: all deps build test test-cpp test-python demo bench bench-contact bench-engine stress clean
+
+all: build
+
+deps:
+	@bash tools/install-deps.sh
+
+build: deps
+	@cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+	@ninja -C $(BUILD) -j $(JOBS)
+	@bash tools/install-pth.sh
+
+test: build
+	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	@$(PY) -m pytest -q tests/python
+
+demo: build
+	@$(PY) scripts/demo.py --out $(BUILD)/demo
+
+bench: bench-contact
+
+bench-contact: build
+	@mkdir -p $(BUILD)/bench
+	@$(BUILD)/bench_contact $(BUILD)/bench/contact.csv
+	@$(PY) scripts/bench/plot_contact.py $(BUILD)/bench/contact.csv $(BUILD)/bench/contact.png
+
+clean:
+	rm -rf $(BUILD) py/polyellipsoid/_polyellipsoid.so

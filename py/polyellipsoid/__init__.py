@@ -1,0 +1,20 @@
+"""Poly-ellipsoid particles (Peters et al. 2009) for YADE.
+
+Eight ellipsoid octants with six semi-axes (a+, a-, b+, b-, c+, c-), closed-form mass properties and
+octant-aware contact detection, driven from YADE scripts through one engine in O.engines.
+
+Example (inside ``yade -n -x script.py`` or plain ``/usr/bin/python3``)::
+
+    import polyellipsoid as pe
+    from yade import O, FrictMat, Vector3, Quaternion
+    mat = O.materials.append(FrictMat(young=1e8, poisson=.3, frictionAngle=.5, density=2650))
+    shape = pe.PolyEllipsoid((1e-3, .7e-3, .6e-3, .5e-3, .5e-3, .35e-3))
+    bid = O.bodies.append(pe.body(shape, mat, pos=Vector3(0, 0, 0.01)))
+
+Units are SI throughout (m, kg, s, Pa, rad).
+"""
+from . import _yade  # noqa: F401  (must come first: registers YADE's converters)
+from ._polyellipsoid import PolyEllipsoid  # noqa: F401
+from .body import body, shapePose, shapeOf, isPolyEllipsoid  # noqa: F401
+
+__all__ = ['PolyEllipsoid', 'body', 'shapePose', 'shapeOf', 'isPolyEllipsoid']

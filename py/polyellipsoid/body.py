@@ -1,0 +1,136 @@
+"""YADE bodies for poly-ellipsoids: exact mass and principal inertia, a proxy sphere, no YADE contacts."""
+import math
+
+from ._yade import Vector3, Quaternion, wrapper
+from ._polyellipsoid import PolyEllipsoid
+from . import registry
+
+
+def _checkVector(v, name):
+    try:
+        v = Vector3(v)
+    except Exception:
+        raise ValueError('%s = %r is not a Vector3' % (name, v))
+    if not all(math.isfinite(x) for x in v):
+        raise ValueError('%s = %r must be finite' % (name, v))
+    return v
+
+
+def _checkQuaternion(q, name):
+    if not isinstance(q, Quaternion):
+        raise ValueError('%s = %r is not a Quaternion' % (name, q))
+    c = list(q)
+    if not all(math.isfinite(x) for x in c):
+        raise ValueError('%s = %r must be finite' % (name, q))
+    if abs(q.norm() - 1) > 1e-6:
+        raise ValueError('%s = %r must be a unit quaternion (norm %g)' % (name, q, q.norm()))
+    q = Quaternion(q)
+    q.normalize()
+    return q
+
+
+def _material(material):
+    O = wrapper.Omega()
+    if isinstance(material, wrapper.Material):
+        mat = material
+    elif isinstance(material, int):
+        if not -len(O.materials) <= material < len(O.materials):
+            raise ValueError('material = %d is not in O.materials (it holds %d)' % (material, len(O.materials)))
+        mat = O.materials[material]
+    elif isinstance(material, str):
+        try:
+            mat = O.materials[material]
+        except Exception:
+            raise ValueError('material = %r: no material with that label in O.materials' % material)
+    else:
+        raise ValueError('material = %r must be a FrictMat, an O.materials id or a label' % (material,))
+    if not isinstance(mat, wrapper.FrictMat):
+        raise ValueError('material = %s is not a FrictMat' % type(mat).__name__)
+    if not (math.isfinite(mat.density) and mat.density > 0):
+        raise ValueError('material density = %r must be finite and > 0' % mat.density)
+    return mat
+
+
+def body(shape, material=-1, pos=Vector3(0, 0, 0), ori=Quaternion((1, 0, 0), 0), color=None):
+    """A YADE Body for a poly-ellipsoid, ready for ``O.bodies.append``.
+
+    :param shape: a PolyEllipsoid (semi-axes in m).
+    :param material: a FrictMat, its id in O.materials, or its label (default: the last one).
+    :param pos: where the shape frame's origin (the geometric centre) is, global [m].
+    :param ori: rotation from the shape frame to global axes (Quaternion).
+    :param color: Vector3 RGB in [0, 1] for the proxy sphere (random if None).
+
+    The body's State holds what YADE integrates: mass = density * volume [kg], the principal moments
+    of inertia [kg m^2], ``state.pos`` at the centroid and ``state.ori`` at the principal frame, both
+    derived from ``pos``/``ori``; ``shapePose(b)`` gives the shape frame back. The body is aspherical
+    (NewtonIntegrator integrates its angular momentum), carries a proxy Sphere of the volume-equivalent
+    radius (for tools that expect spheres: PWaveTimeStep, the GUI, TriaxialStressController's
+    porosity), and has groupMask 0, so YADE's own collider never makes a contact for it: its contacts
+    are the poly-ellipsoid engine's.
+
+    >>> b = body(PolyEllipsoid((1e-3,) * 6), FrictMat(density=2650))
+    >>> round(b.state.mass / (2650 * 4 / 3 * 3.141592653589793 * 1e-9), 12)
+    1.0
+    """
+    if not isinstance(shape, PolyEllipsoid):
+        raise ValueError('shape = %r is not a PolyEllipsoid' % (shape,))
+    mat = _material(material)
+    pos = _checkVector(pos, 'pos')
+    ori = _checkQuaternion(ori, 'ori')
+    b = wrapper.Body()
+    b.shape = wrapper.Sphere(radius=shape.equivalentRadius)
+    if color is not None:
+        b.shape.color = _checkVector(color, 'color')
+    b.material = mat
+    b.state.mass = mat.density * shape.volume
+    b.state.inertia = mat.density * shape.principalInertia
+    b.state.pos = pos + ori * shape.centroid
+    q = ori * shape.principalOrientation
+    q.normalize()
+    b.state.ori = q
+    b.state.refPos = b.state.pos
+    b.state.refOri = b.state.ori
+    b.aspherical = True
+    b.mask = 0
+    b.bounded = False
+    registry.remember(b, shape)
+    return b
+
+
+def shapeOf(b):
+    """The PolyEllipsoid of a body made by ``body()`` (a Body or its id in O.bodies), else None.
+
+    >>> shapeOf(O.bodies.append(utils.sphere((0, 0, 0), 1))) is None   # a plain sphere
+    True
+    """
+    bodies = wrapper.Omega().bodies
+    if isinstance(b, int):
+        if not 0 <= b < len(bodies) or bodies[b] is None:
+            return None
+        b = bodies[b]
+    for made, shape in reversed(registry.madeBodies()):
+        if made is b:
+            return shape
+    return None
+
+
+def isPolyEllipsoid(b):
+    """True when the body (or id) was made by ``body()``."""
+    return shapeOf(b) is not None
+
+
+def shapePose(b, shape=None):
+    """(pos, ori) of a body's shape frame: its geometric centre [m] and the rotation shape -> global.
+
+    The inverse of what ``body()`` does with its ``pos``/``ori``.
+
+    >>> b = body(PolyEllipsoid((1, .7, .6, .5, .5, .35)), FrictMat(density=1), pos=(1, 2, 3))
+    >>> shapePose(b)[0]   # Vector3(1, 2, 3) up to round-off
+    """
+    shape = shape or shapeOf(b)
+    if shape is None:
+        raise ValueError('body %r is not a poly-ellipsoid made by polyellipsoid.body()' % (getattr(b, 'id', b),))
+    st = b.state if not isinstance(b, int) else wrapper.Omega().bodies[b].state
+    q = st.ori * shape.principalOrientation.conjugate()
+    q.normalize()
+    return st.pos - q * shape.centroid, q
