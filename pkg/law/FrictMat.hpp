@@ -1,0 +1,17 @@
+#pragma once
+// FrictMat: the material numbers YADE's Ip2_FrictMat_FrictMat_FrictPhys reads (pkg/dem/FrictPhys.cpp).
+#include "shape/PolyEllipsoid.hpp"
+
+namespace pe {
+
+struct FrictMat {
+    Real young = 1e9;          // [Pa] YADE's ElastMat.young default
+    Real poisson = 0.25;       // [-] in YADE the shear/normal stiffness ratio ks/kn, not a true Poisson ratio
+    Real frictionAngle = 0.5;  // [rad] YADE's FrictMat.frictionAngle default
+};
+
+// Throws std::invalid_argument naming `name` and the value if young is not finite and > 0, poisson not
+// finite and >= 0, or frictionAngle not in [0, pi/2).
+void checkFrictMat(const FrictMat& m, const char* name);
+
+} // namespace pe
