@@ -15,6 +15,6 @@ Units are SI throughout (m, kg, s, Pa, rad).
 """
 from . import _yade  # noqa: F401  (must come first: registers YADE's converters)
 from ._polyellipsoid import PolyEllipsoid  # noqa: F401
-from .body import body, shapePose, shapeOf, isPolyEllipsoid  # noqa: F401
+from .body import body, shapePose, shapeOf, isPolyEllipsoid, setAngularVelocity  # noqa: F401
 
-__all__ = ['PolyEllipsoid', 'body', 'shapePose', 'shapeOf', 'isPolyEllipsoid']
+__all__ = ['PolyEllipsoid', 'body', 'shapePose', 'shapeOf', 'isPolyEllipsoid', 'setAngularVelocity']

@@ -134,3 +134,20 @@ def shapePose(b, shape=None):
     q = st.ori * shape.principalOrientation.conjugate()
     q.normalize()
     return st.pos - q * shape.centroid, q
+
+
+def setAngularVelocity(b, angVel):
+    """Give a body an angular velocity [rad/s, global axes] the way YADE integrates it.
+
+    NewtonIntegrator integrates an aspherical body from its angular momentum ``state.angMom``, not
+    from ``state.angVel``: setting angVel alone is lost at the next step. This sets both,
+    angMom = R diag(inertia) R^T angVel with R the principal frame.
+
+    >>> setAngularVelocity(O.bodies[0], Vector3(0, 10, 0.01))
+    """
+    w = _checkVector(angVel, 'angVel')
+    st = b.state
+    R = st.ori.toRotationMatrix()
+    wp = R.transpose() * w
+    st.angVel = w
+    st.angMom = R * Vector3(st.inertia[0] * wp[0], st.inertia[1] * wp[1], st.inertia[2] * wp[2])
