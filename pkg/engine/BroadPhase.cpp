@@ -1,0 +1,364 @@
+#include "engine/BroadPhase.hpp"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cassert>
+#include <climits>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace pe {
+
+namespace {
+
+// A box spans less than this fraction of the periodic cell across each pair of faces.
+constexpr Real maxFracExtent = 0.5;
+// Grid coordinates in open space are below this (21 bits each in the hash key).
+constexpr int maxGridCoord = (1 << 21) - 2;
+// Fractional boxes are padded by this much so that rounding in hSize^-1 never drops boxes that
+// touch exactly; the exact test on global boxes decides.
+constexpr Real fracPad = 1e-10;
+// A cell change beyond this (inf-norm of hSize_build^-1 dH) forces a rebuild (see the header).
+constexpr Real maxCellChange = 0.25;
+
+inline int floorDiv(int a, int n) {
+    const int q = a / n;
+    return (a % n != 0 && a < 0) ? q - 1 : q;
+}
+inline int wrapIndex(int a, int n) {
+    const int r = a % n;
+    return r < 0 ? r + n : r;
+}
+inline bool overlap(const Aabb& a, const Aabb& b, const Vector3r& shiftB) {
+    return (a.min.array() <= (b.max + shiftB).array()).all() && ((b.min + shiftB).array() <= a.max.array()).all();
+}
+inline bool inside(const Vector3r& lo, const Vector3r& hi, const Aabb& s) {
+    // Written so that NaN counts as outside.
+    return (lo.array() >= s.min.array()).all() && (hi.array() <= s.max.array()).all();
+}
+
+} // namespace
+
+BroadPhase::BroadPhase(const Params& params) : params_(params) {
+    if (!(params.verletDist >= 0) || !std::isfinite(params.verletDist)) {
+        std::ostringstream msg;
+        msg << "BroadPhase: verletDist must be finite and >= 0 [length], got " << params.verletDist;
+        throw std::invalid_argument(msg.str());
+    }
+}
+
+BroadPhase::BroadPhase() : BroadPhase(Params()) {}
+
+void BroadPhase::setPeriodic(const PeriodicCell* cell) {
+    cell_ = cell;
+    valid_ = false;
+}
+
+const std::vector<CandidatePair>& BroadPhase::update(const std::vector<Aabb>& tightBoxes,
+                                                     const std::vector<char>& active) {
+    if (!active.empty() && active.size() != tightBoxes.size()) {
+        std::ostringstream msg;
+        msg << "BroadPhase::update: active has " << active.size() << " entries but tightBoxes has "
+            << tightBoxes.size() << " (active must be empty or one entry per body slot)";
+        throw std::invalid_argument(msg.str());
+    }
+    if (tightBoxes.size() > static_cast<std::size_t>(INT_MAX)) throw std::invalid_argument("BroadPhase: too many bodies");
+    ++stats_.updates;
+    rebuilt_ = needsRebuild(tightBoxes, active);
+    if (rebuilt_) {
+        valid_ = false; // stays false if the rebuild throws
+        rebuild(tightBoxes, active);
+        valid_ = true;
+        ++stats_.rebuilds;
+    }
+    return pairs_;
+}
+
+bool BroadPhase::needsRebuild(const std::vector<Aabb>& boxes, const std::vector<char>& active) const {
+    if (!valid_ || boxes.size() != slotsAtBuild_ || (cell_ != nullptr) != periodicAtBuild_) return true;
+    const std::size_t n = boxes.size();
+    const bool all = active.empty();
+    if (!cell_) {
+        for (std::size_t i = 0; i < n; ++i) {
+            const char a = all || active[i] != 0;
+            if (a != activeAtBuild_[i]) return true;
+            if (a && !inside(boxes[i].min, boxes[i].max, stored_[i])) return true;
+        }
+        return false;
+    }
+    const Matrix3r& h = cell_->hSize;
+    const Matrix3r dH = h - hBuild_;
+    if (!((hBuildInv_ * dH).cwiseAbs().rowwise().sum().maxCoeff() <= maxCellChange)) return true;
+    // Bound on |dH * shift| for shift in {-1, 0, 1}^3: how far the cell's change moved images.
+    const Vector3r delta = dH.cwiseAbs().rowwise().sum();
+    for (std::size_t i = 0; i < n; ++i) {
+        const char a = all || active[i] != 0;
+        if (a != activeAtBuild_[i]) return true;
+        if (!a) continue;
+        const Vector3r shift = h * period_[i].cast<Real>();
+        if (!inside(boxes[i].min - shift - delta, boxes[i].max - shift + delta, stored_[i])) return true;
+    }
+    return false;
+}
+
+void BroadPhase::rebuild(const std::vector<Aabb>& boxes, const std::vector<char>& active) {
+    const int n = static_cast<int>(boxes.size());
+    const bool periodic = cell_ != nullptr;
+    if (periodic) {
+        cell_->check();
+        hBuild_ = cell_->hSize;
+        hBuildInv_ = hBuild_.inverse();
+    } else {
+        hBuild_ = hBuildInv_ = Matrix3r::Identity();
+    }
+    const Matrix3r absInv = hBuildInv_.cwiseAbs();
+    periodicAtBuild_ = periodic;
+    slotsAtBuild_ = boxes.size();
+    activeAtBuild_.assign(n, 0);
+    stored_.resize(n);
+    period_.assign(n, Eigen::Vector3i::Zero());
+    if (periodic) {
+        fracLo_.resize(n);
+        fracHi_.resize(n);
+    }
+    activeList_.clear();
+
+    // Store inflated (and, in a cell, shifted) boxes; the mean extent sets the grid cell size.
+    const Real v = params_.verletDist;
+    Real sumExtent = 0;
+    Vector3r lo = Vector3r::Constant(std::numeric_limits<Real>::infinity()), hi = -lo;
+    for (int i = 0; i < n; ++i) {
+        if (!active.empty() && !active[i]) continue;
+        const Aabb& b = boxes[i];
+        if (!(b.min.allFinite() && b.max.allFinite() && (b.min.array() <= b.max.array()).all())) {
+            std::ostringstream msg;
+            msg << "BroadPhase: body " << i << " has an invalid box (min " << b.min.transpose() << ", max "
+                << b.max.transpose() << "): it must be finite with min <= max";
+            throw std::invalid_argument(msg.str());
+        }
+        Aabb s{b.min.array() - v, b.max.array() + v};
+        if (periodic) {
+            const Vector3r f = hBuildInv_ * (0.5 * (b.min + b.max));
+            if (!(f.cwiseAbs().maxCoeff() < 1e9)) {
+                std::ostringstream msg;
+                msg << "BroadPhase: body " << i << " is " << f.transpose()
+                    << " cells away from the origin (fractional coordinates); wrap positions first";
+                throw std::invalid_argument(msg.str());
+            }
+            const Eigen::Vector3i p(int(std::floor(f[0])), int(std::floor(f[1])), int(std::floor(f[2])));
+            const Vector3r shift = hBuild_ * p.cast<Real>();
+            s.min -= shift;
+            s.max -= shift;
+            const Vector3r uc = hBuildInv_ * (0.5 * (s.min + s.max)), uh = absInv * (0.5 * (s.max - s.min));
+            for (int k = 0; k < 3; ++k) {
+                if (!(2 * uh[k] < maxFracExtent)) {
+                    std::ostringstream msg;
+                    msg << "BroadPhase: body " << i << "'s box inflated by verletDist=" << v << " (size "
+                        << (s.max - s.min).transpose() << ") spans " << 2 * uh[k]
+                        << " of the periodic cell across the faces crossed by base vector " << k
+                        << " (cell width " << cell_->widths()[k] << " there); every box must span less than "
+                        << maxFracExtent << ": make the cell at least twice as wide as the largest box";
+                    throw std::invalid_argument(msg.str());
+                }
+            }
+            fracLo_[i] = uc.array() - uh.array() - fracPad;
+            fracHi_[i] = uc.array() + uh.array() + fracPad;
+            period_[i] = p;
+        }
+        stored_[i] = s;
+        activeAtBuild_[i] = 1;
+        activeList_.push_back(i);
+        sumExtent += (s.max - s.min).maxCoeff();
+        lo = lo.cwiseMin(s.min);
+        hi = hi.cwiseMax(s.max);
+    }
+    found_.clear();
+    largeList_.clear();
+    stats_.gridEntries = 0;
+    const int count = static_cast<int>(activeList_.size());
+    if (count >= 2) {
+        // Grid geometry.
+        Real h = sumExtent / count; // [length]
+        if (periodic) {
+            const Vector3r w = cell_->widths();
+            const Real maxCells = 4.0 * count + 64;
+            Vector3r nf;
+            for (int k = 0; k < 3; ++k) nf[k] = std::max<Real>(2, h > 0 ? std::floor(w[k] / h) : maxCells);
+            if (nf.prod() > maxCells) {
+                const Real f = std::cbrt(maxCells / nf.prod());
+                for (int k = 0; k < 3; ++k) nf[k] = std::max<Real>(2, std::floor(nf[k] * f));
+            }
+            nCells_ = nf.cast<int>();
+            nBuckets_ = static_cast<std::uint32_t>(nCells_.prod());
+        } else {
+            const Real range = (hi - lo).maxCoeff();
+            if (!(h > 0)) h = range > 0 ? range / std::cbrt(Real(count)) : 1;
+            h = std::max(h, range / maxGridCoord);
+            origin_ = lo;
+            invCellSize_ = 1 / h;
+            nCells_ = Eigen::Vector3i::Ones();
+        }
+
+        // Cell ranges; bodies that would fill more cells than there are bodies go to the large list.
+        lo_.resize(n);
+        hi_.resize(n);
+        isLarge_.assign(n, 0);
+        const std::int64_t largeLimit = std::max<std::int64_t>(64, count);
+        std::int64_t total = 0;
+        for (int i : activeList_) {
+            gridRange(i, lo_[i], hi_[i]);
+            const Eigen::Vector3i span = hi_[i] - lo_[i] + Eigen::Vector3i::Ones();
+            const std::int64_t cells = std::int64_t(span[0]) * span[1] * span[2];
+            if (cells > largeLimit) {
+                isLarge_[i] = 1;
+                largeList_.push_back(i);
+            } else {
+                total += cells;
+            }
+        }
+        if (!periodic) {
+            int bits = 4;
+            while ((std::int64_t(1) << bits) < 2 * total) ++bits;
+            hashShift_ = 64 - bits;
+            nBuckets_ = std::uint32_t(1) << bits;
+        }
+
+        // Counting sort of (body, cell) entries by bucket: count, prefix sum, place.
+        bucketStart_.assign(std::size_t(nBuckets_) + 1, 0);
+        const auto forEachCell = [&](int i, auto&& f) {
+            Eigen::Vector3i g;
+            for (g[2] = lo_[i][2]; g[2] <= hi_[i][2]; ++g[2])
+                for (g[1] = lo_[i][1]; g[1] <= hi_[i][1]; ++g[1])
+                    for (g[0] = lo_[i][0]; g[0] <= hi_[i][0]; ++g[0]) f(g);
+        };
+        for (int i : activeList_)
+            if (!isLarge_[i]) forEachCell(i, [&](const Eigen::Vector3i& g) { ++bucketStart_[bucketOf(g)]; });
+        std::uint32_t sum = 0;
+        for (std::uint32_t b = 0; b < nBuckets_; ++b) {
+            const std::uint32_t c = bucketStart_[b];
+            bucketStart_[b] = sum;
+            sum += c;
+        }
+        entries_.resize(total);
+        // After placing, bucketStart_[b] is the end of bucket b.
+        for (int i : activeList_)
+            if (!isLarge_[i])
+                forEachCell(i, [&](const Eigen::Vector3i& g) { entries_[bucketStart_[bucketOf(g)]++] = {i, g}; });
+        stats_.gridEntries = std::size_t(total);
+
+        findGridPairs();
+        findLargeBodyPairs();
+    }
+    stats_.largeBodies = static_cast<int>(largeList_.size());
+    sortPairs(n);
+}
+
+void BroadPhase::gridRange(int i, Eigen::Vector3i& lo, Eigen::Vector3i& hi) const {
+    if (periodicAtBuild_) {
+        for (int k = 0; k < 3; ++k) {
+            lo[k] = int(std::floor(fracLo_[i][k] * nCells_[k]));
+            hi[k] = int(std::floor(fracHi_[i][k] * nCells_[k]));
+        }
+    } else {
+        for (int k = 0; k < 3; ++k) {
+            lo[k] = int(std::floor((stored_[i].min[k] - origin_[k]) * invCellSize_));
+            hi[k] = std::min(maxGridCoord, int(std::floor((stored_[i].max[k] - origin_[k]) * invCellSize_)));
+        }
+    }
+}
+
+std::uint32_t BroadPhase::bucketOf(const Eigen::Vector3i& g) const {
+    if (periodicAtBuild_)
+        return std::uint32_t(wrapIndex(g[0], nCells_[0]) +
+                             nCells_[0] * (wrapIndex(g[1], nCells_[1]) + nCells_[1] * wrapIndex(g[2], nCells_[2])));
+    // Fibonacci hashing of the packed coordinates (each in [0, 2^21)).
+    const std::uint64_t key = std::uint64_t(g[0]) | std::uint64_t(g[1]) << 21 | std::uint64_t(g[2]) << 42;
+    return std::uint32_t((key * 0x9E3779B97F4A7C15ull) >> hashShift_);
+}
+
+void BroadPhase::findGridPairs() {
+    const bool periodic = periodicAtBuild_;
+    std::uint32_t begin = 0;
+    for (std::uint32_t b = 0; b < nBuckets_; begin = bucketStart_[b], ++b) {
+        const std::uint32_t end = bucketStart_[b];
+        for (std::uint32_t a = begin; a < end; ++a) {
+            const Entry& A = entries_[a];
+            for (std::uint32_t c = a + 1; c < end; ++c) {
+                const Entry& B = entries_[c];
+                if (A.body == B.body) continue; // two cells of one body hashed together
+                Eigen::Vector3i shift = Eigen::Vector3i::Zero();
+                if (periodic) {
+                    // Both entries are the same wrapped cell; B's image is shifted by whole cells.
+                    for (int k = 0; k < 3; ++k)
+                        shift[k] = floorDiv(A.g[k], nCells_[k]) - floorDiv(B.g[k], nCells_[k]);
+                } else if (A.g != B.g) {
+                    continue; // different cells, same hash bucket
+                }
+                // Test the pair only in the first cell of the overlap of both cell ranges, seen from A.
+                const Eigen::Vector3i& loA = lo_[A.body];
+                const Eigen::Vector3i& loB = lo_[B.body];
+                if (A.g[0] != std::max(loA[0], loB[0] + nCells_[0] * shift[0]) ||
+                    A.g[1] != std::max(loA[1], loB[1] + nCells_[1] * shift[1]) ||
+                    A.g[2] != std::max(loA[2], loB[2] + nCells_[2] * shift[2]))
+                    continue;
+                const Vector3r d = periodic ? Vector3r(hBuild_ * shift.cast<Real>()) : Vector3r::Zero();
+                if (!overlap(stored_[A.body], stored_[B.body], d)) continue;
+                // Entries of a bucket are in body order, so A.body < B.body.
+                assert(A.body < B.body);
+                found_.push_back({A.body, B.body, shift});
+            }
+        }
+    }
+}
+
+void BroadPhase::findLargeBodyPairs() {
+    const bool periodic = periodicAtBuild_;
+    for (int L : largeList_) {
+        for (int j : activeList_) {
+            if (j == L || (isLarge_[j] && j < L)) continue; // a pair of large bodies is tested once
+            Eigen::Vector3i shift = Eigen::Vector3i::Zero();
+            if (periodic) {
+                // Per axis, the fractional intervals of L and of j's images overlap for at most one
+                // integer shift (both span less than half the cell): the first in [loL - hij, hiL - loj].
+                bool possible = true;
+                for (int k = 0; k < 3 && possible; ++k) {
+                    shift[k] = int(std::ceil(fracLo_[L][k] - fracHi_[j][k]));
+                    possible = shift[k] <= fracHi_[L][k] - fracLo_[j][k];
+                }
+                if (!possible) continue;
+            }
+            const Vector3r d = periodic ? Vector3r(hBuild_ * shift.cast<Real>()) : Vector3r::Zero();
+            if (!overlap(stored_[L], stored_[j], d)) continue;
+            if (L < j)
+                found_.push_back({L, j, shift});
+            else
+                found_.push_back({j, L, -shift});
+        }
+    }
+}
+
+void BroadPhase::sortPairs(std::size_t nSlots) {
+    // Counting sort on id1, then each id1 group by id2 (groups are small but for large bodies).
+    byId1_.assign(nSlots + 1, 0);
+    for (const FoundPair& p : found_) ++byId1_[p.id1 + 1];
+    for (std::size_t i = 1; i <= nSlots; ++i) byId1_[i] += byId1_[i - 1];
+    pairs_.resize(found_.size());
+    for (const FoundPair& p : found_)
+        pairs_[byId1_[p.id1]++] = {p.id1, p.id2, period_[p.id1] - period_[p.id2] + p.shift};
+    const auto byId2 = [](const CandidatePair& a, const CandidatePair& b) { return a.id2 < b.id2; };
+    std::uint32_t begin = 0;
+    for (std::size_t i = 0; i < nSlots; begin = byId1_[i], ++i) {
+        const auto first = pairs_.begin() + begin, last = pairs_.begin() + byId1_[i];
+        if (last - first <= 16) {
+            for (auto it = first + (first != last); it < last; ++it)
+                for (auto jt = it; jt > first && byId2(*jt, *(jt - 1)); --jt) std::iter_swap(jt, jt - 1);
+        } else {
+            std::sort(first, last, byId2);
+        }
+    }
+    stats_.candidatePairs = pairs_.size();
+}
+
+} // namespace pe
