@@ -1,6 +1,7 @@
 #include "python/Exports.hpp"
 #include "bound/Bo1_PolyEllipsoid_Aabb.hpp"
 #include "python/Checks.hpp"
+#include "python/PyPolyEllipsoid.hpp"
 #include "shape/Descriptors.hpp"
 #include "shape/MassProperties.hpp"
 #include "shape/PolyEllipsoid.hpp"
@@ -16,13 +17,6 @@ namespace bp = boost::python;
 namespace pe::py {
 
 namespace {
-
-// The shape with its mass properties computed once: they are asked for often and never change.
-struct PyPolyEllipsoid {
-    PolyEllipsoid shape;
-    MassProperties mass;
-    explicit PyPolyEllipsoid(const PolyEllipsoid& s) : shape(s), mass(massProperties(s)) {}
-};
 
 std::shared_ptr<PyPolyEllipsoid> makeShape(const bp::object& axes) {
     const std::array<Real, 6> a = toArray6(axes, "PolyEllipsoid: semiAxes");
