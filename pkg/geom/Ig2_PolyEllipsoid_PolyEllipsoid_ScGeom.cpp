@@ -1,0 +1,149 @@
+#include "geom/Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom.hpp"
+
+#include "geom/OverlapMinimiser.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace pe {
+
+namespace {
+
+bool isSphere(const PolyEllipsoid& s) {
+    const auto& a = s.semiAxes();
+    return a[0] == a[1] && a[0] == a[2] && a[0] == a[3] && a[0] == a[4] && a[0] == a[5];
+}
+
+void fillBranches(const Pose& p1, const Pose& p2, ScGeom& out) {
+    out.branch1 = out.contactPoint - p1.centroid;
+    out.branch2 = out.contactPoint - p2.centroid;
+}
+
+// YADE's Ig2_Sphere_Sphere_ScGeom: depth r1 + r2 - |d|, normal d/|d|, point pos1 + (r1 - depth/2) n.
+bool sphereSphere(Real r1, Real r2, const Pose& p1, const Pose& p2, const Vector3r& d, ScGeom& out) {
+    const Real dist = d.norm();
+    out.normal = dist > 0 ? Vector3r(d / dist) : Vector3r::UnitX();
+    out.penetrationDepth = r1 + r2 - dist;
+    out.converged = true;
+    out.iterations = 0;
+    if (!(out.penetrationDepth > 0)) return false;
+    out.contactPoint = p1.centre + (r1 - 0.5 * out.penetrationDepth) * out.normal;
+    fillBranches(p1, p2, out);
+    out.radii1[0] = out.radii1[1] = r1;
+    out.radii2[0] = out.radii2[1] = r2;
+    return true;
+}
+
+void curvatureRadii(const PolyEllipsoid& s, const Vector3r& x, Real* radii) {
+    const auto c = s.curvatures(x);
+    radii[0] = 1 / c.k1;
+    radii[1] = 1 / c.k2;
+}
+
+} // namespace
+
+bool Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom::go(const PolyEllipsoid& s1, const Pose& p1, const PolyEllipsoid& s2,
+                                                const Pose& p2, const Vector3r* warmNormal, const Ig2Params& prm,
+                                                ScGeom& out) {
+    const Vector3r dG = p2.centre - p1.centre;
+    if (isSphere(s1) && isSphere(s2)) return sphereSphere(s1.maxSemiAxis(), s2.maxSemiAxis(), p1, p2, dG, out);
+
+    // Bounding spheres apart: g(d/|d|) <= R1 + R2 - |d| < 0 already proves it.
+    const Real rSum = s1.maxSemiAxis() + s2.maxSemiAxis();
+    const Real dist2 = dG.squaredNorm();
+    if (dist2 > rSum * rSum) {
+        const Real dist = std::sqrt(dist2);
+        out.normal = dG / dist;
+        out.penetrationDepth = rSum - dist;
+        out.converged = true;
+        out.iterations = 0;
+        return false;
+    }
+
+    const Matrix3r R1 = p1.ori.toRotationMatrix();
+    OverlapProblem pb;
+    pb.shape1 = &s1;
+    pb.shape2 = &s2;
+    pb.R = R1.transpose() * p2.ori.toRotationMatrix();
+    pb.d = R1.transpose() * dG;
+    const Real scale = std::min(s1.minSemiAxis(), s2.minSemiAxis());
+    const OverlapMinimiserParams mp{prm.tolerance * scale, prm.maxIterations, true};
+
+    OverlapMinimiserResult best;
+    best.status = OverlapStatus::NotConverged;
+    int iterations = 0;
+    bool haveWarm = false;
+    if (warmNormal) {
+        const Vector3r w = R1.transpose() * *warmNormal;
+        const Real wn = w.norm();
+        if (std::isfinite(wn) && wn > 0) {
+            haveWarm = true;
+            best = minimiseOverlap(pb, w / wn, mp);
+            iterations += best.iterations;
+        }
+    }
+    if (!haveWarm || best.status == OverlapStatus::NotConverged) {
+        // Candidate starts: centre line, then each particle's axes (in body 1's frame).
+        constexpr int maxCand = 13;
+        Vector3r cand[maxCand];
+        int nc = 0;
+        const Real dn = pb.d.norm();
+        if (dn > 0) cand[nc++] = pb.d / dn;
+        for (int i = 0; i < 3; ++i) {
+            cand[nc++] = Vector3r::Unit(i);
+            cand[nc++] = -Vector3r::Unit(i);
+            cand[nc++] = pb.R.col(i);
+            cand[nc++] = -pb.R.col(i);
+        }
+        Real val[maxCand];
+        for (int k = 0; k < nc; ++k) {
+            val[k] = overlapValue(pb, cand[k]);
+            if (val[k] < 0) {
+                out.normal = R1 * cand[k];
+                out.penetrationDepth = val[k];
+                out.converged = true;
+                out.iterations = iterations;
+                return false;
+            }
+        }
+        bool used[maxCand] = {};
+        for (int run = 0; run < prm.coldStarts; ++run) {
+            // Next best candidate not within ~0.3 rad of one already used.
+            int pick = -1;
+            for (int k = 0; k < nc; ++k) {
+                if (used[k]) continue;
+                bool near = false;
+                for (int j = 0; j < nc; ++j)
+                    if (used[j] && cand[j].dot(cand[k]) > 0.955) near = true;
+                if (!near && (pick < 0 || val[k] < val[pick])) pick = k;
+            }
+            if (pick < 0) break;
+            used[pick] = true;
+            const OverlapMinimiserResult r = minimiseOverlap(pb, cand[pick], mp);
+            iterations += r.iterations;
+            if (r.status == OverlapStatus::Separated) {
+                best = r;
+                break;
+            }
+            if (r.status == OverlapStatus::Overlap &&
+                (best.status != OverlapStatus::Overlap || r.pt.g < best.pt.g))
+                best = r;
+        }
+    }
+
+    out.iterations = iterations;
+    out.converged = best.status != OverlapStatus::NotConverged;
+    out.normal = R1 * best.pt.n;
+    out.penetrationDepth = best.pt.g;
+    if (best.status != OverlapStatus::Overlap) return false;
+    // Midway between the touching points: for spheres exactly YADE's pos1 + (r1 - depth/2) n.
+    out.contactPoint = 0.5 * (p1.centre + p2.centre + R1 * (best.pt.s1 + best.pt.s2));
+    fillBranches(p1, p2, out);
+    if (prm.wantRadii) {
+        curvatureRadii(s1, best.pt.s1, out.radii1);
+        curvatureRadii(s2, best.pt.s2local, out.radii2);
+    }
+    return true;
+}
+
+} // namespace pe

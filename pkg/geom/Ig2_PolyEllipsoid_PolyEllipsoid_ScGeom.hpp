@@ -1,0 +1,46 @@
+#pragma once
+// Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom: contact geometry of two poly-ellipsoids.
+//
+// Minimises the overlap g(n) = h1(n) + h2(-n) - n.(c2 - c1) over unit n (OverlapFunction.hpp): the
+// minimum is the penetration depth, the minimiser the normal from body 1 to body 2.
+//  - two spheres: YADE's Ig2_Sphere_Sphere_ScGeom formula, exactly;
+//  - bounding spheres apart: rejected before any rotation is formed;
+//  - warm start (the pair's previous normal, overlapping or separating): Newton on the sphere from it
+//    (OverlapMinimiser.hpp); the first g(n) < 0 ends a separated pair, usually at the first evaluation;
+//  - cold start, or a warm start whose Newton did not converge: g at 13 candidate directions (the
+//    centre line and both particles' six axis directions), Newton from the best coldStarts of them,
+//    lowest minimum kept.
+// Failure modes: Newton finds a local minimum; a warm start trusts that the pair moved little since its
+// normal was found, and a cold start that one of the candidates lies in the global minimum's basin
+// (tested against a brute-force search in tests/cpp/geom). A call that did not converge says so in
+// ScGeom::converged and is never reported as a contact.
+#include "geom/ScGeom.hpp"
+
+namespace pe {
+
+struct Ig2Params {
+    Real tolerance = 1e-12;  // on the depth, relative to the smaller particle's least semi-axis [-]
+    int maxIterations = 50;  // Newton iterations per start
+    bool wantRadii = false;  // fill ScGeom::radii1/radii2 (principal radii of curvature)
+    int coldStarts = 2;      // Newton runs from the best candidates of a cold start
+};
+
+class Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom {
+  public:
+    // True when the bodies overlap (penetrationDepth > 0, out fully filled). False when separated:
+    // out.normal is then a separating direction (keep it as the next warm start) and
+    // out.penetrationDepth <= 0 minus a lower bound of the gap; or when the solver did not converge
+    // (out.converged = false). warmNormal (global, unit or not) may be nullptr for a cold start.
+    static bool go(const PolyEllipsoid& s1, const Pose& p1, const PolyEllipsoid& s2, const Pose& p2,
+                   const Vector3r* warmNormal, const Ig2Params& prm, ScGeom& out);
+};
+
+// The paper's baseline (Cleary et al. 1997 style): Newton-Raphson on the implicit functions for the
+// point pair x1 on surface 1, x2 on surface 2 with grad F1(x1) + nu grad F2(x2) = 0 and
+// x2 - x1 = mu grad F1(x1); started from the support points along warmNormal (or the centre line).
+// For the benchmark only: no globalisation, so it can fail where the paper says it does (sharp edges).
+// Returns like go(); separated pairs are found only by converging (no early exit).
+bool contactNewtonRaphson(const PolyEllipsoid& s1, const Pose& p1, const PolyEllipsoid& s2, const Pose& p2,
+                          const Vector3r* warmNormal, const Ig2Params& prm, ScGeom& out);
+
+} // namespace pe

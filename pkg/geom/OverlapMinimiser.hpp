@@ -1,0 +1,38 @@
+#pragma once
+// Local minimisation of the overlap g(n) (OverlapFunction.hpp) over the unit sphere: Newton's method
+// in the tangent plane with the analytic Hessian, retraction n <- (n + x)/|n + x|, Armijo backtracking,
+// and the absolute-eigenvalue ("saddle-free") modification where the Hessian is not positive definite
+// (deep overlaps at sharp points make g concave there).
+//
+// Stopping: the Newton step x [rad] is accepted as the last one once (1/2) lambda_max |x|^2 is below the
+// depth tolerance (so even a step that does not converge quadratically moves g by less than that) and
+// the step stays in both particles' octants (the Hessian jumps across a principal plane, so a step
+// that crosses one is not trusted to be the last). Steps below 1e-3 of that bound end the search
+// whatever the octants, so a minimum lying exactly on a principal plane cannot make it oscillate.
+//
+// Failure modes: converges to a *local* minimum (callers choose the start: a warm normal, or the best of
+// several candidates); reports NotConverged after maxIterations or when the line search stalls.
+#include "geom/OverlapFunction.hpp"
+
+namespace pe {
+
+enum class OverlapStatus { Overlap, Separated, NotConverged };
+
+struct OverlapMinimiserParams {
+    Real depthTolerance;        // absolute tolerance on g at the minimum [length]
+    int maxIterations;          // Newton iterations (each one g, gradient and Hessian evaluation)
+    bool stopWhenSeparated;     // return as soon as some g(n) < 0
+};
+
+struct OverlapMinimiserResult {
+    OverlapPoint pt;            // the last accepted point (the minimiser when status == Overlap)
+    OverlapStatus status;
+    int iterations;             // Newton iterations done
+    int evaluations;            // evaluations of g (line search included)
+};
+
+// Starts at unit n0 (body 1's frame).
+OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const Vector3r& n0,
+                                       const OverlapMinimiserParams& prm);
+
+} // namespace pe
