@@ -1,0 +1,42 @@
+#pragma once
+// Facet contacts of one particle on a triangle mesh: which feature each one touches, and the rule
+// that keeps one contact where neighbouring facets would each report the same one.
+//
+// Ig2_Facet_PolyEllipsoid_ScGeom gives each facet's own minimal separating contact. On a mesh a
+// particle near a shared edge or vertex is then seen by several facets: the facet under its
+// deepest point reports a face contact, its neighbours an edge or vertex contact on the shared
+// feature (or, with the deepest point exactly on a coplanar shared edge, a second face contact).
+// Rule (face > edge > vertex), applied by selectFacetContacts:
+//   1. an edge contact is dropped if a facet that has that edge has a face contact;
+//   2. a vertex contact is dropped if a facet that has that vertex has a face contact, or there is an
+//      edge contact on an edge ending at that vertex;
+//   3. of several edge contacts on one edge, or vertex contacts on one vertex, the first is kept;
+//   4. of two face contacts on facets sharing an edge with parallel normals (coplanar neighbours,
+//      deepest point on the shared edge) the first is kept.
+// On a flat mesh this leaves exactly one contact whose depth and normal are those of the plane, so
+// the force is continuous as a particle slides across edges and vertices and never doubled; on a
+// convex ridge the face contact hands over continuously to the shared edge contact (both facets
+// compute the same edge minimum there and rule 3 keeps one). A concave valley keeps both faces.
+// Features are matched by vertex coordinates within tol [length] (mesh vertices of separate YADE
+// facets are equal only to rounding).
+#include "shape/Boundaries.hpp"
+
+namespace pe {
+
+struct FacetFeature {
+    enum Type : int { Face = 0, Edge = 1, Vertex = 2 };
+    Type type = Face;
+    int index = 0; // Edge k: v[k] to v[(k+1)%3]; Vertex k: v[k]; 0 for Face
+};
+
+struct FacetContactRef {
+    const Facet* facet;   // the facet's geometry (global vertices)
+    FacetFeature feature; // as returned by Ig2_Facet_PolyEllipsoid_ScGeom
+    Vector3r normal;      // the contact's unit normal
+};
+
+// keep[i] is set to whether contact i of one particle survives the rule above. O(count^2), no
+// allocation; count is the number of facets one particle touches (a handful).
+void selectFacetContacts(const FacetContactRef* contacts, int count, bool* keep, Real tol);
+
+} // namespace pe

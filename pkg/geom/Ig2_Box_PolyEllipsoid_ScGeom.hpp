@@ -1,0 +1,32 @@
+#pragma once
+// Poly-ellipsoid against a YADE Box (body 1 = box, body 2 = particle, as Ig2_Box_Sphere_ScGeom).
+//
+// The overlap along n, g(n) = h_box(n) + h_pe(-n) - n.(c_pe - c_box), h_box(n) = sum_i e_i |n.a_i|,
+// is minimised over unit n. h_box is not smooth, but on the normal cone of each box feature it is
+// linear, n.p for any point p of the feature, so the global minimum is the least of
+//   - the 6 face normals: closed form, exact (the common case of a particle on a wall);
+//   - for each of the 12 edges, the minimum over the quarter circle of normals orthogonal to it
+//     (the support gap of a line, geom/PointDistance.hpp) if it lies inside that arc;
+//   - for each of the 8 corners, the minimum over all normals (the support gap of the corner point)
+//     if it lies inside the corner's normal octant.
+// Edges and corners whose cone cannot beat the best face are skipped, by the lower bound
+// g(n) >= n.(p - q) valid for any point q of the particle (q = the best face's deepest point).
+// Failure mode: an edge or corner deep inside the particle can have several local minima and the
+// one found may lie outside its cone while another lies inside (a box edge buried deeper than the
+// particle's local radius of curvature); shallow contacts are exact to rounding.
+// Conventions as YADE's Ig2_Box_Sphere_ScGeom: normal from the box to the particle, depth the
+// minimal separating translation (for a sphere centre inside the box: the nearest face plus the
+// radius), contactPoint in the middle of the overlap along the normal.
+#include "geom/ScGeom.hpp"
+#include "shape/Boundaries.hpp"
+
+namespace pe {
+
+struct Ig2_Box_PolyEllipsoid_ScGeom {
+    // True when depth >= 0. geom is filled whenever the solver ran; when the particle's bounding
+    // sphere misses the box it returns false at once with only penetrationDepth set, to a negative
+    // upper bound.
+    static bool go(const Box& box, const PolyEllipsoid& shape, const Pose& pose, ScGeom& geom);
+};
+
+} // namespace pe

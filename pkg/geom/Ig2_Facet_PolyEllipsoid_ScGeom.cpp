@@ -1,0 +1,129 @@
+#include "geom/Ig2_Facet_PolyEllipsoid_ScGeom.hpp"
+
+#include "geom/FacetClosestPoint.hpp"
+#include "geom/PointDistance.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pe {
+
+namespace {
+
+// min over theta in [t0, t1] (t1 - t0 <= pi) of a cos(theta) + b sin(theta).
+Real arcMin(Real a, Real b, Real t0, Real t1) {
+    Real v = std::min(a * std::cos(t0) + b * std::sin(t0), a * std::cos(t1) + b * std::sin(t1));
+    Real ts = std::atan2(-b, -a);
+    while (ts < t0) ts += 2 * M_PI;
+    while (ts >= t0 + 2 * M_PI) ts -= 2 * M_PI;
+    if (ts <= t1) v = std::min(v, -std::hypot(a, b));
+    return v;
+}
+
+// min over alpha, beta >= 0 with alpha^2 + beta^2 = 1 of alpha A + beta B.
+Real quarterMin(Real A, Real B) { return A < 0 && B < 0 ? -std::hypot(A, B) : std::min(A, B); }
+
+} // namespace
+
+bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& facetBodyPos, const PolyEllipsoid& shape,
+                                        const Pose& pose, ScGeom& geom, FacetFeature* feature) {
+    const Vector3r* V = facet.v;
+    const Real r = facet.radius;
+    const Vector3r& c = pose.centre;
+    {
+        const Real dist = (c - closestPointOnTriangle(c, V[0], V[1], V[2])).norm();
+        const Real reach = shape.maxSemiAxis() + r;
+        if (dist > reach) {
+            geom.penetrationDepth = reach - dist;
+            geom.iterations = 0;
+            geom.converged = true;
+            return false;
+        }
+    }
+    const Vector3r N = (V[1] - V[0]).cross(V[2] - V[0]).normalized();
+    const Matrix3r R = pose.ori.toRotationMatrix();
+    const Matrix3r Rt = R.transpose();
+
+    // Faces n = +N (m = -R^T N) and n = -N.
+    const Vector3r mUp = -(Rt * N), mDown = -mUp;
+    const Real lift = N.dot(V[0] - c);
+    const Real gUp = r + lift + shape.supportFunction(mUp);
+    const Real gDown = r - lift + shape.supportFunction(mDown);
+    const Vector3r zUp = c + R * shape.support(mUp), zDown = c + R * shape.support(mDown);
+    Real best = gUp;
+    Vector3r bestM = mUp;
+    FacetFeature feat;
+    if (gDown < gUp) {
+        best = gDown;
+        bestM = mDown;
+    }
+    bool converged = true;
+    int iterations = 0;
+
+    // Outward in-plane normals of the edges k = v[k] -> v[k+1].
+    Vector3r t[3];
+    for (int k = 0; k < 3; ++k) {
+        const Vector3r &a = V[k], &b = V[(k + 1) % 3], &o = V[(k + 2) % 3];
+        t[k] = (b - a).cross(N).normalized();
+        if (t[k].dot(o - a) > 0) t[k] = -t[k];
+    }
+    // Edges: n(theta) = cos N + sin t_k, theta in [0, pi].
+    for (int k = 0; k < 3; ++k) {
+        const Vector3r& a = V[k];
+        const Vector3r wU = a - zUp, wD = a - zDown;
+        const Real lb = r + std::min(arcMin(N.dot(wU), t[k].dot(wU), 0, M_PI / 2),
+                                     arcMin(N.dot(wD), t[k].dot(wD), M_PI / 2, M_PI));
+        if (lb >= best) continue;
+        const Vector3r x = Rt * (a - c);
+        const Vector3r e = Rt * (V[(k + 1) % 3] - a).normalized();
+        const Vector3r u = -(Rt * N), w = -(Rt * t[k]);
+        const Vector3r mr = radialNormal(shape, x - x.dot(e) * e, w);
+        const Real th0 = std::clamp(std::atan2(mr.dot(w), mr.dot(u)), 0.0, M_PI);
+        const SupportGap s = minimizeSupportGapOnCircle(shape, x, u, w, th0);
+        iterations += s.iterations;
+        if (s.theta < 0 || s.theta > M_PI) continue;
+        converged = converged && s.converged;
+        if (r + s.phi < best) {
+            best = r + s.phi;
+            bestM = s.m;
+            feat = {FacetFeature::Edge, k};
+        }
+    }
+    // Vertices: n with n.(v_k - v_i) >= 0; in-plane part in the wedge from t_k to t_{k-1}.
+    for (int k = 0; k < 3; ++k) {
+        const Vector3r& p = V[k];
+        const Vector3r &ta = t[k], &tb = t[(k + 2) % 3];
+        Vector3r tp = N.cross(ta);
+        if (tp.dot(tb) < 0) tp = -tp;
+        const Real psi = std::atan2(tb.dot(tp), tb.dot(ta));
+        const Vector3r wU = p - zUp, wD = p - zDown;
+        const Real lb = r + std::min(quarterMin(N.dot(wU), arcMin(ta.dot(wU), tp.dot(wU), 0, psi)),
+                                     quarterMin(-N.dot(wD), arcMin(ta.dot(wD), tp.dot(wD), 0, psi)));
+        if (lb >= best) continue;
+        const Vector3r x = Rt * (p - c);
+        const SupportGap s = minimizeSupportGap(shape, x, radialNormal(shape, x, -(Rt * (ta + tb))));
+        iterations += s.iterations;
+        const Vector3r n = -(R * s.m);
+        if (n.dot(p - V[(k + 1) % 3]) < 0 || n.dot(p - V[(k + 2) % 3]) < 0) continue;
+        converged = converged && s.converged;
+        if (r + s.phi < best) {
+            best = r + s.phi;
+            bestM = s.m;
+            feat = {FacetFeature::Vertex, k};
+        }
+    }
+
+    const Vector3r n = -(R * bestM);
+    geom.normal = n;
+    geom.penetrationDepth = best;
+    const Vector3r q = c + R * shape.support(bestM);
+    geom.contactPoint = q + 0.5 * best * n;
+    geom.branch1 = geom.contactPoint - facetBodyPos;
+    geom.branch2 = geom.contactPoint - pose.centroid;
+    geom.converged = converged;
+    geom.iterations = iterations;
+    if (feature) *feature = feat;
+    return best >= 0;
+}
+
+} // namespace pe

@@ -1,0 +1,36 @@
+#pragma once
+// Poly-ellipsoid against a YADE Facet (radius 0) or PFacet (radius > 0: the triangle swept by a
+// ball). Body 1 = facet, body 2 = particle, as Ig2_Facet_Sphere_ScGeom.
+//
+// The overlap along n, g(n) = h_tri(n) + r + h_pe(-n) - n.c_pe, is minimised over unit n. h_tri is
+// linear on the normal cone of each triangle feature, so the minimum is the least of
+//   - the two face normals +-N: closed form, exact;
+//   - for each edge, the minimum over the half circle of normals orthogonal to it on its outer side
+//     (support gap of a line, geom/PointDistance.hpp), if inside that half circle;
+//   - for each vertex, the minimum over all normals (support gap of the point), if inside the
+//     vertex's normal cone (n.(v_k - v_i) >= 0 for the two other vertices).
+// Edge and vertex cones that cannot beat the best face are skipped by the bound g(n) >= r + n.(p-q)
+// (q a particle point: the deepest point of the face +N on the upper half of a cone, of -N on the
+// lower half). The feature of the minimum is returned for the mesh rule of geom/FacetContacts.hpp,
+// which the engine applies to all facet contacts of one particle (no double contact on shared
+// edges and vertices, continuous force across them).
+// Failure mode as the box: a feature buried deeper than the particle's local radius of curvature
+// may show several local minima. With a sphere this is YADE's Ig2_Facet_Sphere_ScGeom (shrinkFactor
+// 0): normal from the facet to the sphere, contactPoint in the middle of the overlap.
+// The triangle must not be degenerate (the bindings check).
+#include "geom/FacetContacts.hpp"
+#include "geom/ScGeom.hpp"
+#include "shape/Boundaries.hpp"
+
+namespace pe {
+
+struct Ig2_Facet_PolyEllipsoid_ScGeom {
+    // facetBodyPos: the facet body's position (YADE's State.pos), from which branch1 is measured.
+    // True when depth >= 0. geom is filled whenever the solver ran; when the particle's bounding
+    // sphere misses the (swept) triangle it returns false at once with only penetrationDepth set,
+    // to a negative upper bound. feature, if given, receives the feature of the minimum.
+    static bool go(const Facet& facet, const Vector3r& facetBodyPos, const PolyEllipsoid& shape, const Pose& pose,
+                   ScGeom& geom, FacetFeature* feature = nullptr);
+};
+
+} // namespace pe

@@ -1,0 +1,180 @@
+#include "geom/PointDistance.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pe {
+
+namespace {
+
+constexpr int maxIterations = 100;
+// Newton steps below this angle [rad] are taken without a line search: there the quadratic model
+// is exact to rounding, and a decrease test would only measure rounding noise.
+constexpr Real localAngle = 1e-4;
+// A full Newton step below this angle [rad] leaves an error of order its square: converged.
+constexpr Real tolAngle = 1e-11;
+constexpr Real maxStep = 0.5; // [rad], keeps the retraction m + v -> unit meaningful
+
+struct Eval {
+    Vector3r D2; // squared semi-axes of m's octant [length^2]
+    Vector3r s;  // support point [length]
+    Real h;      // support function [length]
+    Real phi;    // gap [length]
+};
+
+Eval eval(const PolyEllipsoid& shape, const Vector3r& m, const Vector3r& x) {
+    const Vector3r D = shape.octantAxes(m);
+    const Vector3r Dm = D.cwiseProduct(m);
+    Eval e;
+    e.D2 = D.cwiseProduct(D);
+    e.h = Dm.norm();
+    e.s = D.cwiseProduct(Dm) / e.h;
+    e.phi = e.h - m.dot(x);
+    return e;
+}
+
+// Hessian of h at unit m applied to t: (D^2 t - s (s.t)) / h.
+Vector3r hessH(const Eval& e, const Vector3r& t) { return (e.D2.cwiseProduct(t) - e.s * e.s.dot(t)) / e.h; }
+
+// Armijo backtracking along the retraction; returns the accepted step length factor.
+template <class Retract>
+Real lineSearch(const Retract& retract, Real phi0, Real slope, Real stepNorm, Eval& eNew) {
+    Real alpha = 1;
+    for (int k = 0; k < 60; ++k) {
+        eNew = retract(alpha);
+        if (eNew.phi <= phi0 + 1e-4 * alpha * slope) return alpha;
+        if (alpha * stepNorm < 1e-14) break;
+        alpha *= 0.5;
+    }
+    return 0;
+}
+
+} // namespace
+
+Vector3r radialNormal(const PolyEllipsoid& shape, const Vector3r& x, const Vector3r& fallback) {
+    const Vector3r D = shape.octantAxes(x);
+    const Vector3r g = x.cwiseQuotient(D.cwiseProduct(D));
+    const Real n = g.norm();
+    return n > 0 && std::isfinite(n) ? Vector3r(g / n) : fallback.normalized();
+}
+
+SupportGap minimizeSupportGap(const PolyEllipsoid& shape, const Vector3r& x, const Vector3r& m0) {
+    SupportGap r;
+    Vector3r m = m0.normalized();
+    Eval e = eval(shape, m, x);
+    for (int it = 1; it <= maxIterations; ++it) {
+        r.iterations = it;
+        const Vector3r t1 = m.unitOrthogonal(), t2 = m.cross(t1);
+        const Vector3r res = e.s - x;
+        const Eigen::Vector2d g(t1.dot(res), t2.dot(res));
+        const Vector3r H1 = hessH(e, t1), H2 = hessH(e, t2);
+        Eigen::Matrix2d H;
+        H << t1.dot(H1) - e.phi, t1.dot(H2), t2.dot(H1), t2.dot(H2) - e.phi;
+        H(0, 1) = H(1, 0) = 0.5 * (H(0, 1) + H(1, 0));
+        // Smallest eigenvalue of the symmetric 2x2.
+        const Real mean = 0.5 * (H(0, 0) + H(1, 1));
+        const Real rad = std::hypot(0.5 * (H(0, 0) - H(1, 1)), H(0, 1));
+        const Real lmin = mean - rad, lmax = mean + rad;
+        const bool pd = lmin > 1e-12 * std::abs(lmax);
+        Eigen::Vector2d d;
+        if (pd) {
+            d = -H.ldlt().solve(g);
+        } else {
+            // Not a local model of a minimum: shift to positive definite; at a stationary
+            // non-minimum (g = 0) leave along the direction of negative curvature.
+            const Real scale = std::max(std::abs(lmax), shape.maxSemiAxis() + x.norm());
+            const Real shift = -lmin + 1e-2 * scale;
+            Eigen::Matrix2d Hs = H;
+            Hs.diagonal().array() += shift;
+            d = -Hs.ldlt().solve(g);
+            if (d.norm() < 1e-3) {
+                const Eigen::Vector2d ev = std::abs(H(0, 1)) > 0 ? Eigen::Vector2d(H(0, 1), lmin - H(0, 0)).normalized()
+                                                                 : (H(0, 0) <= H(1, 1) ? Eigen::Vector2d(1, 0)
+                                                                                       : Eigen::Vector2d(0, 1));
+                d = 0.1 * (g.dot(ev) > 0 ? -ev : ev);
+            }
+        }
+        Vector3r v = d[0] * t1 + d[1] * t2;
+        Real vn = v.norm();
+        if (vn > maxStep) {
+            v *= maxStep / vn;
+            vn = maxStep;
+        }
+        if (pd && vn < localAngle) {
+            m = (m + v).normalized();
+            e = eval(shape, m, x);
+            if (vn < tolAngle) {
+                r.converged = true;
+                break;
+            }
+            continue;
+        }
+        const Real slope = g.dot(Eigen::Vector2d(t1.dot(v), t2.dot(v)));
+        Eval eNew;
+        auto retract = [&](Real a) { return eval(shape, (m + a * v).normalized(), x); };
+        const Real a = lineSearch(retract, e.phi, slope, vn, eNew);
+        if (a == 0) {
+            // No decrease possible along a descent direction: stationary to rounding.
+            r.converged = g.norm() <= 1e-12 * (shape.maxSemiAxis() + x.norm());
+            break;
+        }
+        m = (m + a * v).normalized();
+        e = eNew;
+    }
+    r.m = m;
+    r.phi = e.phi;
+    return r;
+}
+
+SupportGap minimizeSupportGapOnCircle(const PolyEllipsoid& shape, const Vector3r& x, const Vector3r& u,
+                                      const Vector3r& w, Real theta0) {
+    SupportGap r;
+    Real th = theta0;
+    auto dir = [&](Real t) { return Vector3r(std::cos(t) * u + std::sin(t) * w); };
+    Vector3r m = dir(th);
+    Eval e = eval(shape, m, x);
+    for (int it = 1; it <= maxIterations; ++it) {
+        r.iterations = it;
+        const Vector3r mt = -std::sin(th) * u + std::cos(th) * w;
+        const Real g = mt.dot(e.s - x);
+        const Real H = mt.dot(hessH(e, mt)) - e.phi;
+        const bool pd = H > 0;
+        Real d;
+        if (pd) {
+            d = -g / H;
+        } else {
+            d = g > 0 ? -maxStep : g < 0 ? maxStep : 0.1;
+        }
+        d = std::clamp(d, -maxStep, maxStep);
+        const Real dn = std::abs(d);
+        if (pd && dn < localAngle) {
+            th += d;
+            m = dir(th);
+            e = eval(shape, m, x);
+            if (dn < tolAngle) {
+                r.converged = true;
+                break;
+            }
+            continue;
+        }
+        Eval eNew;
+        auto retract = [&](Real a) { return eval(shape, dir(th + a * d), x); };
+        const Real a = lineSearch(retract, e.phi, g * d, dn, eNew);
+        if (a == 0) {
+            r.converged = std::abs(g) <= 1e-12 * (shape.maxSemiAxis() + x.norm());
+            break;
+        }
+        th += a * d;
+        m = dir(th);
+        e = eNew;
+    }
+    // Keep theta within half a turn of the start so callers can test it against an arc.
+    while (th - theta0 > M_PI) th -= 2 * M_PI;
+    while (th - theta0 <= -M_PI) th += 2 * M_PI;
+    r.theta = th;
+    r.m = m;
+    r.phi = e.phi;
+    return r;
+}
+
+} // namespace pe

@@ -1,0 +1,44 @@
+#pragma once
+// Support-gap minimisers: the building block of every boundary contact with a poly-ellipsoid.
+//
+// For a point x given in the particle's shape frame (relative to its geometric centre), the
+// support gap along a unit direction m is
+//     phi(m) = h(m) - m . x,        h(m) = |D m| (PolyEllipsoid::supportFunction),
+// the distance from x to the particle's tangent plane of outward normal m (negative when x lies
+// beyond it). Its minimum over unit m is the signed depth of x inside the particle: -distance when x
+// is outside, the distance to the surface when inside; the minimiser is the outward normal at the
+// surface point nearest to x, which is the support point s(m).
+// Restricting m to a great circle (m orthogonal to an edge direction) gives the same for a line.
+//
+// Method: Newton on the sphere (or circle) with the exact Hessian of h, (D^2 - s s^T)/h, an
+// Armijo backtracking line search, and a shift of the Hessian where it is not positive definite.
+// Failure modes: where x is outside the particle the minimum is unique on the set phi < 0 and
+// the start returned by radialNormal lies in that set (so the solver finds it); where x is inside
+// and deep, phi can have several local minima and the one found depends on the start. The result
+// says whether the tolerance was reached; it is never silently accepted.
+#include "shape/PolyEllipsoid.hpp"
+
+namespace pe {
+
+struct SupportGap {
+    Vector3r m = Vector3r::UnitX(); // unit minimiser, shape frame
+    Real phi = 0;                   // h(m) - m.x at m [length]
+    Real theta = 0;                 // angle of m on the circle (circle solver only) [rad]
+    int iterations = 0;
+    bool converged = false;
+};
+
+// Outward unit normal at the surface point on the ray from the centre through x (the gradient of F
+// at x, whose direction does not depend on the distance along the ray); fallback when x = 0. A
+// start for minimizeSupportGap with phi < 0 whenever x is outside the particle.
+Vector3r radialNormal(const PolyEllipsoid& shape, const Vector3r& x, const Vector3r& fallback);
+
+// Minimise phi over all unit m, starting from unit m0.
+SupportGap minimizeSupportGap(const PolyEllipsoid& shape, const Vector3r& x, const Vector3r& m0);
+
+// Minimise phi over m = cos(theta) u + sin(theta) w (u, w orthonormal, shape frame), from theta0.
+// theta of the result is in (theta0 - pi, theta0 + pi].
+SupportGap minimizeSupportGapOnCircle(const PolyEllipsoid& shape, const Vector3r& x, const Vector3r& u,
+                                      const Vector3r& w, Real theta0);
+
+} // namespace pe
