@@ -5,4 +5,5 @@ void exportShape();          // ShapeBindings.cpp
 void exportGeom();           // GeomBindings.cpp: PE-PE contact
 void exportBoundaryGeom();   // BoundaryGeomBindings.cpp: PE against wall, box, sphere, facet
 void exportLaw();            // LawBindings.cpp: Ip2 / Law2
+void exportEngine();         // EngineBindings.cpp: the engine core
 } // namespace pe::py

@@ -11,4 +11,5 @@ BOOST_PYTHON_MODULE(_polyellipsoid) {
     pe::py::exportGeom();
     pe::py::exportBoundaryGeom();
     pe::py::exportLaw();
+    pe::py::exportEngine();
 }

@@ -1,0 +1,31 @@
+#pragma once
+// One pair the engine follows: a candidate of the broad phase (or a particle near a wall), in contact
+// or not. Kept from step to step, sorted by (slot1, slot2), so that a pair finds its warm-start normal
+// and shear history again by a merge, not a hash look-up.
+#include "geom/ScGeom.hpp"
+#include "law/FrictPhys.hpp"
+#include "law/Law2_ScGeom_FrictPhys_CundallStrack.hpp"
+
+#include <Eigen/Core>
+#include <algorithm>
+
+namespace pe {
+
+struct EngineContact {
+    // Slots in functor order: body 1 is the boundary (wall, box, sphere, facet) when there is one,
+    // as in YADE's Ig2_Wall_Sphere & co.; for two poly-ellipsoids the lower slot.
+    int b1 = -1, b2 = -1;
+    Eigen::Vector3i cellDist = Eigen::Vector3i::Zero();  // body 2 taken at pos2 + hSize * cellDist
+    bool real = false;       // in contact this step (forces applied)
+    bool hasNormal = false;  // geom.normal holds a warm start from an earlier step
+    bool sphereLike = false; // both bodies spheres: YADE's sphere kinematics and torque arms
+    bool created = false;    // became a contact this step
+    ScGeom geom;             // this step's geometry (normal 1 -> 2)
+    FrictPhys phys;          // stiffnesses and shear history; meaningful while real
+    ContactForces forces;    // this step's forces and torques
+
+    // The pair's identity, independent of functor order.
+    long long key() const { return (long long)std::min(b1, b2) << 32 | (unsigned)std::max(b1, b2); }
+};
+
+} // namespace pe

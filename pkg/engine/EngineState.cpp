@@ -1,0 +1,136 @@
+// Text form of the engine's contact state, for checkpoints: every double in hexadecimal floating
+// point, so a resumed run starts from the very bits the interrupted one had.
+#include "engine/PolyEllipsoidEngine.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <stdexcept>
+
+namespace pe {
+
+namespace {
+const char* const MAGIC = "polyellipsoid-engine-state";
+const int VERSION = 1;
+
+void put(std::ostream& o, Real x) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, " %a", x);
+    o << buf;
+}
+void put(std::ostream& o, const Vector3r& v) {
+    for (int i = 0; i < 3; ++i) put(o, v[i]);
+}
+
+struct Reader {
+    std::istringstream in;
+    int line = 0;
+    explicit Reader(const std::string& s) : in(s) {}
+    [[noreturn]] void fail(const std::string& what) const {
+        throw std::invalid_argument("engine state is corrupt: " + what + " (record " + std::to_string(line) + ")");
+    }
+    std::string word() {
+        std::string w;
+        if (!(in >> w)) fail("unexpected end");
+        return w;
+    }
+    long integer() {
+        const std::string w = word();
+        char* end = nullptr;
+        const long v = std::strtol(w.c_str(), &end, 10);
+        if (end == w.c_str() || *end) fail("'" + w + "' is not an integer");
+        return v;
+    }
+    Real real() {
+        const std::string w = word();
+        char* end = nullptr;
+        const Real v = std::strtod(w.c_str(), &end);
+        if (end == w.c_str() || *end) fail("'" + w + "' is not a number");
+        return v;
+    }
+    Vector3r vec() {
+        Vector3r v;
+        for (int i = 0; i < 3; ++i) v[i] = real();
+        return v;
+    }
+    void expect(const std::string& w) {
+        const std::string got = word();
+        if (got != w) fail("expected '" + w + "', found '" + got + "'");
+    }
+};
+} // namespace
+
+std::string PolyEllipsoidEngine::stateToText() const {
+    std::ostringstream o;
+    o << MAGIC << " " << VERSION << "\n";
+    o << "steps " << counters_.steps << "\n";
+    o << "bodies " << bodies_.size() << "\n";
+    for (int s = 0; s < bodies_.size(); ++s) o << bodies_.yadeId[s] << " " << int(bodies_.kind[s]) << "\n";
+    long n = 0;
+    for (const EngineContact& c : pairs_) n += c.real || c.hasNormal;
+    o << "pairs " << n << "\n";
+    for (const EngineContact& c : pairs_) {
+        if (!(c.real || c.hasNormal)) continue;
+        o << c.b1 << " " << c.b2 << " " << c.cellDist[0] << " " << c.cellDist[1] << " " << c.cellDist[2] << " "
+          << int(c.real) << " " << int(c.hasNormal);
+        put(o, c.geom.normal);
+        const FrictPhys& p = c.phys;
+        for (Real x : {p.kn, p.ks, p.tangensOfFrictionAngle, p.cn, p.cs, p.radius1, p.radius2}) put(o, x);
+        put(o, p.normalForce);
+        put(o, p.shearForce);
+        put(o, p.normal);
+        put(o, p.shearInc);
+        o << "\n";
+    }
+    o << "end\n";
+    return o.str();
+}
+
+void PolyEllipsoidEngine::stateFromText(const std::string& text) {
+    Reader r(text);
+    if (r.word() != MAGIC) r.fail("not an engine state (no '" + std::string(MAGIC) + "' header)");
+    const long version = r.integer();
+    if (version != VERSION) r.fail("version " + std::to_string(version) + ", this engine reads " + std::to_string(VERSION));
+    r.expect("steps");
+    const long steps = r.integer();
+    r.expect("bodies");
+    const long nb = r.integer();
+    if (nb != bodies_.size())
+        r.fail("it has " + std::to_string(nb) + " bodies, the engine " + std::to_string(bodies_.size()));
+    for (int s = 0; s < nb; ++s) {
+        r.line = s + 1;
+        const long id = r.integer(), kind = r.integer();
+        if (id != bodies_.yadeId[s] || kind != int(bodies_.kind[s]))
+            r.fail("slot " + std::to_string(s) + " is body " + std::to_string(id) + " of kind " + std::to_string(kind) +
+                   ", the engine has body " + std::to_string(bodies_.yadeId[s]));
+    }
+    r.expect("pairs");
+    const long np = r.integer();
+    if (np < 0) r.fail("negative pair count");
+    std::vector<EngineContact> pairs(np);
+    for (long i = 0; i < np; ++i) {
+        r.line = int(i + 1);
+        EngineContact& c = pairs[i];
+        c.b1 = int(r.integer());
+        c.b2 = int(r.integer());
+        if (c.b1 < 0 || c.b2 < 0 || c.b1 >= nb || c.b2 >= nb || c.b1 == c.b2) r.fail("bad body slots");
+        for (int k = 0; k < 3; ++k) c.cellDist[k] = int(r.integer());
+        c.real = r.integer() != 0;
+        c.hasNormal = r.integer() != 0;
+        c.geom.normal = r.vec();
+        FrictPhys& p = c.phys;
+        for (Real* x : {&p.kn, &p.ks, &p.tangensOfFrictionAngle, &p.cn, &p.cs, &p.radius1, &p.radius2}) *x = r.real();
+        p.normalForce = r.vec();
+        p.shearForce = r.vec();
+        p.normal = r.vec();
+        p.shearInc = r.vec();
+        if (i > 0 && !(pairs[i - 1].key() < c.key())) r.fail("pairs not sorted");
+    }
+    r.expect("end");
+    // All read and checked: only now is anything replaced.
+    pairs_ = std::move(pairs);
+    counters_.steps = steps;
+    inBroad_.clear();  // the next step sets up the broad phase afresh
+}
+
+} // namespace pe

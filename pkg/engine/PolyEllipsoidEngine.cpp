@@ -1,0 +1,387 @@
+#include "engine/PolyEllipsoidEngine.hpp"
+
+#include "bound/Bo1_PolyEllipsoid_Aabb.hpp"
+#include "geom/Ig2_Box_PolyEllipsoid_ScGeom.hpp"
+#include "geom/Ig2_Sphere_PolyEllipsoid_ScGeom.hpp"
+#include "geom/Ig2_Wall_PolyEllipsoid_ScGeom.hpp"
+#include "law/Ip2_FrictMat_FrictMat_FrictPhys.hpp"
+#include "law/ReferenceRadii.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <omp.h>
+#include <sstream>
+#include <stdexcept>
+
+namespace pe {
+
+namespace {
+bool isBoundary(BodyKind k) { return k != BodyKind::PolyEllipsoid; }
+} // namespace
+
+PolyEllipsoidEngine::PolyEllipsoidEngine(const EngineParams& p) : params_(p) {
+    if (!(std::isfinite(p.verletFraction) && p.verletFraction >= 0))
+        throw std::invalid_argument("verletFraction = " + std::to_string(p.verletFraction) + " must be >= 0");
+    if (!(p.normalDampingRatio >= 0 && p.shearDampingRatio >= 0))
+        throw std::invalid_argument("damping ratios must be >= 0");
+    lawSpheres_.sphericalBodies = true;
+    lawShapes_.sphericalBodies = false;
+    lawSpheres_.neverErase = lawShapes_.neverErase = p.neverErase;
+}
+
+int PolyEllipsoidEngine::addMaterial(const FrictMat& m) {
+    checkFrictMat(m, "material");
+    bodies_.materials.push_back(m);
+    return int(bodies_.materials.size()) - 1;
+}
+
+namespace {
+void checkMaterialIndex(int mat, const EngineBodies& b) {
+    if (mat < 0 || mat >= int(b.materials.size()))
+        throw std::invalid_argument("material index " + std::to_string(mat) + " is not among the " +
+                                    std::to_string(b.materials.size()) + " materials added");
+}
+} // namespace
+
+int PolyEllipsoidEngine::addPolyEllipsoid(int id, const PolyEllipsoid& shape, int material, Real mass) {
+    checkMaterialIndex(material, bodies_);
+    // Bodies of equal semi-axes share one library entry.
+    int idx = -1;
+    for (int i = int(bodies_.shapes.size()) - 1; i >= 0 && i >= int(bodies_.shapes.size()) - 64; --i)
+        if (bodies_.shapes[i].shape.semiAxes() == shape.semiAxes()) idx = i;
+    if (idx < 0) {
+        bodies_.shapes.emplace_back(shape);
+        idx = int(bodies_.shapes.size()) - 1;
+    }
+    const int s = bodies_.add(id, BodyKind::PolyEllipsoid, material);
+    bodies_.shape[s] = idx;
+    bodies_.mass[s] = mass;
+    bodies_.radius[s] = bodies_.shapes[idx].isSphere ? shape.maxSemiAxis()
+                                                     : std::cbrt(bodies_.shapes[idx].mass.volume * 3 / (4 * M_PI));
+    return s;
+}
+
+int PolyEllipsoidEngine::addSphere(int id, Real radius, int material, Real mass) {
+    checkMaterialIndex(material, bodies_);
+    if (!(std::isfinite(radius) && radius > 0))
+        throw std::invalid_argument("sphere " + std::to_string(id) + ": radius = " + std::to_string(radius) + " must be > 0");
+    const int s = bodies_.add(id, BodyKind::Sphere, material);
+    bodies_.radius[s] = radius;
+    bodies_.mass[s] = mass;
+    return s;
+}
+
+int PolyEllipsoidEngine::addBox(int id, const Vector3r& extents, int material) {
+    checkMaterialIndex(material, bodies_);
+    if (!(extents.allFinite() && extents.minCoeff() >= 0))
+        throw std::invalid_argument("box " + std::to_string(id) + ": extents must be finite and >= 0");
+    const int s = bodies_.add(id, BodyKind::Box, material);
+    bodies_.extents[s] = extents;
+    return s;
+}
+
+int PolyEllipsoidEngine::addFacet(int id, const std::array<Vector3r, 3>& v, Real radius, int material) {
+    checkMaterialIndex(material, bodies_);
+    if (!(v[0].allFinite() && v[1].allFinite() && v[2].allFinite() && std::isfinite(radius) && radius >= 0))
+        throw std::invalid_argument("facet " + std::to_string(id) + ": vertices must be finite and radius >= 0");
+    const int s = bodies_.add(id, BodyKind::Facet, material);
+    bodies_.facetVertices[s] = v;
+    bodies_.radius[s] = radius;
+    return s;
+}
+
+int PolyEllipsoidEngine::addWall(int id, int axis, int sense, int material) {
+    checkMaterialIndex(material, bodies_);
+    if (axis < 0 || axis > 2) throw std::invalid_argument("wall " + std::to_string(id) + ": axis = " + std::to_string(axis) + " must be 0, 1 or 2");
+    if (sense < -1 || sense > 1) throw std::invalid_argument("wall " + std::to_string(id) + ": sense = " + std::to_string(sense) + " must be -1, 0 or 1");
+    const int s = bodies_.add(id, BodyKind::Wall, material);
+    bodies_.wallAxis[s] = axis;
+    bodies_.wallSense[s] = sense;
+    return s;
+}
+
+void PolyEllipsoidEngine::setCell(const Matrix3r* hSize, const Matrix3r& velGrad) {
+    const bool had = hasCell_;
+    hasCell_ = hSize != nullptr;
+    if (hasCell_) {
+        cell_ = PeriodicCell(*hSize);
+        velGrad_ = velGrad;
+    }
+    if (had != hasCell_) broad_.setPeriodic(hasCell_ ? &cell_ : nullptr);
+}
+
+Real PolyEllipsoidEngine::smallestSize() const {
+    Real r = std::numeric_limits<Real>::infinity();
+    for (int s = 0; s < bodies_.size(); ++s) {
+        if (bodies_.kind[s] == BodyKind::PolyEllipsoid)
+            r = std::min(r, bodies_.shapes[bodies_.shape[s]].shape.minSemiAxis());
+    }
+    return r;
+}
+
+Pose PolyEllipsoidEngine::poseOf(int s) const {
+    const ShapeEntry& e = bodies_.shapes[bodies_.shape[s]];
+    const BodyState& st = bodies_.state[s];
+    Pose p;
+    p.ori = (st.ori * e.mass.principalOrientation.conjugate()).normalized();
+    p.centroid = st.pos;
+    p.centre = st.pos - p.ori * e.mass.centroid;
+    return p;
+}
+
+void PolyEllipsoidEngine::computePoses() {
+    const int n = bodies_.size();
+    pose_.resize(n);
+    for (int s : particles_) pose_[s] = poseOf(s);
+}
+
+void PolyEllipsoidEngine::computeBoxes() {
+    const int n = bodies_.size();
+    boxes_.resize(n);
+    for (int s = 0; s < n; ++s) {
+        const BodyState& st = bodies_.state[s];
+        Aabb& b = boxes_[s];
+        switch (bodies_.kind[s]) {
+        case BodyKind::PolyEllipsoid:
+            b = Bo1_PolyEllipsoid_Aabb::go(bodies_.shapes[bodies_.shape[s]].shape, pose_[s].centre, pose_[s].ori);
+            break;
+        case BodyKind::Sphere:
+            b.min = st.pos.array() - bodies_.radius[s];
+            b.max = st.pos.array() + bodies_.radius[s];
+            break;
+        case BodyKind::Box: {
+            const Vector3r h = st.ori.toRotationMatrix().cwiseAbs() * bodies_.extents[s];
+            b.min = st.pos - h;
+            b.max = st.pos + h;
+            break;
+        }
+        case BodyKind::Facet: {
+            b.min = Vector3r::Constant(std::numeric_limits<Real>::infinity());
+            b.max = -b.min;
+            for (const Vector3r& v : bodies_.facetVertices[s]) {
+                const Vector3r x = st.pos + st.ori * v;
+                b.min = b.min.cwiseMin(x);
+                b.max = b.max.cwiseMax(x);
+            }
+            b.min.array() -= bodies_.radius[s];
+            b.max.array() += bodies_.radius[s];
+            break;
+        }
+        case BodyKind::Wall:
+            // Not in the broad phase; a finite stand-in keeps the box array valid.
+            b.min = b.max = st.pos;
+            break;
+        }
+    }
+}
+
+void PolyEllipsoidEngine::collectPairs() {
+    const std::vector<CandidatePair>& cand = broad_.update(boxes_, inBroad_);
+    if (broad_.rebuiltLastStep()) ++counters_.broadRebuilds;
+    next_.clear();
+    const auto& kind = bodies_.kind;
+    // Particles near a wall (box within the Verlet margin of the plane, on an interacting side).
+    std::vector<EngineContact> wallPairs;
+    const Real margin = broad_.params().verletDist;
+    for (int w : walls_) {
+        const int ax = bodies_.wallAxis[w], sense = bodies_.wallSense[w];
+        const Real x = bodies_.state[w].pos[ax];
+        for (int p : particles_) {
+            const Aabb& b = boxes_[p];
+            const bool reachesFromAbove = b.min[ax] - margin <= x && sense >= 0;
+            const bool reachesFromBelow = b.max[ax] + margin >= x && sense <= 0;
+            if (!(reachesFromAbove || reachesFromBelow)) continue;
+            EngineContact c;
+            c.b1 = w;
+            c.b2 = p;
+            wallPairs.push_back(c);
+        }
+    }
+    std::sort(wallPairs.begin(), wallPairs.end(),
+              [](const EngineContact& a, const EngineContact& b) { return a.key() < b.key(); });
+    // Merge broad-phase candidates (sorted by (id1, id2), i.e. by key) with the wall pairs.
+    std::size_t iw = 0;
+    auto pushWallsBefore = [&](long long key) {
+        while (iw < wallPairs.size() && wallPairs[iw].key() < key) next_.push_back(wallPairs[iw++]);
+    };
+    for (const CandidatePair& cp : cand) {
+        const bool bd1 = isBoundary(kind[cp.id1]), bd2 = isBoundary(kind[cp.id2]);
+        if (bd1 && bd2) continue;
+        EngineContact c;
+        if (bd2) {  // boundary first, as YADE's functors; body 2 is then seen from body 1's image
+            c.b1 = cp.id2;
+            c.b2 = cp.id1;
+            c.cellDist = -cp.cellDist;
+        } else {
+            c.b1 = cp.id1;
+            c.b2 = cp.id2;
+            c.cellDist = cp.cellDist;
+        }
+        pushWallsBefore(c.key());
+        next_.push_back(c);
+    }
+    pushWallsBefore(std::numeric_limits<long long>::max());
+    // Carry each pair's history over from the last step (both lists sorted by key).
+    std::size_t io = 0;
+    for (EngineContact& c : next_) {
+        const long long k = c.key();
+        while (io < pairs_.size() && pairs_[io].key() < k) ++io;
+        if (io < pairs_.size() && pairs_[io].key() == k) {
+            const EngineContact& o = pairs_[io];
+            c.real = o.real;
+            c.hasNormal = o.hasNormal;
+            c.geom = o.geom;
+            c.phys = o.phys;
+        }
+        const BodyKind k1 = kind[c.b1], k2 = kind[c.b2];
+        const bool s1 = k1 != BodyKind::PolyEllipsoid || bodies_.shapes[bodies_.shape[c.b1]].isSphere;
+        const bool s2 = k2 != BodyKind::PolyEllipsoid || bodies_.shapes[bodies_.shape[c.b2]].isSphere;
+        c.sphereLike = s1 && s2;
+    }
+    std::swap(pairs_, next_);
+}
+
+bool PolyEllipsoidEngine::geometry(EngineContact& c) const {
+    const BodyKind k1 = bodies_.kind[c.b1];
+    Pose p2 = pose_[c.b2];
+    if (hasCell_ && c.cellDist != Eigen::Vector3i::Zero()) {
+        const Vector3r shift = cell_.intrShiftPos(c.cellDist);
+        p2.centre += shift;
+        p2.centroid += shift;
+    }
+    const PolyEllipsoid& s2 = bodies_.shapes[bodies_.shape[c.b2]].shape;
+    // A copy: the functor overwrites c.geom while it reads the warm start.
+    const Vector3r warmCopy = c.geom.normal;
+    const Vector3r* warm = c.hasNormal ? &warmCopy : nullptr;
+    const BodyState& st1 = bodies_.state[c.b1];
+    bool touching = false;
+    switch (k1) {
+    case BodyKind::PolyEllipsoid:
+        touching = Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom::go(bodies_.shapes[bodies_.shape[c.b1]].shape,
+                                                              pose_[c.b1], s2, p2, warm, params_.ig2, c.geom);
+        break;
+    case BodyKind::Sphere:
+        touching = Ig2_Sphere_PolyEllipsoid_ScGeom::go(Sphere{st1.pos, bodies_.radius[c.b1]}, s2, p2, c.geom, warm);
+        break;
+    case BodyKind::Wall: {
+        const int ax = bodies_.wallAxis[c.b1];
+        touching = Ig2_Wall_PolyEllipsoid_ScGeom::go(Wall{ax, st1.pos[ax], bodies_.wallSense[c.b1]}, s2, p2, c.geom);
+        c.geom.branch1 = c.geom.contactPoint - st1.pos;
+        break;
+    }
+    case BodyKind::Box:
+        touching = Ig2_Box_PolyEllipsoid_ScGeom::go(Box{st1.pos, bodies_.extents[c.b1], st1.ori}, s2, p2, c.geom);
+        break;
+    case BodyKind::Facet:
+        touching = false;  // facet functor: not wired yet
+        break;
+    }
+    // Functors report touching at depth 0 too; a contact needs overlap, as YADE's Law2 (un < 0 erases).
+    return touching && c.geom.converged && c.geom.penetrationDepth >= 0;
+}
+
+void PolyEllipsoidEngine::evaluate(EngineContact& c, Real dt) const {
+    c.created = false;
+    const bool touching = geometry(c);
+    c.hasNormal = c.geom.normal.allFinite() && c.geom.normal.squaredNorm() > 0.5;
+    if (!touching) {
+        if (c.real && params_.neverErase) c.phys.normalForce = c.phys.shearForce = Vector3r::Zero();
+        c.real = c.real && params_.neverErase;
+        c.forces = ContactForces();
+        return;
+    }
+    const bool isNew = !c.real;
+    c.created = isNew;
+    const BodyKind k1 = bodies_.kind[c.b1];
+    const Real r2 = bodies_.radius[c.b2];
+    if (isNew) {
+        ReferenceRadii rr{};
+        switch (k1) {
+        case BodyKind::PolyEllipsoid:
+        case BodyKind::Sphere: rr = refRadiiSphereSphere(bodies_.radius[c.b1], r2); break;
+        case BodyKind::Wall: rr = refRadiiWallSphere(r2); break;
+        case BodyKind::Box: rr = refRadiiBoxSphere(r2); break;
+        case BodyKind::Facet: rr = refRadiiFacetSphere(r2); break;
+        }
+        c.phys = Ip2_FrictMat_FrictMat_FrictPhys::go(bodies_.materials[bodies_.material[c.b1]],
+                                                     bodies_.materials[bodies_.material[c.b2]], rr.radius1, rr.radius2);
+        if (params_.normalDampingRatio > 0 || params_.shearDampingRatio > 0)
+            setDampingRatios(c.phys, bodies_.mass[c.b1], bodies_.mass[c.b2], params_.normalDampingRatio,
+                             params_.shearDampingRatio);
+    }
+    const BodyState &st1 = bodies_.state[c.b1], &st2 = bodies_.state[c.b2];
+    const BodyVelocity v1{st1.vel, st1.angVel}, v2{st2.vel, st2.angVel};
+    const Vector3r shiftVel = hasCell_ ? Vector3r(velGrad_ * cell_.intrShiftPos(c.cellDist)) : Vector3r::Zero();
+    // YADE's sphere kinematics (avoidGranularRatcheting) where YADE uses them: spheres against spheres
+    // and walls; true material velocities for boxes, facets and any non-spherical particle.
+    const bool radiiKin = c.sphereLike && (k1 == BodyKind::PolyEllipsoid || k1 == BodyKind::Sphere || k1 == BodyKind::Wall);
+    const ContactKinematics kin = radiiKin ? ContactKinematics::SphereRadii : ContactKinematics::BranchVectors;
+    const Law2_ScGeom_FrictPhys_CundallStrack& law = c.sphereLike ? lawSpheres_ : lawShapes_;
+    c.real = law.go(c.geom, c.phys, v1, v2, shiftVel, dt, isNew, kin, c.forces);
+    if (!c.real) c.forces = ContactForces();
+}
+
+void PolyEllipsoidEngine::accumulate() {
+    const int n = bodies_.size();
+    force_.assign(n, Vector3r::Zero());
+    torque_.assign(n, Vector3r::Zero());
+    std::vector<char> hit(n, 0);
+    long contacts = 0;
+    for (const EngineContact& c : pairs_) {
+        ++counters_.pairsTested;
+        if (!c.geom.converged) ++counters_.nonConverged;
+        if (!c.real) continue;
+        ++contacts;
+        if (c.created) ++counters_.newContacts;
+        force_[c.b1] -= c.forces.force2;
+        force_[c.b2] += c.forces.force2;
+        torque_[c.b1] += c.forces.torque1;
+        torque_[c.b2] += c.forces.torque2;
+        hit[c.b1] = hit[c.b2] = 1;
+    }
+    counters_.contacts = contacts;
+    loaded_.clear();
+    for (int s = 0; s < n; ++s)
+        if (hit[s]) loaded_.push_back(s);
+}
+
+void PolyEllipsoidEngine::step(Real dt) {
+    if (!(std::isfinite(dt) && dt > 0)) throw std::invalid_argument("dt = " + std::to_string(dt) + " must be > 0");
+    const int n = bodies_.size();
+    if (counters_.steps == 0 || int(inBroad_.size()) != n) {
+        particles_.clear();
+        walls_.clear();
+        inBroad_.assign(n, 1);
+        for (int s = 0; s < n; ++s) {
+            if (bodies_.kind[s] == BodyKind::PolyEllipsoid) particles_.push_back(s);
+            if (bodies_.kind[s] == BodyKind::Wall) {
+                walls_.push_back(s);
+                inBroad_[s] = 0;
+            }
+        }
+        const Real size = smallestSize();
+        BroadPhase::Params bp;
+        bp.verletDist = std::isfinite(size) ? params_.verletFraction * size : 0;
+        broad_ = BroadPhase(bp);
+        broad_.setPeriodic(hasCell_ ? &cell_ : nullptr);
+    }
+    for (int s = 0; s < n; ++s) {
+        const BodyState& st = bodies_.state[s];
+        if (!(st.pos.allFinite() && st.vel.allFinite() && st.angVel.allFinite() && st.ori.coeffs().allFinite()))
+            throw std::invalid_argument("body " + std::to_string(bodies_.yadeId[s]) + ": state is not finite (NaN or inf)");
+    }
+    computePoses();
+    computeBoxes();
+    collectPairs();
+    const int m = int(pairs_.size());
+    const int threads = params_.threads > 0 ? params_.threads : omp_get_max_threads();
+    // Below a few hundred pairs a parallel region costs more than it saves (and far more on a
+    // loaded machine, where waking threads waits for the scheduler).
+#pragma omp parallel for schedule(dynamic, 32) num_threads(threads) if (threads > 1 && m >= 512)
+    for (int i = 0; i < m; ++i) evaluate(pairs_[i], dt);
+    accumulate();
+    ++counters_.steps;
+}
+
+} // namespace pe

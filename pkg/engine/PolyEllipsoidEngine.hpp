@@ -1,0 +1,116 @@
+#pragma once
+// PolyEllipsoidEngine: one DEM step of every contact that involves a poly-ellipsoid.
+//
+// The host (YADE, through the Python package) copies body states in (setState), calls step(dt), and
+// reads forces and torques out (force(slot), torque(slot)); it integrates the motion itself.
+// Each step: shape-frame poses -> exact tight AABBs -> broad phase (Verlet margin, periodic cell) ->
+// narrow phase per pair, warm-started from the pair's last normal -> Ip2 for new contacts -> Law2.
+// The pair loop runs under OpenMP; each pair writes only its own record, and forces are summed over
+// the sorted pair list afterwards, so results depend on the inputs alone, not on thread scheduling.
+// Boundaries (YADE spheres, boxes, facets, walls) only meet poly-ellipsoids here: pairs of two
+// boundaries are YADE's business and skipped.
+#include "engine/BroadPhase.hpp"
+#include "engine/EngineBodies.hpp"
+#include "engine/EngineContact.hpp"
+#include "engine/PeriodicCell.hpp"
+#include "geom/Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom.hpp"
+#include "law/Law2_ScGeom_FrictPhys_CundallStrack.hpp"
+
+#include <string>
+#include <vector>
+
+namespace pe {
+
+struct EngineParams {
+    // Verlet margin as a fraction of the smallest particle's least semi-axis [-] (YADE's
+    // InsertionSortCollider.verletDist < 0 means the same, as a fraction of the mean radius).
+    Real verletFraction = 0.1;
+    Ig2Params ig2;
+    // Viscous damping as fractions of critical (0 = off, the default, and then free).
+    Real normalDampingRatio = 0;
+    Real shearDampingRatio = 0;
+    // Keep contacts whose depth went negative, with zero force (YADE's Law2.neverErase).
+    bool neverErase = false;
+    // Threads for the pair loop; 0 = OpenMP's default.
+    int threads = 0;
+};
+
+struct EngineCounters {
+    long steps = 0;
+    long pairsTested = 0;     // narrow-phase calls, cumulative
+    long contacts = 0;        // contacts at the last step
+    long newContacts = 0;     // cumulative
+    long nonConverged = 0;    // narrow-phase calls that reported no convergence, cumulative
+    long broadRebuilds = 0;
+};
+
+class PolyEllipsoidEngine {
+  public:
+    explicit PolyEllipsoidEngine(const EngineParams& p = EngineParams());
+
+    // Set-up, before the first step. Each returns the body's slot. ids are YADE ids, kept for output.
+    int addMaterial(const FrictMat& m);  // checked (std::invalid_argument naming the value)
+    int addPolyEllipsoid(int id, const PolyEllipsoid& shape, int material, Real mass);
+    int addSphere(int id, Real radius, int material, Real mass);
+    int addBox(int id, const Vector3r& extents, int material);
+    // Vertices in the facet body's frame (YADE Facet.vertices), radius > 0 for a PFacet [length].
+    int addFacet(int id, const std::array<Vector3r, 3>& vertices, Real radius, int material);
+    int addWall(int id, int axis, int sense, int material);
+
+    // States: pos = YADE State.pos (a poly-ellipsoid's centroid), ori = State.ori (its principal
+    // frame), vel, angVel.
+    void setState(int slot, const BodyState& s) { bodies_.state[slot] = s; }
+    // A periodic cell (nullptr: none). velGrad feeds the velocity of periodic images.
+    void setCell(const Matrix3r* hSize, const Matrix3r& velGrad = Matrix3r::Zero());
+
+    void step(Real dt);
+
+    // Per slot, after step: the sums over this step's contacts [force], [force*length].
+    const Vector3r& force(int slot) const { return force_[slot]; }
+    const Vector3r& torque(int slot) const { return torque_[slot]; }
+    // Slots that got any force this step (what the host must write back), ascending.
+    const std::vector<int>& loadedSlots() const { return loaded_; }
+
+    const EngineBodies& bodies() const { return bodies_; }
+    const std::vector<EngineContact>& pairs() const { return pairs_; }
+    const EngineCounters& counters() const { return counters_; }
+    const BroadPhase& broadPhase() const { return broad_; }
+    const EngineParams& params() const { return params_; }
+    const PeriodicCell* cell() const { return hasCell_ ? &cell_ : nullptr; }
+    // Shape-frame pose of a poly-ellipsoid slot (geometric centre, shape -> global, centroid).
+    Pose poseOf(int slot) const;
+    // Smallest least semi-axis (or sphere radius) of the particles [length]: sets the Verlet margin.
+    Real smallestSize() const;
+
+    // The contact state a resumed run needs (shear history, normals, stiffnesses) as text with every
+    // number exact (hexadecimal floating point). fromText throws std::invalid_argument on a corrupt or
+    // mismatched state, naming what is wrong, and leaves the engine untouched.
+    std::string stateToText() const;
+    void stateFromText(const std::string& text);
+
+  private:
+    void computePoses();
+    void computeBoxes();
+    void collectPairs();
+    void evaluate(EngineContact& c, Real dt) const;
+    bool geometry(EngineContact& c) const;
+    void accumulate();
+
+    EngineParams params_;
+    EngineBodies bodies_;
+    BroadPhase broad_;
+    bool hasCell_ = false;
+    PeriodicCell cell_;
+    Matrix3r velGrad_ = Matrix3r::Zero();
+    std::vector<Pose> pose_;        // per slot (poly-ellipsoids only)
+    std::vector<Aabb> boxes_;       // per slot, tight
+    std::vector<char> inBroad_;     // per slot: takes part in the broad phase
+    std::vector<EngineContact> pairs_, next_;
+    std::vector<Vector3r> force_, torque_;
+    std::vector<int> loaded_;
+    std::vector<int> walls_, particles_;
+    EngineCounters counters_;
+    Law2_ScGeom_FrictPhys_CundallStrack lawSpheres_, lawShapes_;
+};
+
+} // namespace pe

@@ -1,0 +1,193 @@
+// EngineCore: the compiled engine as the Python package drives it from YADE's loop.
+// The exchange with YADE is in bulk: one flat list of states in (Subdomain.getStateValuesFromIds:
+// pos, vel, angVel, ori per body), forces and torques out through O.forces.addF/addT, called from
+// here for the bodies that got any, with no Python loop in between.
+#include "engine/PolyEllipsoidEngine.hpp"
+#include "python/Checks.hpp"
+#include "python/Exports.hpp"
+#include "python/PyPolyEllipsoid.hpp"
+
+#include <boost/python.hpp>
+#include <chrono>
+#include <memory>
+
+namespace bp = boost::python;
+
+namespace pe::py {
+
+namespace {
+
+// Seconds spent in the exchange with YADE and in compiled work, cumulative.
+struct Timing {
+    double bridge = 0, compute = 0;
+};
+
+struct PyEngine {
+    PolyEllipsoidEngine engine;
+    Timing timing;
+    explicit PyEngine(const EngineParams& p) : engine(p) {}
+};
+
+using Clock = std::chrono::steady_clock;
+double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+
+std::shared_ptr<PyEngine> makeEngine(Real verletFraction, Real tolerance, Real normalDamping, Real shearDamping,
+                                     bool neverErase, int threads) {
+    EngineParams p;
+    p.verletFraction = checkFinite(verletFraction, "verletFraction");
+    p.ig2.tolerance = checkFinite(tolerance, "tolerance");
+    if (!(tolerance > 0)) throw std::invalid_argument("tolerance = " + std::to_string(tolerance) + " must be > 0");
+    p.normalDampingRatio = checkFinite(normalDamping, "normalDamping");
+    p.shearDampingRatio = checkFinite(shearDamping, "shearDamping");
+    p.neverErase = neverErase;
+    if (threads < 0) throw std::invalid_argument("threads = " + std::to_string(threads) + " must be >= 0");
+    p.threads = threads;
+    return std::make_shared<PyEngine>(p);
+}
+
+int addMaterial(PyEngine& e, Real young, Real poisson, Real frictionAngle) {
+    FrictMat m;
+    m.young = young;
+    m.poisson = poisson;
+    m.frictionAngle = frictionAngle;
+    return e.engine.addMaterial(m);
+}
+int addPE(PyEngine& e, int id, const PyPolyEllipsoid& s, int mat, Real mass) {
+    return e.engine.addPolyEllipsoid(id, s.shape, mat, mass);
+}
+int addSphere(PyEngine& e, int id, Real r, int mat, Real mass) { return e.engine.addSphere(id, r, mat, mass); }
+int addBox(PyEngine& e, int id, const Vector3r& ext, int mat) { return e.engine.addBox(id, ext, mat); }
+int addFacet(PyEngine& e, int id, const Vector3r& a, const Vector3r& b, const Vector3r& c, Real r, int mat) {
+    return e.engine.addFacet(id, {a, b, c}, r, mat);
+}
+int addWall(PyEngine& e, int id, int axis, int sense, int mat) { return e.engine.addWall(id, axis, sense, mat); }
+
+bp::list ids(const PyEngine& e) {
+    bp::list l;
+    for (int id : e.engine.bodies().yadeId) l.append(id);
+    return l;
+}
+
+// states: the flat list Subdomain.getStateValuesFromIds returns for ids(): per body pos(3), vel(3),
+// angVel(3), ori(4, as x y z w). forces: O.forces. cell: O.cell.hSize and velGrad, or None.
+void step(PyEngine& e, const bp::object& states, Real dt, bp::object forces, const bp::object& hSize,
+          const bp::object& velGrad) {
+    const auto t0 = Clock::now();
+    PolyEllipsoidEngine& eng = e.engine;
+    const int n = eng.bodies().size();
+    PyObject* list = states.ptr();
+    if (!PyList_Check(list) || PyList_GET_SIZE(list) != 13 * n)
+        throw std::invalid_argument("states must be a list of 13 numbers per body (" + std::to_string(13 * n) + ")");
+    for (int s = 0; s < n; ++s) {
+        double v[13];
+        for (int k = 0; k < 13; ++k) v[k] = PyFloat_AsDouble(PyList_GET_ITEM(list, 13 * s + k));
+        if (PyErr_Occurred()) bp::throw_error_already_set();
+        BodyState st;
+        st.pos = Vector3r(v[0], v[1], v[2]);
+        st.vel = Vector3r(v[3], v[4], v[5]);
+        st.angVel = Vector3r(v[6], v[7], v[8]);
+        st.ori = Eigen::Quaterniond(v[12], v[9], v[10], v[11]);  // YADE lists x y z w
+        eng.setState(s, st);
+    }
+    if (hSize.is_none()) {
+        eng.setCell(nullptr);
+    } else {
+        const Matrix3r h = bp::extract<Matrix3r>(hSize)();
+        const Matrix3r g = bp::extract<Matrix3r>(velGrad)();
+        eng.setCell(&h, g);
+    }
+    const auto t1 = Clock::now();
+    eng.step(dt);
+    const auto t2 = Clock::now();
+    bp::object addF = forces.attr("addF"), addT = forces.attr("addT");
+    const auto& yid = eng.bodies().yadeId;
+    for (int s : eng.loadedSlots()) {
+        addF(yid[s], eng.force(s));
+        addT(yid[s], eng.torque(s));
+    }
+    const auto t3 = Clock::now();
+    e.timing.bridge += seconds(t0, t1) + seconds(t2, t3);
+    e.timing.compute += seconds(t1, t2);
+}
+
+bp::dict counters(const PyEngine& e) {
+    const EngineCounters& c = e.engine.counters();
+    bp::dict d;
+    d["steps"] = c.steps;
+    d["pairsTested"] = c.pairsTested;
+    d["contacts"] = c.contacts;
+    d["newContacts"] = c.newContacts;
+    d["nonConverged"] = c.nonConverged;
+    d["broadPhaseRebuilds"] = c.broadRebuilds;
+    d["candidatePairs"] = (long)e.engine.broadPhase().stats().candidatePairs;
+    d["bridgeSeconds"] = e.timing.bridge;
+    d["computeSeconds"] = e.timing.compute;
+    return d;
+}
+
+// Every real contact as columns: ids, contact point, normal, depth, normal and shear force on body 2,
+// and the vector between the centroids (body 2's periodic image minus body 1).
+bp::dict contacts(const PyEngine& e) {
+    const PolyEllipsoidEngine& eng = e.engine;
+    bp::list id1, id2, point, normal, depth, fn, fs, force, branch;
+    const auto& yid = eng.bodies().yadeId;
+    for (const EngineContact& c : eng.pairs()) {
+        if (!c.real) continue;
+        id1.append(yid[c.b1]);
+        id2.append(yid[c.b2]);
+        point.append(c.geom.contactPoint);
+        normal.append(c.geom.normal);
+        depth.append(c.geom.penetrationDepth);
+        fn.append(c.phys.normalForce);
+        fs.append(c.phys.shearForce);
+        force.append(c.forces.force2);
+        branch.append(Vector3r(c.geom.branch1 - c.geom.branch2));
+    }
+    bp::dict d;
+    d["id1"] = id1;
+    d["id2"] = id2;
+    d["contactPoint"] = point;
+    d["normal"] = normal;
+    d["penetrationDepth"] = depth;
+    d["normalForce"] = fn;
+    d["shearForce"] = fs;
+    d["force"] = force;
+    d["centroidVector"] = branch;
+    return d;
+}
+
+std::string stateToText(const PyEngine& e) { return e.engine.stateToText(); }
+void stateFromText(PyEngine& e, const std::string& s) { e.engine.stateFromText(s); }
+int size(const PyEngine& e) { return e.engine.bodies().size(); }
+Real smallestSize(const PyEngine& e) { return e.engine.smallestSize(); }
+
+} // namespace
+
+void exportEngine() {
+    bp::class_<PyEngine, std::shared_ptr<PyEngine>, boost::noncopyable>(
+        "EngineCore",
+        "The compiled poly-ellipsoid engine (pkg/engine/PolyEllipsoidEngine). polyellipsoid.Engine "
+        "drives it from O.engines; use that, not this, in scripts.",
+        bp::no_init)
+        .def("__init__", bp::make_constructor(&makeEngine, bp::default_call_policies(),
+                                              (bp::arg("verletFraction") = 0.1, bp::arg("tolerance") = 1e-12,
+                                               bp::arg("normalDamping") = 0.0, bp::arg("shearDamping") = 0.0,
+                                               bp::arg("neverErase") = false, bp::arg("threads") = 0)))
+        .def("addMaterial", &addMaterial, (bp::arg("young"), bp::arg("poisson"), bp::arg("frictionAngle")))
+        .def("addPolyEllipsoid", &addPE, (bp::arg("id"), bp::arg("shape"), bp::arg("material"), bp::arg("mass")))
+        .def("addSphere", &addSphere, (bp::arg("id"), bp::arg("radius"), bp::arg("material"), bp::arg("mass")))
+        .def("addBox", &addBox, (bp::arg("id"), bp::arg("extents"), bp::arg("material")))
+        .def("addFacet", &addFacet,
+             (bp::arg("id"), bp::arg("v0"), bp::arg("v1"), bp::arg("v2"), bp::arg("radius"), bp::arg("material")))
+        .def("addWall", &addWall, (bp::arg("id"), bp::arg("axis"), bp::arg("sense"), bp::arg("material")))
+        .def("ids", &ids, "YADE ids of the bodies, in slot order.")
+        .def("step", &step, (bp::arg("states"), bp::arg("dt"), bp::arg("forces"), bp::arg("hSize"), bp::arg("velGrad")))
+        .def("counters", &counters)
+        .def("contacts", &contacts)
+        .def("stateToText", &stateToText)
+        .def("stateFromText", &stateFromText)
+        .def("smallestSize", &smallestSize)
+        .def("__len__", &size);
+}
+
+} // namespace pe::py

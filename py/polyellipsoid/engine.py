@@ -1,0 +1,258 @@
+"""The poly-ellipsoid engine in YADE's loop.
+
+``Engine()`` returns a YADE PyRunner that, every step, hands the scene to the compiled engine: the
+states of the bodies it handles in one bulk read (Subdomain.getStateValuesFromIds), contact
+detection and the contact law in C++, forces and torques back through O.forces. Put it where YADE's
+InteractionLoop would be: after ForceResetter (and YADE's own collider and InteractionLoop for
+native bodies, if any), before NewtonIntegrator.
+
+The engine finds by itself the poly-ellipsoids made by ``polyellipsoid.body()`` and the YADE bodies
+they can touch: Sphere (and GridNode), Box (e.g. aabbWalls), Facet and Wall. It binds to the scene
+at its first step, and again whenever the number of bodies changes (losing the shear history of the
+contacts then: add bodies before running).
+
+Checkpoints: ``polyellipsoid.save(path)`` stores the engine's contact state in the scene (O.tags) and
+calls O.save; after ``O.load(path)`` the engine resumes from it as if never stopped. A scene saved
+with plain O.save after the engine ran has a stale or no engine state, and the engine refuses it
+with a clear error rather than silently starting over.
+"""
+import json
+import math
+
+from ._yade import Vector3, wrapper
+from ._polyellipsoid import EngineCore
+from . import registry
+
+_TAG = 'polyellipsoid.engine'
+_engines = {}  # label -> _Handle, in this process
+
+
+def Engine(label='polyEllipsoidEngine', verletFraction=0.1, tolerance=1e-12, normalDamping=0.,
+           shearDamping=0., neverErase=False, threads=0):
+    """A YADE engine (a PyRunner) that computes every contact of the poly-ellipsoids in the scene.
+
+    :param label: YADE label of the engine; also names its state in O.tags (one per scene).
+    :param verletFraction: Verlet margin of the broad phase as a fraction of the smallest particle's
+        least semi-axis [-]: larger, fewer rebuilds, more candidate pairs.
+    :param tolerance: narrow-phase tolerance on the penetration depth, relative to the smaller
+        particle's least semi-axis [-].
+    :param normalDamping: viscous normal damping as a fraction of critical [-], 0 = off.
+    :param shearDamping: viscous tangential damping as a fraction of critical [-], 0 = off.
+    :param neverErase: keep contacts that opened (zero force), as YADE's Law2.neverErase.
+    :param threads: OpenMP threads for the pair loop, 0 = OpenMP's default.
+
+    >>> O.engines = [ForceResetter(), Engine(), NewtonIntegrator(damping=.3, gravity=(0, 0, -9.81))]
+    """
+    params = dict(verletFraction=float(verletFraction), tolerance=float(tolerance),
+                  normalDamping=float(normalDamping), shearDamping=float(shearDamping),
+                  neverErase=bool(neverErase), threads=int(threads))
+    EngineCore(**params)  # checks every value now, with an error that names it
+    if not isinstance(label, str) or not label.isidentifier():
+        raise ValueError('label = %r must be a Python identifier' % (label,))
+    _engines.pop(label, None)
+    _pendingParams[label] = params
+    return wrapper.PyRunner(command="__import__('polyellipsoid').engine._step(%r)" % label,
+                            iterPeriod=1, initRun=True, label=label)
+
+
+_pendingParams = {}
+
+
+def _material(core, mats, m, what):
+    if not isinstance(m, wrapper.FrictMat):
+        raise ValueError('%s: material %s is not a FrictMat' % (what, type(m).__name__))
+    key = id(m)
+    if key not in mats:
+        mats[key] = core.addMaterial(m.young, m.poisson, m.frictionAngle)
+    return mats[key]
+
+
+class _Handle:
+    """The compiled engine bound to the current scene."""
+
+    def __init__(self, label, params):
+        self.label = label
+        self.params = params
+        self.core = None
+        self.sentinel = None
+        self.nBodies = -1
+        self.sub = wrapper.Subdomain()
+
+    def bind(self):
+        O = wrapper.Omega()
+        core = EngineCore(**self.params)
+        mats = {}
+        shapes = registry.inScene(O.bodies)
+        self.shapes = shapes
+        for b in O.bodies:
+            if b is None:
+                continue
+            what = 'body %d' % b.id
+            s = shapes.get(b.id)
+            sh = b.shape
+            if s is not None:
+                core.addPolyEllipsoid(b.id, s, _material(core, mats, b.material, what), b.state.mass)
+            elif isinstance(sh, wrapper.Sphere):
+                if b.isClump or b.isClumpMember or not isinstance(b.material, wrapper.FrictMat):
+                    continue
+                core.addSphere(b.id, sh.radius, _material(core, mats, b.material, what), b.state.mass)
+            elif isinstance(sh, wrapper.Box):
+                core.addBox(b.id, sh.extents, _material(core, mats, b.material, what))
+            elif isinstance(sh, wrapper.Facet):
+                v = sh.vertices
+                core.addFacet(b.id, v[0], v[1], v[2], 0., _material(core, mats, b.material, what))
+            elif isinstance(sh, wrapper.Wall):
+                core.addWall(b.id, sh.axis, sh.sense, _material(core, mats, b.material, what))
+        self.core = core
+        self.ids = core.ids()
+        self.nBodies = len(O.bodies)
+        # A body of this scene: when O.bodies no longer holds this very object, the scene was reset
+        # or loaded and this handle is stale.
+        self.sentinel = next(((b.id, b) for b in O.bodies if b is not None), None)
+        O.tags[_TAG + '.' + self.label + '.params'] = json.dumps(self.params)
+
+    def step(self):
+        O = wrapper.Omega()
+        if self.core is None or len(O.bodies) != self.nBodies:
+            self.bind()
+        states = self.sub.getStateValuesFromIds(self.ids)
+        if O.periodic:
+            self.core.step(states, O.dt, O.forces, O.cell.hSize, O.cell.velGrad)
+        else:
+            self.core.step(states, O.dt, O.forces, None, None)
+
+
+def _stale(h):
+    if h.core is None or h.sentinel is None:
+        return False
+    bodies = wrapper.Omega().bodies
+    i, b = h.sentinel
+    return not (i < len(bodies) and bodies[i] is b)
+
+
+def _step(label):
+    h = _engines.get(label)
+    if h is None or _stale(h):
+        h = _restore(label)
+        _engines[label] = h
+    h.step()
+
+
+def _restore(label):
+    """The handle for a PyRunner met for the first time in this process: freshly made, or found in a
+    scene loaded from a checkpoint."""
+    O = wrapper.Omega()
+    tagParams, tagState = _TAG + '.' + label + '.params', _TAG + '.' + label + '.state'
+    fresh = label in _pendingParams
+    if fresh:
+        params = _pendingParams.pop(label)
+    elif tagParams in O.tags.keys():
+        try:
+            params = json.loads(O.tags[tagParams])
+        except ValueError:
+            raise ValueError('engine %r: its parameters in O.tags are corrupt' % label)
+    else:
+        raise ValueError('engine %r: no parameters found; make it with polyellipsoid.Engine()' % label)
+    h = _Handle(label, params)
+    if not fresh and O.iter > 0:
+        if tagState not in O.tags.keys():
+            raise ValueError('engine %r: the scene is at step %d but holds no engine state; save '
+                             'checkpoints with polyellipsoid.save(path), not O.save' % (label, O.iter))
+        text = O.tags[tagState]
+        head, _, body = text.partition('\n')
+        if not head.startswith('iter '):
+            raise ValueError('engine %r: engine state in O.tags is corrupt (no iteration header)' % label)
+        try:
+            it = int(head[5:])
+        except ValueError:
+            raise ValueError('engine %r: engine state in O.tags is corrupt (iteration %r)' % (label, head[5:]))
+        if it != O.iter:
+            raise ValueError('engine %r: engine state is from step %d but the scene is at step %d; save '
+                             'checkpoints with polyellipsoid.save(path), not O.save' % (label, it, O.iter))
+        _shapesFromTags(label)
+        h.bind()
+        h.core.stateFromText(body)
+    return h
+
+
+def _shapesFromTags(label):
+    """After O.load the Python bodies are new objects: re-register the poly-ellipsoids by id from the
+    shapes the checkpoint stored."""
+    from ._polyellipsoid import PolyEllipsoid
+    O = wrapper.Omega()
+    key = _TAG + '.' + label + '.shapes'
+    if key not in O.tags.keys():
+        raise ValueError('engine %r: the checkpoint holds no poly-ellipsoid shapes' % label)
+    try:
+        shapes = json.loads(O.tags[key])
+    except ValueError:
+        raise ValueError('engine %r: the shapes in O.tags are corrupt' % label)
+    for sid, axes in shapes.items():
+        b = O.bodies[int(sid)]
+        if b is None:
+            raise ValueError('engine %r: checkpoint names poly-ellipsoid %s, absent from O.bodies' % (label, sid))
+        registry.remember(b, PolyEllipsoid(tuple(axes)))
+
+
+def save(path):
+    """Save the scene with the state of every poly-ellipsoid engine in it (O.tags), then O.save(path).
+
+    A run loaded from it with O.load continues as if it had never stopped.
+
+    >>> save('/tmp/checkpoint.yade.gz')
+    """
+    O = wrapper.Omega()
+    for label, h in _engines.items():
+        if h.core is None:
+            continue
+        O.tags[_TAG + '.' + label + '.state'] = 'iter %d\n' % O.iter + h.core.stateToText()
+        O.tags[_TAG + '.' + label + '.shapes'] = json.dumps(
+            {str(i): list(s.semiAxes) for i, s in sorted(h.shapes.items())})
+    O.save(path)
+
+
+def handle(label='polyEllipsoidEngine'):
+    """The bound engine of that label (binding it now if it has not run yet)."""
+    h = _engines.get(label)
+    if h is None or _stale(h):
+        h = _restore(label)
+        _engines[label] = h
+    if h.core is None:
+        h.bind()
+    return h
+
+
+def counters(label='polyEllipsoidEngine'):
+    """The engine's counters: steps, pairsTested, contacts, newContacts, nonConverged,
+    broadPhaseRebuilds, candidatePairs, bridgeSeconds, computeSeconds.
+
+    >>> counters()['nonConverged']
+    0
+    """
+    return handle(label).core.counters()
+
+
+def criticalTimeStep():
+    """A stable time step for the poly-ellipsoids in the scene [s].
+
+    For each particle, 1/omega of its stiffest single-contact oscillation: translation sqrt(m / kn)
+    and rotation sqrt(I_min / (kn L^2)), with kn = young * r (r the volume-equivalent radius, as
+    Ip2_FrictMat_FrictMat_FrictPhys gives two equal particles) and L the particle's largest reach
+    from its centroid. That is half the single-contact stability limit 2/omega, the margin a few
+    simultaneous contacts need; scripts usually take a further factor, as the YADE habit
+    ``O.dt = .5 * PWaveTimeStep()``.
+
+    >>> O.dt = 0.5 * criticalTimeStep()
+    """
+    O = wrapper.Omega()
+    dt = math.inf
+    for bid, s in registry.inScene(O.bodies).items():
+        b = O.bodies[bid]
+        kn = b.material.young * s.equivalentRadius
+        L = s.maxSemiAxis + s.centroid.norm()
+        m = b.state.mass
+        Imin = min(b.state.inertia)
+        dt = min(dt, math.sqrt(m / kn), math.sqrt(Imin / (kn * L * L)))
+    if math.isinf(dt):
+        raise ValueError('criticalTimeStep: no poly-ellipsoid in O.bodies')
+    return dt
