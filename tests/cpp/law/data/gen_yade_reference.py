@@ -132,8 +132,8 @@ def facetSphere():
     f = O.bodies.append(utils.facet([(-1, -1, 0), (1.2, -0.9, 0), (0.1, 1.1, 0)], material=a))
     r = 0.035
     s = O.bodies.append(utils.sphere((0.05, 0.02, 0.0353), r, material=b))
-    O.bodies[s].state.vel = Vector3(-0.4, 0.5, -0.8)
-    O.bodies[s].state.angVel = Vector3(20, 5, -30)
+    O.bodies[s].state.vel = Vector3(-0.25, 0.15, -0.8)
+    O.bodies[s].state.angVel = Vector3(2, 3, -30)
     return (f, s), (m1, m2), (0, r)
 
 
