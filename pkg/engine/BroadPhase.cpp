@@ -201,7 +201,9 @@ void BroadPhase::rebuild(const std::vector<Aabb>& boxes, const std::vector<char>
             nCells_ = Eigen::Vector3i::Ones();
         }
 
-        // Cell ranges; bodies that would fill more cells than there are bodies go to the large list.
+        // Cell ranges. In open space, bodies that would fill more cells than there are bodies go to
+        // the large list. In a cell the grid has at most 4 N + 64 cells and a body covers at most
+        // floor(n_k / 2) + 2 of the n_k slices along each axis: a bounded share of an O(N) grid.
         lo_.resize(n);
         hi_.resize(n);
         isLarge_.assign(n, 0);
@@ -211,7 +213,7 @@ void BroadPhase::rebuild(const std::vector<Aabb>& boxes, const std::vector<char>
             gridRange(i, lo_[i], hi_[i]);
             const Eigen::Vector3i span = hi_[i] - lo_[i] + Eigen::Vector3i::Ones();
             const std::int64_t cells = std::int64_t(span[0]) * span[1] * span[2];
-            if (cells > largeLimit) {
+            if (!periodic && cells > largeLimit) {
                 isLarge_[i] = 1;
                 largeList_.push_back(i);
             } else {
@@ -314,27 +316,14 @@ void BroadPhase::findGridPairs() {
 }
 
 void BroadPhase::findLargeBodyPairs() {
-    const bool periodic = periodicAtBuild_;
     for (int L : largeList_) {
         for (int j : activeList_) {
             if (j == L || (isLarge_[j] && j < L)) continue; // a pair of large bodies is tested once
-            Eigen::Vector3i shift = Eigen::Vector3i::Zero();
-            if (periodic) {
-                // Per axis, the fractional intervals of L and of j's images overlap for at most one
-                // integer shift (both span less than half the cell): the first in [loL - hij, hiL - loj].
-                bool possible = true;
-                for (int k = 0; k < 3 && possible; ++k) {
-                    shift[k] = int(std::ceil(fracLo_[L][k] - fracHi_[j][k]));
-                    possible = shift[k] <= fracHi_[L][k] - fracLo_[j][k];
-                }
-                if (!possible) continue;
-            }
-            const Vector3r d = periodic ? Vector3r(hBuild_ * shift.cast<Real>()) : Vector3r::Zero();
-            if (!overlap(stored_[L], stored_[j], d)) continue;
+            if (!overlap(stored_[L], stored_[j], Vector3r::Zero())) continue;
             if (L < j)
-                found_.push_back({L, j, shift});
+                found_.push_back({L, j, Eigen::Vector3i::Zero()});
             else
-                found_.push_back({j, L, -shift});
+                found_.push_back({j, L, Eigen::Vector3i::Zero()});
         }
     }
 }

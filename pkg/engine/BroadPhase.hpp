@@ -13,8 +13,10 @@
 //   - Cell size h = mean largest extent of the inflated boxes; a body enters every grid cell its box
 //     touches, and a pair is tested only in the first cell of the overlap of their cell ranges, so
 //     it is found once without a pair set.
-//   - Bodies that would enter more grid cells than there are bodies ("large" bodies, e.g. a few
-//     much bigger than the rest) are tested against every body instead: O(N) each.
+//   - In open space, bodies that would enter more grid cells than there are bodies ("large" bodies,
+//     e.g. a few much bigger than the rest) are tested against every body instead: O(N) each. In a
+//     cell the grid is capped at 4 N + 64 cells and a body spans less than half of it, which bounds
+//     the cost of big bodies there.
 //   - Periodic cell: the grid lives in fractional coordinates (n_k slices along base vector k);
 //     a box's cell range is that of its fractional bounding box (exact for orthogonal cells,
 //     conservative for sheared ones); the exact test is always on global boxes with body 2
@@ -71,7 +73,7 @@ class BroadPhase {
         long rebuilds = 0;               // of which rebuilt the candidate list
         std::size_t candidatePairs = 0;  // size of the current list
         std::size_t gridEntries = 0;     // (body, grid cell) entries at the last rebuild
-        int largeBodies = 0;             // bodies tested against all others at the last rebuild
+        int largeBodies = 0;             // bodies tested against all others at the last rebuild (open space)
     };
 
     // Throws std::invalid_argument naming verletDist if it is negative or not finite.
@@ -142,7 +144,7 @@ class BroadPhase {
     std::vector<int> activeList_, largeList_;
     std::vector<char> isLarge_;
     std::vector<Eigen::Vector3i> lo_, hi_;    // per slot: grid cell range
-    std::vector<Vector3r> fracLo_, fracHi_;   // per slot, periodic: fractional bounding box
+    std::vector<Vector3r> fracLo_, fracHi_;   // per slot, periodic: padded fractional bounding box
     std::vector<std::uint32_t> bucketStart_;
     std::vector<Entry> entries_;              // sorted by bucket
     std::vector<FoundPair> found_;

@@ -68,7 +68,9 @@ std::vector<Key> bruteForce(const std::vector<Aabb>& boxes, const std::vector<ch
 void expectSortedUnique(const std::vector<CandidatePair>& pairs) {
     for (std::size_t k = 0; k < pairs.size(); ++k) {
         ASSERT_LT(pairs[k].id1, pairs[k].id2);
-        if (k) ASSERT_LT(std::make_pair(pairs[k - 1].id1, pairs[k - 1].id2), std::make_pair(pairs[k].id1, pairs[k].id2));
+        if (k) {
+            ASSERT_LT(std::make_pair(pairs[k - 1].id1, pairs[k - 1].id2), std::make_pair(pairs[k].id1, pairs[k].id2));
+        }
     }
 }
 
@@ -228,6 +230,27 @@ TEST(BroadPhase, SmallCellWithBodiesNearlyHalfItsSize) {
         BroadPhase bp;
         bp.setPeriodic(&cell);
         ASSERT_EQ(keys(bp.update(big)), bruteForce(big, {}, 0, &cell, 2)) << "rep " << rep;
+    }
+}
+
+TEST(BroadPhase, SparseCellWithBodiesOfNearlyHalfTheCell) {
+    // A sparse cell (the grid is capped by the body count, so coarse) with a few bodies of almost
+    // half the cell among small ones.
+    const PeriodicCell cell(shearedCell(12));
+    const Matrix3r absInv = cell.hSize.inverse().cwiseAbs();
+    std::uniform_real_distribution<double> u(0, 1);
+    for (const int seed : {11, 12, 13, 14, 15}) {
+        std::mt19937_64 rng(seed);
+        auto boxes = randomBoxesInCell(rng, cell, 60, 0.5, 0.02, 0.49);
+        for (int k = 0; k < 4; ++k) {
+            const Vector3r c = cell.hSize * Vector3r(u(rng), u(rng), u(rng));
+            const Vector3r half(0.5 + u(rng), 0.5 + u(rng), 0.5 + u(rng));
+            const Real frac = 2 * (absInv * (half.array() + 0.02).matrix()).maxCoeff();
+            boxes.push_back(boxAt(c, half * (0.8 + 0.19 * u(rng)) * 0.49 / frac));
+        }
+        BroadPhase bp(BroadPhase::Params{0.02});
+        bp.setPeriodic(&cell);
+        EXPECT_EQ(keys(bp.update(boxes)), bruteForce(boxes, {}, 0.02, &cell, 2)) << "seed " << seed;
     }
 }
 

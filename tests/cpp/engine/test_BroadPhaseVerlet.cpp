@@ -87,15 +87,16 @@ struct Cloud {
     }
 };
 
-// Runs `steps` updates and checks the Verlet guarantee at every one of them.
+// Runs `steps` updates and checks the Verlet guarantee at every one of them. The cell deforms by
+// velGradDt per step; bodies follow it unless `bodiesFollowCell` is false (held in place).
 void runAndCheck(Cloud& cloud, BroadPhase& bp, PeriodicCell* cell, const Matrix3r& velGradDt, int steps,
-                 Real sigma, Real turn) {
+                 Real sigma, Real turn, bool bodiesFollowCell = true) {
     std::vector<Key> previous;
     long rebuilt = 0, kept = 0;
     for (int s = 0; s < steps; ++s) {
         const Matrix3r F = Matrix3r::Identity() + velGradDt;
         if (cell) cell->hSize = F * cell->hSize;
-        cloud.step(sigma, turn, F);
+        cloud.step(sigma, turn, bodiesFollowCell ? F : Matrix3r::Identity());
         const auto boxes = cloud.boxes();
         const auto got = keys(bp.update(boxes));
         if (bp.rebuiltLastStep()) {
@@ -140,6 +141,20 @@ TEST(BroadPhaseVerlet, NoMissedPairInShearedDeformingCell) {
     BroadPhase bp(BroadPhase::Params{0.1});
     bp.setPeriodic(&cell);
     runAndCheck(cloud, bp, &cell, velGradDt, 120, 0.01, 0.01);
+}
+
+TEST(BroadPhaseVerlet, NoMissedPairWhenTheCellShearsUnderHeldBodies) {
+    // Bodies stay put while the cell shears: no body leaves its stored box, yet images across the
+    // faces slide by dH * cellDist. Only the cell-change term of the rebuild test sees that.
+    const int n = 300;
+    PeriodicCell cell(Matrix3r::Identity() * std::cbrt(1.5 * n));
+    Matrix3r velGradDt = Matrix3r::Zero();
+    velGradDt(0, 1) = 1e-3;
+    velGradDt(2, 0) = -5e-4;
+    Cloud cloud(n, cell.hSize, 1, 26);
+    BroadPhase bp(BroadPhase::Params{0.1});
+    bp.setPeriodic(&cell);
+    runAndCheck(cloud, bp, &cell, velGradDt, 120, 0, 0, false);
 }
 
 TEST(BroadPhaseVerlet, BodiesFollowingTheCellDoNotRebuild) {
