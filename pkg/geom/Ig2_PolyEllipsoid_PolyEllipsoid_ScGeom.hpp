@@ -22,7 +22,7 @@ struct Ig2Params {
     Real tolerance = 1e-12;  // on the depth, relative to the smaller particle's least semi-axis [-]
     int maxIterations = 50;  // Newton iterations per start
     bool wantRadii = false;  // fill ScGeom::radii1/radii2 (principal radii of curvature)
-    int coldStarts = 2;      // Newton runs from the best candidates of a cold start
+    int coldStarts = 4;      // Newton runs from the best candidates of a cold start
 };
 
 class Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom {

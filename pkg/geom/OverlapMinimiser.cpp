@@ -60,13 +60,17 @@ OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const Vector3r& 
             const Eigen::Vector2d v2(-v1[1], v1[0]);
             x = -v1 * (v1.dot(gt) / std::max(std::abs(lMax), floorL)) - v2 * (v2.dot(gt) / std::max(std::abs(lMin), floorL));
         }
-        const Real xn = x.norm();
-        const Real stepTol = std::sqrt(2 * prm.depthTolerance / std::max(lAbsMax, std::numeric_limits<Real>::min()));
-        if (xn <= 1e-3 * stepTol) {
-            r.status = signStatus(r.pt.g);
-            return r;
-        }
-        if (pd && xn <= stepTol) {
+        Real xn = x.norm();
+        // Depth moves by at most (1/2) lambda |x|^2 in a step; sqrt(tol) more caps the normal error
+        // (~ |x|^2 after a quadratic step) at the tolerance too.
+        const Real stepTol = std::min(std::sqrt(2 * prm.depthTolerance / std::max(lAbsMax, std::numeric_limits<Real>::min())),
+                                      std::sqrt(prm.depthTolerance / (r.pt.h1 + r.pt.h2)));
+        // Where the decrease Newton predicts is below what g's rounding resolves (ill-conditioned, e.g. a
+        // sharp rim in one direction), a line search on g cannot judge the step but the gradient, a
+        // difference of support points, is still exact enough for Newton: take the step unjudged.
+        const Real gScale = r.pt.h1 + r.pt.h2 + std::abs(r.pt.n.dot(p.d));
+        const bool roundingFloor = -0.5 * gt.dot(x) <= 64 * std::numeric_limits<Real>::epsilon() * gScale;
+        if (pd && (xn <= stepTol || roundingFloor)) {
             // Final step: taken without a line search, whose test would sit at rounding level here.
             evaluateOverlap(p, retract(r.pt.n, t1, t2, x), trial);
             ++r.evaluations;
@@ -76,11 +80,26 @@ OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const Vector3r& 
                 r.status = OverlapStatus::Separated;
                 return r;
             }
-            if (sameOctants) {
+            // Below 1e-3 of the bound the octant may flip at will: the minimum is on a principal plane.
+            if (xn <= stepTol && (sameOctants || xn <= 1e-3 * stepTol)) {
                 r.status = signStatus(r.pt.g);
                 return r;
             }
             continue;
+        }
+        if (!pd && xn <= 1e-3 * stepTol) {
+            // Stationary but not a minimum (a saddle or maximum of g): leave along negative curvature.
+            if (!(lMin < 0)) {
+                r.status = signStatus(r.pt.g);
+                return r;
+            }
+            Eigen::Vector2d vMin = std::abs(H(0, 0) - lMin) > std::abs(H(1, 1) - lMin)
+                                       ? Eigen::Vector2d(H(0, 1), lMin - H(0, 0))
+                                       : Eigen::Vector2d(lMin - H(1, 1), H(0, 1));
+            if (vMin.squaredNorm() == 0) vMin = Eigen::Vector2d(1, 0);
+            x = 0.1 * vMin.normalized();
+            if (gt.dot(x) > 0) x = -x;
+            xn = x.norm();
         }
         if (xn > maxStep) x *= maxStep / xn;
         const Real slope = gt.dot(x); // < 0: x is a descent direction for both branches above
@@ -94,7 +113,8 @@ OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const Vector3r& 
                 r.status = OverlapStatus::Separated;
                 return r;
             }
-            if (trial.g <= r.pt.g + armijo * alpha * slope) {
+            // (a step too short to move n is no progress, whatever g says)
+            if (trial.g <= r.pt.g + armijo * alpha * slope && trial.n != r.pt.n) {
                 accepted = true;
                 break;
             }

@@ -4,12 +4,13 @@
 // and the absolute-eigenvalue ("saddle-free") modification where the Hessian is not positive definite
 // (deep overlaps at sharp points make g concave there).
 //
-// Stopping: the Newton step x [rad] is accepted as the last one once (1/2) lambda_max |x|^2 is below the
-// depth tolerance (so even a step that does not converge quadratically moves g by less than that) and
-// the step stays in both particles' octants (the Hessian jumps across a principal plane, so a step
-// that crosses one is not trusted to be the last). Steps below 1e-3 of that bound end the search
-// whatever the octants, so a minimum lying exactly on a principal plane cannot make it oscillate.
-//
+// Stopping: a Newton step x [rad] is the last one once (1/2) lambda_max |x|^2 is below the depth
+// tolerance (even a step that does not converge quadratically then moves g by less than that) and
+// |x| <= sqrt(tol/(h1+h2)) (so the normal, ~|x|^2 off after the step, is as good), and the step stays
+// in both particles' octants (the Hessian jumps across a principal plane, so a step crossing one is
+// not trusted to be the last); steps below 1e-3 of the bound end it whatever the octants, so a minimum
+// lying exactly on a principal plane cannot make it oscillate. Steps whose predicted decrease is below
+// g's rounding are taken without a line search (the gradient still resolves them).
 // Failure modes: converges to a *local* minimum (callers choose the start: a warm normal, or the best of
 // several candidates); reports NotConverged after maxIterations or when the line search stalls.
 #include "geom/OverlapFunction.hpp"
