@@ -23,10 +23,6 @@ constexpr Real fracPad = 1e-10;
 // A cell change beyond this (inf-norm of hSize_build^-1 dH) forces a rebuild (see the header).
 constexpr Real maxCellChange = 0.25;
 
-inline int floorDiv(int a, int n) {
-    const int q = a / n;
-    return (a % n != 0 && a < 0) ? q - 1 : q;
-}
 inline int wrapIndex(int a, int n) {
     const int r = a % n;
     return r < 0 ? r + n : r;
@@ -179,46 +175,53 @@ void BroadPhase::rebuild(const std::vector<Aabb>& boxes, const std::vector<char>
     stats_.gridEntries = 0;
     const int count = static_cast<int>(activeList_.size());
     if (count >= 2) {
-        // Grid geometry.
+        // Grid geometry, then cell ranges. In open space, bodies that would fill more cells than
+        // there are bodies go to the large list. If all entries together exceed a budget (a wide
+        // size distribution: many bodies far above the mean), the grid is coarsened by 2 and
+        // tried again, trading entries for tests per cell.
         Real h = sumExtent / count; // [length]
-        if (periodic) {
-            const Vector3r w = cell_->widths();
-            const Real maxCells = 4.0 * count + 64;
-            Vector3r nf;
-            for (int k = 0; k < 3; ++k) nf[k] = std::max<Real>(2, h > 0 ? std::floor(w[k] / h) : maxCells);
-            if (nf.prod() > maxCells) {
-                const Real f = std::cbrt(maxCells / nf.prod());
-                for (int k = 0; k < 3; ++k) nf[k] = std::max<Real>(2, std::floor(nf[k] * f));
-            }
-            nCells_ = nf.cast<int>();
-            nBuckets_ = static_cast<std::uint32_t>(nCells_.prod());
-        } else {
+        if (!periodic) {
             const Real range = (hi - lo).maxCoeff();
             if (!(h > 0)) h = range > 0 ? range / std::cbrt(Real(count)) : 1;
             h = std::max(h, range / maxGridCoord);
             origin_ = lo;
-            invCellSize_ = 1 / h;
-            nCells_ = Eigen::Vector3i::Ones();
         }
-
-        // Cell ranges. In open space, bodies that would fill more cells than there are bodies go to
-        // the large list. In a cell the grid has at most 4 N + 64 cells and a body covers at most
-        // floor(n_k / 2) + 2 of the n_k slices along each axis: a bounded share of an O(N) grid.
         lo_.resize(n);
         hi_.resize(n);
         isLarge_.assign(n, 0);
         const std::int64_t largeLimit = std::max<std::int64_t>(64, count);
+        const std::int64_t budget = std::int64_t(32) * count + 1024;
         std::int64_t total = 0;
-        for (int i : activeList_) {
-            gridRange(i, lo_[i], hi_[i]);
-            const Eigen::Vector3i span = hi_[i] - lo_[i] + Eigen::Vector3i::Ones();
-            const std::int64_t cells = std::int64_t(span[0]) * span[1] * span[2];
-            if (!periodic && cells > largeLimit) {
-                isLarge_[i] = 1;
-                largeList_.push_back(i);
+        for (int attempt = 0;; ++attempt, h *= 2) {
+            if (periodic) {
+                const Vector3r w = cell_->widths();
+                const Real maxCells = 4.0 * count + 64;
+                Vector3r nf;
+                for (int k = 0; k < 3; ++k) nf[k] = std::max<Real>(2, h > 0 ? std::floor(w[k] / h) : maxCells);
+                if (nf.prod() > maxCells) {
+                    const Real f = std::cbrt(maxCells / nf.prod());
+                    for (int k = 0; k < 3; ++k) nf[k] = std::max<Real>(2, std::floor(nf[k] * f));
+                }
+                nCells_ = nf.cast<int>();
+                nBuckets_ = static_cast<std::uint32_t>(nCells_.prod());
             } else {
-                total += cells;
+                invCellSize_ = 1 / h;
+                nCells_ = Eigen::Vector3i::Ones();
             }
+            largeList_.clear();
+            total = 0;
+            for (int i : activeList_) {
+                gridRange(i, lo_[i], hi_[i]);
+                const Eigen::Vector3i span = hi_[i] - lo_[i] + Eigen::Vector3i::Ones();
+                const std::int64_t cells = std::int64_t(span[0]) * span[1] * span[2];
+                isLarge_[i] = !periodic && cells > largeLimit;
+                if (isLarge_[i])
+                    largeList_.push_back(i);
+                else
+                    total += cells;
+            }
+            const bool coarsest = periodic ? (nCells_.array() == 2).all() : h * 2 > (hi - lo).maxCoeff();
+            if (total <= budget || coarsest || attempt == 10) break;
         }
         if (!periodic) {
             int bits = 4;
@@ -247,7 +250,10 @@ void BroadPhase::rebuild(const std::vector<Aabb>& boxes, const std::vector<char>
         // After placing, bucketStart_[b] is the end of bucket b.
         for (int i : activeList_)
             if (!isLarge_[i])
-                forEachCell(i, [&](const Eigen::Vector3i& g) { entries_[bucketStart_[bucketOf(g)]++] = {i, g}; });
+                forEachCell(i, [&](const Eigen::Vector3i& g) {
+                    const std::uint8_t first = (g[0] == lo_[i][0]) | (g[1] == lo_[i][1]) << 1 | (g[2] == lo_[i][2]) << 2;
+                    entries_[bucketStart_[bucketOf(g)]++] = {i, first, g};
+                });
         stats_.gridEntries = std::size_t(total);
 
         findGridPairs();
@@ -289,23 +295,18 @@ void BroadPhase::findGridPairs() {
             const Entry& A = entries_[a];
             for (std::uint32_t c = a + 1; c < end; ++c) {
                 const Entry& B = entries_[c];
-                if (A.body == B.body) continue; // two cells of one body hashed together
+                // The overlap of both cell ranges starts, along each axis, where the later-starting
+                // body starts: test the pair only there. (In a cell both entries are the same wrapped
+                // cell, so B's image is shifted by A.g - B.g cells, and the same rule holds.)
+                if ((A.first | B.first) != 7 || A.body == B.body) continue;
                 Eigen::Vector3i shift = Eigen::Vector3i::Zero();
+                Vector3r d = Vector3r::Zero();
                 if (periodic) {
-                    // Both entries are the same wrapped cell; B's image is shifted by whole cells.
-                    for (int k = 0; k < 3; ++k)
-                        shift[k] = floorDiv(A.g[k], nCells_[k]) - floorDiv(B.g[k], nCells_[k]);
+                    for (int k = 0; k < 3; ++k) shift[k] = (A.g[k] - B.g[k]) / nCells_[k];
+                    d = hBuild_ * shift.cast<Real>();
                 } else if (A.g != B.g) {
                     continue; // different cells, same hash bucket
                 }
-                // Test the pair only in the first cell of the overlap of both cell ranges, seen from A.
-                const Eigen::Vector3i& loA = lo_[A.body];
-                const Eigen::Vector3i& loB = lo_[B.body];
-                if (A.g[0] != std::max(loA[0], loB[0] + nCells_[0] * shift[0]) ||
-                    A.g[1] != std::max(loA[1], loB[1] + nCells_[1] * shift[1]) ||
-                    A.g[2] != std::max(loA[2], loB[2] + nCells_[2] * shift[2]))
-                    continue;
-                const Vector3r d = periodic ? Vector3r(hBuild_ * shift.cast<Real>()) : Vector3r::Zero();
                 if (!overlap(stored_[A.body], stored_[B.body], d)) continue;
                 // Entries of a bucket are in body order, so A.body < B.body.
                 assert(A.body < B.body);

@@ -11,12 +11,16 @@
 // nothing crosses; a grid rebuild is O(N) (counting sorts only, no comparison sort) for any packing
 // whose box sizes stay within a bounded ratio of the mean, and periodicity is just index wrapping.
 //   - Cell size h = mean largest extent of the inflated boxes; a body enters every grid cell its box
-//     touches, and a pair is tested only in the first cell of the overlap of their cell ranges, so
-//     it is found once without a pair set.
+//     touches, and a pair is tested only in the first cell of the overlap of their cell ranges (the
+//     cell where, along each axis, one of the two is in its own first cell), so it is found once
+//     without a pair set.
 //   - In open space, bodies that would enter more grid cells than there are bodies ("large" bodies,
 //     e.g. a few much bigger than the rest) are tested against every body instead: O(N) each. In a
-//     cell the grid is capped at 4 N + 64 cells and a body spans less than half of it, which bounds
-//     the cost of big bodies there.
+//     cell the grid is capped at 4 N + 64 cells and a body spans less than half of it.
+//   - If all entries together exceed 32 N + 1024 (many bodies far above the mean size), the grid
+//     is coarsened by 2 until they do not: memory stays O(N), tests per cell grow instead. A wide
+//     size distribution therefore costs more than O(N) per rebuild; a hierarchical grid would not
+//     (not needed for the packings this engine targets).
 //   - Periodic cell: the grid lives in fractional coordinates (n_k slices along base vector k);
 //     a box's cell range is that of its fractional bounding box (exact for orthogonal cells,
 //     conservative for sheared ones); the exact test is always on global boxes with body 2
@@ -103,8 +107,9 @@ class BroadPhase {
 
   private:
     struct Entry {
-        int body;          // body slot
-        Eigen::Vector3i g; // grid cell, not wrapped
+        int body;           // body slot
+        std::uint8_t first; // bit k set: g is the body's first cell along axis k
+        Eigen::Vector3i g;  // grid cell, not wrapped
     };
     struct FoundPair {
         int id1, id2;          // id1 < id2

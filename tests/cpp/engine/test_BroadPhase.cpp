@@ -161,6 +161,41 @@ TEST(BroadPhase, SameAnswerAtAnyScaleAndWithAFarOutlier) {
     EXPECT_EQ(keys(bo.update(boxes)), expected);
 }
 
+TEST(BroadPhase, WideSizeDistributionCoarsensTheGrid) {
+    // 3 % of the bodies 20 times the others: each fills ~1500 mean-sized cells, too few to be
+    // "large" but too many together; the grid coarsens to keep entries within 32 per body.
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> u(0, 1);
+    const int n = 5000;
+    auto boxes = randomBoxesInCube(rng, n, std::cbrt(8.0 * n), 1, 1);
+    for (int i = 0; i < n; i += 33) {
+        const Vector3r c = 0.5 * (boxes[i].min + boxes[i].max);
+        boxes[i] = boxAt(c, Vector3r::Constant(10 * (0.8 + 0.2 * u(rng))));
+    }
+    BroadPhase bp(BroadPhase::Params{0.05});
+    EXPECT_EQ(keys(bp.update(boxes)), bruteForce(boxes, {}, 0.05, nullptr));
+    EXPECT_LE(bp.stats().gridEntries, std::size_t(32 * n + 1024));
+    EXPECT_EQ(bp.stats().largeBodies, 0);
+}
+
+TEST(BroadPhase, ManyBigBodiesInACell) {
+    // Every tenth body spans 0.45 of a sheared cell.
+    std::mt19937_64 rng(31);
+    std::uniform_real_distribution<double> u(0, 1);
+    const PeriodicCell cell(shearedCell(12));
+    std::vector<Aabb> boxes = randomBoxesInCell(rng, cell, 1500, 0.5, 0.02, 0.45);
+    const Matrix3r absInv = cell.hSize.inverse().cwiseAbs();
+    for (std::size_t i = 0; i < boxes.size(); i += 10) {
+        const Vector3r c = 0.5 * (boxes[i].min + boxes[i].max);
+        const Vector3r half = Vector3r::Ones() * (0.45 / (2 * (absInv * Vector3r::Ones()).maxCoeff()) - 0.02);
+        boxes[i] = boxAt(c, half * (0.8 + 0.2 * u(rng)));
+    }
+    BroadPhase bp(BroadPhase::Params{0.02});
+    bp.setPeriodic(&cell);
+    EXPECT_EQ(keys(bp.update(boxes)), bruteForce(boxes, {}, 0.02, &cell, 2));
+    EXPECT_LE(bp.stats().gridEntries, std::size_t(32 * 1500 + 1024));
+}
+
 TEST(BroadPhase, InactiveBodiesTakeNoPart) {
     std::mt19937_64 rng(4);
     const int n = 3000;
