@@ -2,6 +2,7 @@
 
 #include "geom/OverlapMinimiser.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -60,6 +61,30 @@ bool Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom::go(const PolyEllipsoid& s1, const P
         return false;
     }
 
+    // A separated pair usually stays separated by its last separating plane: one g, no matrices.
+    if (warmNormal) {
+        const Real wn2 = warmNormal->squaredNorm();
+        if (wn2 > 0 && std::isfinite(wn2)) {
+            const Vector3r n = *warmNormal / std::sqrt(wn2);
+            const Real nd = n.dot(dG);
+            if (nd > 0) {
+                Vector3r D1sq, D2sq;
+                int o1, o2;
+                const Vector3r u1 = p1.ori.conjugate() * n, u2 = p2.ori.conjugate() * (-n);
+                detail::octantSquared(s1.semiAxes(), u1, D1sq, o1);
+                detail::octantSquared(s2.semiAxes(), u2, D2sq, o2);
+                const Real g = std::sqrt(D1sq.dot(u1.cwiseProduct(u1))) + std::sqrt(D2sq.dot(u2.cwiseProduct(u2))) - nd;
+                if (g < 0) {
+                    out.normal = n;
+                    out.penetrationDepth = g;
+                    out.converged = true;
+                    out.iterations = 0;
+                    return false;
+                }
+            }
+        }
+    }
+
     const Matrix3r R1 = p1.ori.toRotationMatrix();
     OverlapProblem pb;
     pb.shape1 = &s1;
@@ -107,7 +132,10 @@ bool Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom::go(const PolyEllipsoid& s1, const P
             }
         }
         bool used[maxCand] = {};
-        for (int run = 0; run < prm.coldStarts; ++run) {
+        for (int run = 0; run < std::max(prm.coldStarts, prm.deepStarts); ++run) {
+            if (run >= prm.coldStarts &&
+                !(best.status == OverlapStatus::Overlap && best.pt.g > prm.deepOverlap * scale))
+                break;
             // Next best candidate not within ~0.3 rad of one already used.
             int pick = -1;
             for (int k = 0; k < nc; ++k) {

@@ -9,7 +9,8 @@
 //    (OverlapMinimiser.hpp); the first g(n) < 0 ends a separated pair, usually at the first evaluation;
 //  - cold start, or a warm start whose Newton did not converge: g at 13 candidate directions (the
 //    centre line and both particles' six axis directions), Newton from the best coldStarts of them,
-//    lowest minimum kept.
+//    lowest minimum kept; deep overlaps (rival minima appear once the depth is a few % of the least
+//    semi-axis) get deepStarts runs in all.
 // Failure modes: Newton finds a local minimum; a warm start trusts that the pair moved little since its
 // normal was found, and a cold start that one of the candidates lies in the global minimum's basin
 // (tested against a brute-force search in tests/cpp/geom). A call that did not converge says so in
@@ -22,7 +23,9 @@ struct Ig2Params {
     Real tolerance = 1e-12;  // on the depth, relative to the smaller particle's least semi-axis [-]
     int maxIterations = 50;  // Newton iterations per start
     bool wantRadii = false;  // fill ScGeom::radii1/radii2 (principal radii of curvature)
-    int coldStarts = 4;      // Newton runs from the best candidates of a cold start
+    int coldStarts = 2;      // Newton runs from the best candidates of a cold start...
+    int deepStarts = 6;      // ...and in all when the deepest overlap found exceeds deepOverlap:
+    Real deepOverlap = 0.02; // deep overlaps (relative to the least semi-axis) have rival local minima [-]
 };
 
 class Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom {
