@@ -28,7 +28,8 @@ inline int wrapIndex(int a, int n) {
     return r < 0 ? r + n : r;
 }
 inline bool overlap(const Aabb& a, const Aabb& b, const Vector3r& shiftB) {
-    return (a.min.array() <= (b.max + shiftB).array()).all() && ((b.min + shiftB).array() <= a.max.array()).all();
+    return (a.min.array() <= (b.max + shiftB).array()).all() &&
+           ((b.min + shiftB).array() <= a.max.array()).all();
 }
 inline bool inside(const Vector3r& lo, const Vector3r& hi, const Aabb& s) {
     // Written so that NaN counts as outside.
@@ -60,7 +61,8 @@ const std::vector<CandidatePair>& BroadPhase::update(const std::vector<Aabb>& ti
             << tightBoxes.size() << " (active must be empty or one entry per body slot)";
         throw std::invalid_argument(msg.str());
     }
-    if (tightBoxes.size() > static_cast<std::size_t>(INT_MAX)) throw std::invalid_argument("BroadPhase: too many bodies");
+    if (tightBoxes.size() > static_cast<std::size_t>(INT_MAX))
+        throw std::invalid_argument("BroadPhase: too many bodies");
     ++stats_.updates;
     rebuilt_ = needsRebuild(tightBoxes, active);
     if (rebuilt_) {
@@ -140,7 +142,8 @@ void BroadPhase::rebuild(const std::vector<Aabb>& boxes, const std::vector<char>
             if (!(f.cwiseAbs().maxCoeff() < 1e9)) {
                 std::ostringstream msg;
                 msg << "BroadPhase: body " << i << " is " << f.transpose()
-                    << " cells away from the origin (fractional coordinates); wrap positions first";
+                    << " cells away from the origin (fractional coordinates): too far for integer cell "
+                       "shifts";
                 throw std::invalid_argument(msg.str());
             }
             const Eigen::Vector3i p(int(std::floor(f[0])), int(std::floor(f[1])), int(std::floor(f[2])));
@@ -197,10 +200,12 @@ void BroadPhase::rebuild(const std::vector<Aabb>& boxes, const std::vector<char>
                 const Vector3r w = cell_->widths();
                 const Real maxCells = 4.0 * count + 64;
                 Vector3r nf;
-                for (int k = 0; k < 3; ++k) nf[k] = std::max<Real>(2, h > 0 ? std::floor(w[k] / h) : maxCells);
+                for (int k = 0; k < 3; ++k)
+                    nf[k] = std::max<Real>(2, h > 0 ? std::floor(w[k] / h) : maxCells);
                 if (nf.prod() > maxCells) {
                     const Real f = std::cbrt(maxCells / nf.prod());
-                    for (int k = 0; k < 3; ++k) nf[k] = std::max<Real>(2, std::floor(nf[k] * f));
+                    for (int k = 0; k < 3; ++k)
+                        nf[k] = std::max<Real>(2, std::floor(nf[k] * f));
                 }
                 nCells_ = nf.cast<int>();
                 nBuckets_ = static_cast<std::uint32_t>(nCells_.prod());
@@ -225,7 +230,8 @@ void BroadPhase::rebuild(const std::vector<Aabb>& boxes, const std::vector<char>
         }
         if (!periodic) {
             int bits = 4;
-            while ((std::int64_t(1) << bits) < 2 * total) ++bits;
+            while ((std::int64_t(1) << bits) < 2 * total)
+                ++bits;
             hashShift_ = 64 - bits;
             nBuckets_ = std::uint32_t(1) << bits;
         }
@@ -236,7 +242,8 @@ void BroadPhase::rebuild(const std::vector<Aabb>& boxes, const std::vector<char>
             Eigen::Vector3i g;
             for (g[2] = lo_[i][2]; g[2] <= hi_[i][2]; ++g[2])
                 for (g[1] = lo_[i][1]; g[1] <= hi_[i][1]; ++g[1])
-                    for (g[0] = lo_[i][0]; g[0] <= hi_[i][0]; ++g[0]) f(g);
+                    for (g[0] = lo_[i][0]; g[0] <= hi_[i][0]; ++g[0])
+                        f(g);
         };
         for (int i : activeList_)
             if (!isLarge_[i]) forEachCell(i, [&](const Eigen::Vector3i& g) { ++bucketStart_[bucketOf(g)]; });
@@ -251,7 +258,8 @@ void BroadPhase::rebuild(const std::vector<Aabb>& boxes, const std::vector<char>
         for (int i : activeList_)
             if (!isLarge_[i])
                 forEachCell(i, [&](const Eigen::Vector3i& g) {
-                    const std::uint8_t first = (g[0] == lo_[i][0]) | (g[1] == lo_[i][1]) << 1 | (g[2] == lo_[i][2]) << 2;
+                    const std::uint8_t first =
+                        (g[0] == lo_[i][0]) | (g[1] == lo_[i][1]) << 1 | (g[2] == lo_[i][2]) << 2;
                     entries_[bucketStart_[bucketOf(g)]++] = {i, first, g};
                 });
         stats_.gridEntries = std::size_t(total);
@@ -280,7 +288,8 @@ void BroadPhase::gridRange(int i, Eigen::Vector3i& lo, Eigen::Vector3i& hi) cons
 std::uint32_t BroadPhase::bucketOf(const Eigen::Vector3i& g) const {
     if (periodicAtBuild_)
         return std::uint32_t(wrapIndex(g[0], nCells_[0]) +
-                             nCells_[0] * (wrapIndex(g[1], nCells_[1]) + nCells_[1] * wrapIndex(g[2], nCells_[2])));
+                             nCells_[0] *
+                                 (wrapIndex(g[1], nCells_[1]) + nCells_[1] * wrapIndex(g[2], nCells_[2])));
     // Fibonacci hashing of the packed coordinates (each in [0, 2^21)).
     const std::uint64_t key = std::uint64_t(g[0]) | std::uint64_t(g[1]) << 21 | std::uint64_t(g[2]) << 42;
     return std::uint32_t((key * 0x9E3779B97F4A7C15ull) >> hashShift_);
@@ -302,7 +311,8 @@ void BroadPhase::findGridPairs() {
                 Eigen::Vector3i shift = Eigen::Vector3i::Zero();
                 Vector3r d = Vector3r::Zero();
                 if (periodic) {
-                    for (int k = 0; k < 3; ++k) shift[k] = (A.g[k] - B.g[k]) / nCells_[k];
+                    for (int k = 0; k < 3; ++k)
+                        shift[k] = (A.g[k] - B.g[k]) / nCells_[k];
                     d = hBuild_ * shift.cast<Real>();
                 } else if (A.g != B.g) {
                     continue; // different cells, same hash bucket
@@ -332,8 +342,10 @@ void BroadPhase::findLargeBodyPairs() {
 void BroadPhase::sortPairs(std::size_t nSlots) {
     // Counting sort on id1, then each id1 group by id2 (groups are small but for large bodies).
     byId1_.assign(nSlots + 1, 0);
-    for (const FoundPair& p : found_) ++byId1_[p.id1 + 1];
-    for (std::size_t i = 1; i <= nSlots; ++i) byId1_[i] += byId1_[i - 1];
+    for (const FoundPair& p : found_)
+        ++byId1_[p.id1 + 1];
+    for (std::size_t i = 1; i <= nSlots; ++i)
+        byId1_[i] += byId1_[i - 1];
     pairs_.resize(found_.size());
     for (const FoundPair& p : found_)
         pairs_[byId1_[p.id1]++] = {p.id1, p.id2, period_[p.id1] - period_[p.id2] + p.shift};
@@ -343,7 +355,8 @@ void BroadPhase::sortPairs(std::size_t nSlots) {
         const auto first = pairs_.begin() + begin, last = pairs_.begin() + byId1_[i];
         if (last - first <= 16) {
             for (auto it = first + (first != last); it < last; ++it)
-                for (auto jt = it; jt > first && byId2(*jt, *(jt - 1)); --jt) std::iter_swap(jt, jt - 1);
+                for (auto jt = it; jt > first && byId2(*jt, *(jt - 1)); --jt)
+                    std::iter_swap(jt, jt - 1);
         } else {
             std::sort(first, last, byId2);
         }

@@ -73,11 +73,11 @@ class BroadPhase {
         Real verletDist = 0;
     };
     struct Stats {
-        long updates = 0;                // calls to update()
-        long rebuilds = 0;               // of which rebuilt the candidate list
-        std::size_t candidatePairs = 0;  // size of the current list
-        std::size_t gridEntries = 0;     // (body, grid cell) entries at the last rebuild
-        int largeBodies = 0;             // bodies tested against all others at the last rebuild (open space)
+        long updates = 0;               // calls to update()
+        long rebuilds = 0;              // of which rebuilt the candidate list
+        std::size_t candidatePairs = 0; // size of the current list
+        std::size_t gridEntries = 0;    // (body, grid cell) entries at the last rebuild
+        int largeBodies = 0;            // bodies tested against all others at the last rebuild (open space)
     };
 
     // Throws std::invalid_argument naming verletDist if it is negative or not finite.
@@ -133,25 +133,25 @@ class BroadPhase {
     // State of the last rebuild.
     bool periodicAtBuild_ = false;
     std::size_t slotsAtBuild_ = 0;
-    std::vector<char> activeAtBuild_;      // per slot, 0 or 1
-    std::vector<Aabb> stored_;             // per slot: inflated box, shifted by -hSize p [length]
-    std::vector<Eigen::Vector3i> period_;  // per slot: p (zero in open space)
+    std::vector<char> activeAtBuild_;     // per slot, 0 or 1
+    std::vector<Aabb> stored_;            // per slot: inflated box, shifted by -hSize p [length]
+    std::vector<Eigen::Vector3i> period_; // per slot: p (zero in open space)
     Matrix3r hBuild_ = Matrix3r::Identity(), hBuildInv_ = Matrix3r::Identity();
 
     // Grid of the last rebuild.
     Eigen::Vector3i nCells_ = Eigen::Vector3i::Ones(); // periodic: slices along each base vector
-    Vector3r origin_ = Vector3r::Zero();                // open space: corner of cell (0, 0, 0) [length]
-    Real invCellSize_ = 1;                              // open space: 1 / h [1/length]
-    int hashShift_ = 0;                                 // open space: 64 - log2(bucket count)
+    Vector3r origin_ = Vector3r::Zero();               // open space: corner of cell (0, 0, 0) [length]
+    Real invCellSize_ = 1;                             // open space: 1 / h [1/length]
+    int hashShift_ = 0;                                // open space: 64 - log2(bucket count)
     std::uint32_t nBuckets_ = 0;
 
     // Buffers reused from rebuild to rebuild, so that a warmed-up step allocates nothing.
     std::vector<int> activeList_, largeList_;
     std::vector<char> isLarge_;
-    std::vector<Eigen::Vector3i> lo_, hi_;    // per slot: grid cell range
-    std::vector<Vector3r> fracLo_, fracHi_;   // per slot, periodic: padded fractional bounding box
+    std::vector<Eigen::Vector3i> lo_, hi_;  // per slot: grid cell range
+    std::vector<Vector3r> fracLo_, fracHi_; // per slot, periodic: padded fractional bounding box
     std::vector<std::uint32_t> bucketStart_;
-    std::vector<Entry> entries_;              // sorted by bucket
+    std::vector<Entry> entries_; // sorted by bucket
     std::vector<FoundPair> found_;
     std::vector<std::uint32_t> byId1_;
     std::vector<CandidatePair> pairs_;

@@ -7,7 +7,9 @@
 
 namespace pe {
 
-PeriodicCell::PeriodicCell(const Matrix3r& h) : hSize(h) { check(); }
+PeriodicCell::PeriodicCell(const Matrix3r& h) : hSize(h) {
+    check();
+}
 
 void PeriodicCell::check() const {
     if (!hSize.allFinite()) {
@@ -20,8 +22,8 @@ void PeriodicCell::check() const {
     const Real scale = hSize.col(0).norm() * hSize.col(1).norm() * hSize.col(2).norm();
     if (!(det > 1e-12 * scale)) {
         std::ostringstream msg;
-        msg << "PeriodicCell: hSize must have det > 0 (non-degenerate, right-handed base vectors); det = " << det
-            << " for hSize =\n"
+        msg << "PeriodicCell: hSize must have det > 0 (non-degenerate, right-handed base vectors); det = "
+            << det << " for hSize =\n"
             << hSize;
         throw std::invalid_argument(msg.str());
     }
@@ -34,7 +36,8 @@ Vector3r PeriodicCell::widths() const {
 
 Vector3r PeriodicCell::wrapPt(const Vector3r& x, Eigen::Vector3i& period) const {
     const Vector3r s = hSize.inverse() * x;
-    for (int k = 0; k < 3; ++k) period[k] = static_cast<int>(std::floor(s[k]));
+    for (int k = 0; k < 3; ++k)
+        period[k] = static_cast<int>(std::floor(s[k]));
     return x - hSize * period.cast<Real>();
 }
 

@@ -9,10 +9,10 @@
 
 #include <algorithm>
 #include <atomic>
-#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <new>
 #include <random>
 #include <vector>
@@ -26,8 +26,12 @@ void* operator new(std::size_t n) {
     if (void* p = std::malloc(n ? n : 1)) return p;
     throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p) noexcept {
+    std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+    std::free(p);
+}
 
 using namespace pe;
 
@@ -109,9 +113,7 @@ int main(int argc, char** argv) {
             const double pairsPerBody = double(bp.pairs().size()) / n;
             bool flip = false;
             const long rebuildsBefore = bp.stats().rebuilds;
-            const Timing check = time(n, reps * 20, [&] {
-                bp.update((flip = !flip) ? s.moved : s.boxes);
-            });
+            const Timing check = time(n, reps * 20, [&] { bp.update((flip = !flip) ? s.moved : s.boxes); });
             if (bp.stats().rebuilds != rebuildsBefore) {
                 std::fprintf(stderr, "check loop rebuilt: the motion exceeds the margin\n");
                 return 1;
@@ -119,8 +121,8 @@ int main(int argc, char** argv) {
             const char* space = periodic ? "periodic" : "open";
             std::printf("%8d %-9s %10.3g %16.3f %14.4f %12.2f %7ld\n", n, space, margin, rebuild.usPerBody,
                         check.usPerBody, pairsPerBody, rebuild.allocs + check.allocs);
-            std::fprintf(csv, "%d,%s,%g,%.5f,%.6f,%.3f,%ld\n", n, space, margin, rebuild.usPerBody, check.usPerBody,
-                         pairsPerBody, rebuild.allocs + check.allocs);
+            std::fprintf(csv, "%d,%s,%g,%.5f,%.6f,%.3f,%ld\n", n, space, margin, rebuild.usPerBody,
+                         check.usPerBody, pairsPerBody, rebuild.allocs + check.allocs);
         }
     }
     std::fclose(csv);

@@ -18,11 +18,14 @@ namespace {
 
 using Key = std::tuple<int, int, int, int, int>;
 
-Key key(const CandidatePair& p) { return {p.id1, p.id2, p.cellDist[0], p.cellDist[1], p.cellDist[2]}; }
+Key key(const CandidatePair& p) {
+    return {p.id1, p.id2, p.cellDist[0], p.cellDist[1], p.cellDist[2]};
+}
 
 std::vector<Key> keys(const std::vector<CandidatePair>& pairs) {
     std::vector<Key> k;
-    for (const auto& p : pairs) k.push_back(key(p));
+    for (const auto& p : pairs)
+        k.push_back(key(p));
     return k;
 }
 
@@ -32,7 +35,9 @@ bool boxesOverlap(const Aabb& a, const Aabb& b, const Vector3r& shiftB) {
     return true;
 }
 
-Aabb inflate(const Aabb& b, Real m) { return {b.min.array() - m, b.max.array() + m}; }
+Aabb inflate(const Aabb& b, Real m) {
+    return {b.min.array() - m, b.max.array() + m};
+}
 
 // O(N^2) reference. In a cell, every shift within +-range of the difference of the bodies' own
 // periods is tried, so a pair meeting two images would show up twice.
@@ -41,7 +46,8 @@ std::vector<Key> bruteForce(const std::vector<Aabb>& boxes, const std::vector<ch
     const int n = int(boxes.size());
     std::vector<Eigen::Vector3i> q(n, Eigen::Vector3i::Zero());
     if (cell)
-        for (int i = 0; i < n; ++i) cell->wrapPt(0.5 * (boxes[i].min + boxes[i].max), q[i]);
+        for (int i = 0; i < n; ++i)
+            cell->wrapPt(0.5 * (boxes[i].min + boxes[i].max), q[i]);
     std::vector<Key> out;
     for (int i = 0; i < n; ++i) {
         if (!active.empty() && !active[i]) continue;
@@ -57,7 +63,8 @@ std::vector<Key> bruteForce(const std::vector<Aabb>& boxes, const std::vector<ch
                 for (int y = -range; y <= range; ++y)
                     for (int z = -range; z <= range; ++z) {
                         const Eigen::Vector3i c = q[i] - q[j] + Eigen::Vector3i(x, y, z);
-                        if (boxesOverlap(a, b, cell->intrShiftPos(c))) out.emplace_back(i, j, c[0], c[1], c[2]);
+                        if (boxesOverlap(a, b, cell->intrShiftPos(c)))
+                            out.emplace_back(i, j, c[0], c[1], c[2]);
                     }
         }
     }
@@ -69,12 +76,15 @@ void expectSortedUnique(const std::vector<CandidatePair>& pairs) {
     for (std::size_t k = 0; k < pairs.size(); ++k) {
         ASSERT_LT(pairs[k].id1, pairs[k].id2);
         if (k) {
-            ASSERT_LT(std::make_pair(pairs[k - 1].id1, pairs[k - 1].id2), std::make_pair(pairs[k].id1, pairs[k].id2));
+            ASSERT_LT(std::make_pair(pairs[k - 1].id1, pairs[k - 1].id2),
+                      std::make_pair(pairs[k].id1, pairs[k].id2));
         }
     }
 }
 
-Aabb boxAt(const Vector3r& c, const Vector3r& half) { return {c - half, c + half}; }
+Aabb boxAt(const Vector3r& c, const Vector3r& half) {
+    return {c - half, c + half};
+}
 
 // Boxes of typical size ~d with random aspect, and a few large ones of 5 d and `largeSize`.
 std::vector<Aabb> randomBoxesInCube(std::mt19937_64& rng, int n, Real side, Real d, Real largeSize) {
@@ -100,8 +110,9 @@ Matrix3r shearedCell(Real L) {
 
 // Boxes anywhere in the cell, raw positions drifted by random whole periods (-3..3); a few are big
 // but span less than `maxFrac` of the cell across each pair of faces (margin included).
-std::vector<Aabb> randomBoxesInCell(std::mt19937_64& rng, const PeriodicCell& cell, int n, Real d, Real margin,
-                                    Real maxFrac, std::vector<Eigen::Vector3i>* drift = nullptr) {
+std::vector<Aabb> randomBoxesInCell(std::mt19937_64& rng, const PeriodicCell& cell, int n, Real d,
+                                    Real margin, Real maxFrac,
+                                    std::vector<Eigen::Vector3i>* drift = nullptr) {
     std::uniform_real_distribution<double> u(0, 1);
     std::uniform_int_distribution<int> k(-3, 3);
     const Matrix3r absInv = cell.hSize.inverse().cwiseAbs();
@@ -148,7 +159,8 @@ TEST(BroadPhase, SameAnswerAtAnyScaleAndWithAFarOutlier) {
     const auto ref = keys(bp.update(boxes));
     for (Real s : {1e-3, 1e3}) {
         std::vector<Aabb> scaled;
-        for (const auto& b : boxes) scaled.push_back({s * b.min, s * b.max});
+        for (const auto& b : boxes)
+            scaled.push_back({s * b.min, s * b.max});
         BroadPhase bs(BroadPhase::Params{0.02 * s});
         EXPECT_EQ(keys(bs.update(scaled)), ref) << "scale " << s;
     }
@@ -202,7 +214,8 @@ TEST(BroadPhase, InactiveBodiesTakeNoPart) {
     const auto boxes = randomBoxesInCube(rng, n, std::cbrt(2.0 * n), 1, 20);
     std::vector<char> active(n);
     std::bernoulli_distribution on(0.7);
-    for (auto& a : active) a = on(rng);
+    for (auto& a : active)
+        a = on(rng);
     BroadPhase bp(BroadPhase::Params{0.1});
     EXPECT_EQ(keys(bp.update(boxes, active)), bruteForce(boxes, active, 0.1, nullptr));
     EXPECT_FALSE((bp.update(boxes, active), bp.rebuiltLastStep()));
@@ -329,7 +342,8 @@ TEST(BroadPhase, DeterministicOutput) {
 TEST(BroadPhase, RejectsBadInput) {
     EXPECT_THROW(BroadPhase(BroadPhase::Params{-0.1}), std::invalid_argument);
     EXPECT_THROW(BroadPhase(BroadPhase::Params{std::nan("")}), std::invalid_argument);
-    std::vector<Aabb> boxes{boxAt(Vector3r::Zero(), Vector3r::Ones()), boxAt(Vector3r::Ones(), Vector3r::Ones())};
+    std::vector<Aabb> boxes{boxAt(Vector3r::Zero(), Vector3r::Ones()),
+                            boxAt(Vector3r::Ones(), Vector3r::Ones())};
     BroadPhase bp;
     EXPECT_THROW(bp.update(boxes, std::vector<char>(3, 1)), std::invalid_argument);
     boxes[1].min[2] = std::nan("");

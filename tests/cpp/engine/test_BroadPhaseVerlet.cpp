@@ -19,7 +19,8 @@ using Key = std::tuple<int, int, int, int, int>;
 
 std::vector<Key> keys(const std::vector<CandidatePair>& pairs) {
     std::vector<Key> k;
-    for (const auto& p : pairs) k.emplace_back(p.id1, p.id2, p.cellDist[0], p.cellDist[1], p.cellDist[2]);
+    for (const auto& p : pairs)
+        k.emplace_back(p.id1, p.id2, p.cellDist[0], p.cellDist[1], p.cellDist[2]);
     return k;
 }
 
@@ -50,7 +51,8 @@ std::vector<Key> bruteForce(const std::vector<Aabb>& boxes, Real margin, const P
                 for (int y = -1; y <= 1; ++y)
                     for (int z = -1; z <= 1; ++z) {
                         const Eigen::Vector3i c = q[i] - q[j] + Eigen::Vector3i(x, y, z);
-                        if (boxesOverlap(b[i], b[j], cell->intrShiftPos(c))) out.emplace_back(i, j, c[0], c[1], c[2]);
+                        if (boxesOverlap(b[i], b[j], cell->intrShiftPos(c)))
+                            out.emplace_back(i, j, c[0], c[1], c[2]);
                     }
         }
     std::sort(out.begin(), out.end());
@@ -77,12 +79,14 @@ struct Cloud {
         for (std::size_t i = 0; i < centre.size(); ++i) {
             centre[i] = F * centre[i] + sigma * Vector3r(g(rng), g(rng), g(rng));
             for (int k = 0; k < 3; ++k)
-                half[i][k] = std::clamp(half[i][k] * (1 + turn * g(rng)), 0.7 * half0[i][k], 1.3 * half0[i][k]);
+                half[i][k] =
+                    std::clamp(half[i][k] * (1 + turn * g(rng)), 0.7 * half0[i][k], 1.3 * half0[i][k]);
         }
     }
     std::vector<Aabb> boxes() const {
         std::vector<Aabb> b;
-        for (std::size_t i = 0; i < centre.size(); ++i) b.push_back({centre[i] - half[i], centre[i] + half[i]});
+        for (std::size_t i = 0; i < centre.size(); ++i)
+            b.push_back({centre[i] - half[i], centre[i] + half[i]});
         return b;
     }
 };
@@ -165,7 +169,8 @@ TEST(BroadPhaseVerlet, BodiesFollowingTheCellDoNotRebuild) {
     Matrix3r velGradDt = Matrix3r::Zero();
     velGradDt(0, 1) = 2e-5;
     Cloud cloud(n, cell.hSize, 1, 23);
-    for (auto& c : cloud.centre) c += cell.hSize * Vector3r(5, -7, 3); // bodies drifted far away
+    for (auto& c : cloud.centre)
+        c += cell.hSize * Vector3r(5, -7, 3); // bodies drifted far away
     BroadPhase bp(BroadPhase::Params{0.1});
     bp.setPeriodic(&cell);
     for (int s = 0; s < 100; ++s) {
@@ -174,7 +179,8 @@ TEST(BroadPhaseVerlet, BodiesFollowingTheCellDoNotRebuild) {
         const auto boxes = cloud.boxes();
         const auto got = keys(bp.update(boxes));
         if (s % 10 != 9) continue;
-        for (const Key& k : bruteForce(boxes, 0, &cell)) ASSERT_TRUE(std::binary_search(got.begin(), got.end(), k));
+        for (const Key& k : bruteForce(boxes, 0, &cell))
+            ASSERT_TRUE(std::binary_search(got.begin(), got.end(), k));
     }
     EXPECT_EQ(bp.stats().rebuilds, 1);
 }
