@@ -1,12 +1,15 @@
 // Law2 and Ip2 against trajectories computed by YADE 2023.02a itself (data/gen_yade_reference.py):
 // sphere-sphere, wall-sphere and facet-sphere oblique impacts with spin, normal rotation, twist, slip,
-// stick and contact loss, with YADE's default functors.
+// stick and contact loss, with YADE's default functors, and the sphere-sphere impact under
+// Hertz-Mindlin without and with damping.
 //  Replay: each step the law gets YADE's own body states; forces, torques, shear force and the
 //          create / lose decisions must match YADE's to rounding.
 //  Trajectory: the pair is integrated here from YADE's initial state with NewtonIntegrator's leapfrog
 //          for spheres; the whole trajectory must match YADE's.
 #include "law/Ip2_FrictMat_FrictMat_FrictPhys.hpp"
+#include "law/Ip2_FrictMat_FrictMat_MindlinPhys.hpp"
 #include "law/Law2_ScGeom_FrictPhys_CundallStrack.hpp"
+#include "law/Law2_ScGeom_MindlinPhys_Mindlin.hpp"
 #include "law/ReferenceRadii.hpp"
 #include "law/SphereContact.hpp"
 
@@ -33,10 +36,12 @@ using namespace pe;
 namespace {
 
 enum class Kind { SphereSphere, WallSphere, FacetSphere };
+enum class LawKind { CundallStrack, Mindlin, MindlinDamped };
 
 struct Case {
     const char* name;
     Kind kind;
+    LawKind law;
     const YadeStep* steps;
     size_t n;
     double dt, radius1, radius2;
@@ -46,17 +51,20 @@ struct Case {
     bool fixed1;
 };
 
-#define PE_CASE(ns, kind)                                                                                     \
+#define PE_CASE(ns, kind, law)                                                                                \
     Case {                                                                                                    \
-        #ns, kind, ns::steps, sizeof(ns::steps) / sizeof(YadeStep), ns::dt, ns::radius1, ns::radius2,         \
+        #ns, kind, law, ns::steps, sizeof(ns::steps) / sizeof(YadeStep), ns::dt, ns::radius1, ns::radius2,         \
             FrictMat{ns::young1, ns::poisson1, ns::frictionAngle1},                                           \
             FrictMat{ns::young2, ns::poisson2, ns::frictionAngle2}, ns::mass1, ns::mass2,                     \
             Vector3r(ns::inertia1[0], ns::inertia1[1], ns::inertia1[2]),                                      \
             Vector3r(ns::inertia2[0], ns::inertia2[1], ns::inertia2[2]), ns::fixed1                            \
     }
 
-const Case cases[] = {PE_CASE(sphereSphere, Kind::SphereSphere), PE_CASE(wallSphere, Kind::WallSphere),
-                      PE_CASE(facetSphere, Kind::FacetSphere)};
+const Case cases[] = {PE_CASE(sphereSphere, Kind::SphereSphere, LawKind::CundallStrack),
+                      PE_CASE(wallSphere, Kind::WallSphere, LawKind::CundallStrack),
+                      PE_CASE(facetSphere, Kind::FacetSphere, LawKind::CundallStrack),
+                      PE_CASE(mindlinSphereSphere, Kind::SphereSphere, LawKind::Mindlin),
+                      PE_CASE(mindlinDampedSphereSphere, Kind::SphereSphere, LawKind::MindlinDamped)};
 
 Vector3r v(const double* a) { return Vector3r(a[0], a[1], a[2]); }
 
@@ -90,11 +98,24 @@ ContactKinematics kinematics(const Case& c) {
 struct Contact {
     const Case& c;
     Law2_ScGeom_FrictPhys_CundallStrack law{};
+    Law2_ScGeom_MindlinPhys_Mindlin mindlin{};
     FrictPhys phys{};
+    MindlinPhys mphys{};
     bool real = false;
     bool isNew = false, lost = false;
     ScGeom geom{};
     ContactForces out{};
+    // What the reference records of the phys, whichever law.
+    Real kn() const { return c.law == LawKind::CundallStrack ? phys.kn : mphys.kn; }
+    Real ks() const { return c.law == LawKind::CundallStrack ? phys.ks : mphys.ks; }
+    Real tanPhi() const {
+        return c.law == LawKind::CundallStrack ? phys.tangensOfFrictionAngle : mphys.tangensOfFrictionAngle;
+    }
+    const Vector3r& normalForce() const { return c.law == LawKind::CundallStrack ? phys.normalForce : mphys.normalForce; }
+    const Vector3r& shearForce() const { return c.law == LawKind::CundallStrack ? phys.shearForce : mphys.shearForce; }
+    Real radius1() const { return c.law == LawKind::CundallStrack ? phys.radius1 : mphys.radius1; }
+    Real radius2() const { return c.law == LawKind::CundallStrack ? phys.radius2 : mphys.radius2; }
+
     void step(const Vector3r& x1, const BodyVelocity& b1, const Vector3r& x2, const BodyVelocity& b2) {
         bool creates;
         geom = geometry(c, x1, x2, creates);
@@ -102,11 +123,18 @@ struct Contact {
         lost = false;
         out = ContactForces{};
         if (!real && !isNew) return;
-        if (isNew) {
-            const ReferenceRadii r = radii(c);
-            phys = Ip2_FrictMat_FrictMat_FrictPhys::go(c.mat1, c.mat2, r.radius1, r.radius2);
+        const ReferenceRadii r = radii(c);
+        if (c.law == LawKind::CundallStrack) {
+            if (isNew) phys = Ip2_FrictMat_FrictMat_FrictPhys::go(c.mat1, c.mat2, r.radius1, r.radius2);
+            real = law.go(geom, phys, b1, b2, Vector3r::Zero(), c.dt, isNew, kinematics(c), out);
+        } else {
+            if (isNew) {
+                mphys = Ip2_FrictMat_FrictMat_MindlinPhys::go(c.mat1, c.mat2, r.radius1, r.radius2);
+                // The generator's Ip2_FrictMat_FrictMat_MindlinPhys(betan=0.3, betas=0.2).
+                if (c.law == LawKind::MindlinDamped) setMindlinDamping(mphys, c.mass1, c.mass2, 0.3, 0.2);
+            }
+            real = mindlin.go(geom, mphys, b1, b2, Vector3r::Zero(), c.dt, isNew, kinematics(c), out);
         }
-        real = law.go(geom, phys, b1, b2, Vector3r::Zero(), c.dt, isNew, kinematics(c), out);
         lost = !real;
         if (lost) out = ContactForces{};
     }
@@ -137,19 +165,20 @@ TEST(Law2_YadeReference, ReplayMatchesYadeStepByStep) {
             ASSERT_EQ(ct.lost, bool(s.lost)) << c.name << " step " << s.iter;
             if (!s.real) continue;
             ++realSteps;
-            if (ct.isNew) {
-                EXPECT_EQ(ct.phys.radius1, s.refR1) << c.name;
-                EXPECT_EQ(ct.phys.radius2, s.refR2) << c.name;
-                EXPECT_DOUBLE_EQ(ct.phys.kn, s.kn) << c.name;
-                EXPECT_DOUBLE_EQ(ct.phys.ks, s.ks) << c.name;
-                EXPECT_DOUBLE_EQ(ct.phys.tangensOfFrictionAngle, s.tanPhi) << c.name;
-            }
+            EXPECT_EQ(ct.radius1(), s.refR1) << c.name;
+            EXPECT_EQ(ct.radius2(), s.refR2) << c.name;
+            // Hertz stiffnesses go with sqrt(depth); depth = r1 + r2 - |x2 - x1| carries the rounding of
+            // |x2 - x1| (YADE's Eigen may sum the squares in another order), 1e-13 of depth here.
+            EXPECT_NEAR(ct.kn(), s.kn, 1e-12 * s.kn) << c.name << " step " << s.iter;
+            EXPECT_NEAR(ct.ks(), s.ks, 1e-12 * s.ks) << c.name << " step " << s.iter;
+            EXPECT_DOUBLE_EQ(ct.tanPhi(), s.tanPhi) << c.name;
             EXPECT_NEAR(ct.geom.penetrationDepth, s.pen, 1e-15) << c.name << " step " << s.iter;
             EXPECT_LT((ct.geom.normal - v(s.normal)).norm(), 1e-15) << c.name << " step " << s.iter;
             EXPECT_LT((ct.geom.contactPoint - v(s.contactPoint)).norm(), 1e-15) << c.name << " step " << s.iter;
-            errInc = std::max(errInc, (ct.phys.shearInc - v(s.shearInc)).norm() / (fScale / s.ks));
-            errShear = std::max(errShear, (ct.phys.shearForce - v(s.shearForce)).norm() / fScale);
-            errF = std::max({errF, (ct.phys.normalForce - v(s.normalForce)).norm() / fScale,
+            if (c.law == LawKind::CundallStrack)  // YADE's Mindlin law does not use the Ig2's shearInc
+                errInc = std::max(errInc, (ct.phys.shearInc - v(s.shearInc)).norm() / (fScale / s.ks));
+            errShear = std::max(errShear, (ct.shearForce() - v(s.shearForce)).norm() / fScale);
+            errF = std::max({errF, (ct.normalForce() - v(s.normalForce)).norm() / fScale,
                              (-ct.out.force2 - v(s.forces[0])).norm() / fScale,
                              (ct.out.force2 - v(s.forces[2])).norm() / fScale});
             errT = std::max({errT, (ct.out.torque1 - v(s.forces[1])).norm() / tScale,

@@ -9,8 +9,10 @@ YADE's default functors (Ig2 avoidGranularRatcheting/noRatch true, Law2 spherica
                  (normal rotation, twist, slip then stick, contact loss)
   wallSphere   : spinning sphere hitting a fixed Wall obliquely
   facetSphere  : spinning sphere hitting a fixed Facet obliquely (kinematics from branch vectors)
-For every step the states the InteractionLoop sees (positions, velocities) and what it produced
-(ScGeom, FrictPhys, O.forces) are recorded.
+  mindlin*     : the sphereSphere impact with Ip2_FrictMat_FrictMat_MindlinPhys and
+                 Law2_ScGeom_MindlinPhys_Mindlin, without and with damping (betan 0.3, betas 0.2)
+For every step of the contact's life (and three free steps either side) the states the InteractionLoop
+sees (positions, velocities) and what it produced (ScGeom, IPhys, O.forces) are recorded.
 """
 import os
 import sys
@@ -33,14 +35,14 @@ def v3(v):
     return '{%s, %s, %s}' % (g(v[0]), g(v[1]), g(v[2]))
 
 
-def run(name, make, nSteps, dt):
+def run(name, make, nSteps, dt, ip2=None, law2=None):
     O.reset()
     O.engines = [
         ForceResetter(),
         InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Wall_Aabb(), Bo1_Facet_Aabb()]),
         PyRunner(command='pre()', iterPeriod=1, initRun=True),
         InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Wall_Sphere_ScGeom(), Ig2_Facet_Sphere_ScGeom()],
-                        [Ip2_FrictMat_FrictMat_FrictPhys()], [Law2_ScGeom_FrictPhys_CundallStrack()]),
+                        [ip2 or Ip2_FrictMat_FrictMat_FrictPhys()], [law2 or Law2_ScGeom_FrictPhys_CundallStrack()]),
         PyRunner(command='post()', iterPeriod=1, initRun=True),
         NewtonIntegrator(damping=0),
     ]
@@ -79,6 +81,10 @@ def run(name, make, nSteps, dt):
     yade_globals = sys.modules['__main__'].__dict__
     yade_globals['pre'], yade_globals['post'] = pre, post
     O.run(nSteps, True)
+    # Keep the contact's life with a few free steps around it (the free flight before is trivial).
+    first = min(k for k, r in enumerate(rows) if r[1])
+    last = max([k for k, r in enumerate(rows) if r[3]] or [len(rows) - 1])
+    rows = rows[max(first - 3, 0):last + 4]
     b1, b2 = O.bodies[ids[0]], O.bodies[ids[1]]
     out = ['namespace %s {' % name,
            'constexpr double dt = %s;' % g(dt),
@@ -98,9 +104,7 @@ def run(name, make, nSteps, dt):
     return '\n'.join(out)
 
 
-def sphereSphere():
-    m1 = (2e7, 0.3, 0.35)
-    m2 = (5e7, 0.2, 0.5)
+def sphereSphere(m1=(2e7, 0.3, 0.35), m2=(5e7, 0.2, 0.5)):
     a = O.materials.append(FrictMat(young=m1[0], poisson=m1[1], frictionAngle=m1[2], density=2600))
     b = O.materials.append(FrictMat(young=m2[0], poisson=m2[1], frictionAngle=m2[2], density=7800))
     r1, r2 = 0.05, 0.03
@@ -145,6 +149,12 @@ if __name__ == '__main__':
     text.append(run('sphereSphere', sphereSphere, 300, 1e-5))
     text.append(run('wallSphere', wallSphere, 350, 1e-5))
     text.append(run('facetSphere', facetSphere, 300, 1e-5))
+    # Hertz-Mindlin (stiffer materials: the Hertz contact is longer at these speeds), plain and damped.
+    stiff = lambda: sphereSphere((2e8, 0.3, 0.35), (5e8, 0.2, 0.5))  # noqa: E731
+    text.append(run('mindlinSphereSphere', stiff, 300, 1e-5, Ip2_FrictMat_FrictMat_MindlinPhys(),
+                    Law2_ScGeom_MindlinPhys_Mindlin()))
+    text.append(run('mindlinDampedSphereSphere', stiff, 400, 1e-5,
+                    Ip2_FrictMat_FrictMat_MindlinPhys(betan=0.3, betas=0.2), Law2_ScGeom_MindlinPhys_Mindlin()))
     path = os.path.join(os.path.dirname(os.path.abspath(__file__)), 'yade_reference.inc')
     with open(path, 'w') as f:
         f.write('\n'.join(text))
