@@ -44,7 +44,8 @@
 //     never meets its own image and a pair overlaps through at most one image, so one cellDist per
 //     pair is the whole truth. Bodies spanning the cell boundary, or several grid cells, are fine.
 //   - boxes must be finite with min <= max; verletDist >= 0 and finite.
-// Not thread-safe: one BroadPhase per scene, called from one thread.
+// Memory: buffers keep their capacity, so a warmed-up update allocates nothing (bench_broadphase
+// counts allocations in its timed loops). Not thread-safe: one BroadPhase per scene, one thread.
 #include "bound/Bo1_PolyEllipsoid_Aabb.hpp"
 #include "engine/PeriodicCell.hpp"
 
