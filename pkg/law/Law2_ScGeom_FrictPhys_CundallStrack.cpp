@@ -7,7 +7,8 @@ namespace pe {
 
 bool Law2_ScGeom_FrictPhys_CundallStrack::go(const ScGeom& geom, FrictPhys& phys, const BodyVelocity& b1,
                                              const BodyVelocity& b2, const Vector3r& shiftVel, Real dt,
-                                             bool isNew, ContactKinematics kin, ContactForces& out) const {
+                                             bool isNew, ContactKinematics kin, ContactForces& out,
+                                             RollingResistance* rolling) const {
     // ScGeom::precompute
     const ShearRotation rot = shearRotation(phys.normal, geom.normal, b1, b2, dt, isNew);
     phys.normal = geom.normal;
@@ -52,6 +53,12 @@ bool Law2_ScGeom_FrictPhys_CundallStrack::go(const ScGeom& geom, FrictPhys& phys
     } else {
         out.torque1 = geom.branch1.cross(force);
         out.torque2 = -geom.branch2.cross(force);
+    }
+    if (rolling) {
+        if (un >= 0)
+            applyRollingResistance(*rolling, rot, isNew, geom.normal, b1, b2, dt, phys.normalForce.norm(), out);
+        else  // kept by neverErase without touching: no moment either
+            rolling->momentBend = rolling->momentTwist = Vector3r::Zero();
     }
     return true;
 }

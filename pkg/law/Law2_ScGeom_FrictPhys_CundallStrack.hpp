@@ -22,17 +22,12 @@
 //   the Coulomb cap uses that |Fn|; if the elastic shear did not slip, -cs vt is added to the force
 //   (not to the shear history). With cn = cs = 0 this branch is never entered.
 #include "geom/ScGeom.hpp"
+#include "law/ContactForces.hpp"
 #include "law/FrictPhys.hpp"
+#include "law/RollingResistance.hpp"
 #include "law/ShearKinematics.hpp"
 
 namespace pe {
-
-// What one contact does to its two bodies this step.
-struct ContactForces {
-    Vector3r force2 = Vector3r::Zero();   // on body 2 [force]; body 1 gets -force2
-    Vector3r torque1 = Vector3r::Zero();  // on body 1 about its centroid [force*length]
-    Vector3r torque2 = Vector3r::Zero();  // on body 2 about its centroid [force*length]
-};
 
 struct Law2_ScGeom_FrictPhys_CundallStrack {
     bool neverErase = false;      // keep contacts whose depth went negative (with zero forces)
@@ -46,9 +41,11 @@ struct Law2_ScGeom_FrictPhys_CundallStrack {
     //   starts from zero and phys.normal is not read); kin: how the contact velocity is computed
     //   (SphereRadii reproduces YADE's spheres, walls, boxes hit from inside; BranchVectors facets, boxes
     //   from outside and any non-sphere).
+    // rolling: optional rolling/twisting resistance state of this contact (RollingResistance.hpp).
     // Returns false when the contact is lost and must be erased (out is then untouched).
     bool go(const ScGeom& geom, FrictPhys& phys, const BodyVelocity& b1, const BodyVelocity& b2,
-            const Vector3r& shiftVel, Real dt, bool isNew, ContactKinematics kin, ContactForces& out) const;
+            const Vector3r& shiftVel, Real dt, bool isNew, ContactKinematics kin, ContactForces& out,
+            RollingResistance* rolling = nullptr) const;
 };
 
 } // namespace pe

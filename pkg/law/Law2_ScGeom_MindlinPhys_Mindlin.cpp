@@ -6,7 +6,7 @@ namespace pe {
 
 bool Law2_ScGeom_MindlinPhys_Mindlin::go(const ScGeom& geom, MindlinPhys& phys, const BodyVelocity& b1,
                                          const BodyVelocity& b2, const Vector3r& shiftVel, Real dt, bool isNew,
-                                         ContactKinematics kin, ContactForces& out) const {
+                                         ContactKinematics kin, ContactForces& out, RollingResistance* rolling) const {
     // ScGeom::precompute (run by YADE's Ig2 before the law, whatever the law then does).
     const ShearRotation rot = shearRotation(phys.normal, geom.normal, b1, b2, dt, isNew);
     phys.normal = geom.normal;
@@ -71,6 +71,7 @@ bool Law2_ScGeom_MindlinPhys_Mindlin::go(const ScGeom& geom, MindlinPhys& phys, 
         out.torque1 = geom.branch1.cross(force);
         out.torque2 = -geom.branch2.cross(force);
     }
+    if (rolling) applyRollingResistance(*rolling, rot, isNew, geom.normal, b1, b2, dt, phys.normalForce.norm(), out);
     return true;
 }
 

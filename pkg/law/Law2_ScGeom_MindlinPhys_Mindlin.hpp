@@ -10,10 +10,12 @@
 //   Coulomb with |normalForce|: sliding scales shearElastic back and the shear force is shearElastic,
 //     otherwise shearForce = shearElastic - cs vt;
 //   force on body 1: -normalForce - shearForce; torques from the branch vectors (YADE's
-//     applyForceAtContactPoint; YADE uses (r_i - depth/2) n instead in periodic cells: sphericalBodies).
+//     applyForceAtContactPoint; YADE uses (r_i - depth/2) n instead in periodic cells: sphericalBodies);
+//   then the optional moments (RollingResistance.hpp, YADE's includeMoment).
 #include "geom/ScGeom.hpp"
-#include "law/Law2_ScGeom_FrictPhys_CundallStrack.hpp"
+#include "law/ContactForces.hpp"
 #include "law/MindlinPhys.hpp"
+#include "law/RollingResistance.hpp"
 #include "law/ShearKinematics.hpp"
 
 namespace pe {
@@ -24,7 +26,8 @@ struct Law2_ScGeom_MindlinPhys_Mindlin {
 
     // Arguments as Law2_ScGeom_FrictPhys_CundallStrack::go.
     bool go(const ScGeom& geom, MindlinPhys& phys, const BodyVelocity& b1, const BodyVelocity& b2,
-            const Vector3r& shiftVel, Real dt, bool isNew, ContactKinematics kin, ContactForces& out) const;
+            const Vector3r& shiftVel, Real dt, bool isNew, ContactKinematics kin, ContactForces& out,
+            RollingResistance* rolling = nullptr) const;
 };
 
 } // namespace pe

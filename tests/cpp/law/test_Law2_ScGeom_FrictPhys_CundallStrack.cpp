@@ -293,3 +293,39 @@ TEST(Law2_ScGeom_FrictPhys_CundallStrack, ViscousDampingNeverAttractsAndDissipat
     EXPECT_LT(e3, f3 + 0.1);
     EXPECT_LT(e3, e1);
 }
+
+TEST(Law2_ScGeom_FrictPhys_CundallStrack, RollingResistanceElasticThenCapped) {
+    const Real dt = 1e-6;
+    for (const Vector3r& w : {Vector3r(3, 0, 0), Vector3r(0, 0, 4)}) {  // pure bending, pure twist
+        Pair p{Vector3r(0, 0, 0), Vector3r(0, 0, 0.199), 0.1, 0.1, {}, {}, makePhys(0.1, 0.1)};
+        RollingResistance roll = rollingResistance(2.0, 1.0, 0.001, 0.1, 0.1);
+        EXPECT_DOUBLE_EQ(roll.maxBendPl, 0.001 * 0.1);
+        p.b2.angVel = w;
+        ContactForces plain;
+        for (int i = 0; i < 10; ++i) {
+            const ScGeom g = sphereSphereGeom(p.x1, p.r1, p.x2, p.r2);
+            FrictPhys copy = p.phys;
+            ASSERT_TRUE(p.law.go(g, copy, p.b1, p.b2, zero, dt, i == 0, p.kin, plain));
+            ASSERT_TRUE(p.law.go(g, p.phys, p.b1, p.b2, zero, dt, i == 0, p.kin, p.out, &roll));
+        }
+        // Elastic: M = -k theta on body 2, theta = (w2 - w1) t split along and across the normal (+z).
+        const Vector3r bend(w.x(), w.y(), 0), twist(0, 0, w.z());
+        EXPECT_LT((roll.momentBend + 2.0 * bend * 10 * dt).norm(), 1e-12 * (w.norm() * 20 * dt));
+        EXPECT_LT((roll.momentTwist + 1.0 * twist * 10 * dt).norm(), 1e-12 * (w.norm() * 20 * dt));
+        const Vector3r M = roll.momentBend + roll.momentTwist;
+        EXPECT_LT((p.out.torque2 - plain.torque2 - M).norm(), 1e-12 * M.norm());
+        EXPECT_LT((p.out.torque1 - plain.torque1 + M).norm(), 1e-12 * M.norm());
+        EXPECT_EQ(p.out.force2, plain.force2);
+        // Keep turning: the bending moment stops at maxBendPl |Fn| (0.13 N m), the twist goes on.
+        for (int i = 0; i < 100000; ++i) {
+            const ScGeom g = sphereSphereGeom(p.x1, p.r1, p.x2, p.r2);
+            ASSERT_TRUE(p.law.go(g, p.phys, p.b1, p.b2, zero, dt, false, p.kin, p.out, &roll));
+        }
+        const Real cap = roll.maxBendPl * p.phys.normalForce.norm();
+        if (w.x() != 0) {
+            EXPECT_NEAR(roll.momentBend.norm(), cap, 1e-12 * cap);
+        }
+        EXPECT_LT((roll.momentTwist + 1.0 * twist * 100010 * dt).norm(), 1e-9 * (1 + roll.momentTwist.norm()));
+        EXPECT_GT(1.0 * 4 * 100010 * dt, cap);  // the twist did pass the bending cap
+    }
+}

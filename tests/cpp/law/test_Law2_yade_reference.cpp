@@ -1,7 +1,7 @@
 // Law2 and Ip2 against trajectories computed by YADE 2023.02a itself (data/gen_yade_reference.py):
 // sphere-sphere, wall-sphere and facet-sphere oblique impacts with spin, normal rotation, twist, slip,
 // stick and contact loss, with YADE's default functors, and the sphere-sphere impact under
-// Hertz-Mindlin without and with damping.
+// Hertz-Mindlin without and with damping and with rolling/twisting moments.
 //  Replay: each step the law gets YADE's own body states; forces, torques, shear force and the
 //          create / lose decisions must match YADE's to rounding.
 //  Trajectory: the pair is integrated here from YADE's initial state with NewtonIntegrator's leapfrog
@@ -17,6 +17,7 @@
 #include <cmath>
 #include <gtest/gtest.h>
 #include <iostream>
+#include <limits>
 
 namespace {
 struct YadeStep {
@@ -36,7 +37,7 @@ using namespace pe;
 namespace {
 
 enum class Kind { SphereSphere, WallSphere, FacetSphere };
-enum class LawKind { CundallStrack, Mindlin, MindlinDamped };
+enum class LawKind { CundallStrack, Mindlin, MindlinDamped, MindlinMoment };
 
 struct Case {
     const char* name;
@@ -64,7 +65,8 @@ const Case cases[] = {PE_CASE(sphereSphere, Kind::SphereSphere, LawKind::Cundall
                       PE_CASE(wallSphere, Kind::WallSphere, LawKind::CundallStrack),
                       PE_CASE(facetSphere, Kind::FacetSphere, LawKind::CundallStrack),
                       PE_CASE(mindlinSphereSphere, Kind::SphereSphere, LawKind::Mindlin),
-                      PE_CASE(mindlinDampedSphereSphere, Kind::SphereSphere, LawKind::MindlinDamped)};
+                      PE_CASE(mindlinDampedSphereSphere, Kind::SphereSphere, LawKind::MindlinDamped),
+                      PE_CASE(mindlinMomentSphereSphere, Kind::SphereSphere, LawKind::MindlinMoment)};
 
 Vector3r v(const double* a) { return Vector3r(a[0], a[1], a[2]); }
 
@@ -101,6 +103,8 @@ struct Contact {
     Law2_ScGeom_MindlinPhys_Mindlin mindlin{};
     FrictPhys phys{};
     MindlinPhys mphys{};
+    RollingResistance rolling{};
+    int rollingCapped = 0;  // steps with the bending moment at its plastic limit
     bool real = false;
     bool isNew = false, lost = false;
     ScGeom geom{};
@@ -132,8 +136,15 @@ struct Contact {
                 mphys = Ip2_FrictMat_FrictMat_MindlinPhys::go(c.mat1, c.mat2, r.radius1, r.radius2);
                 // The generator's Ip2_FrictMat_FrictMat_MindlinPhys(betan=0.3, betas=0.2).
                 if (c.law == LawKind::MindlinDamped) setMindlinDamping(mphys, c.mass1, c.mass2, 0.3, 0.2);
+                // Ip2_FrictMat_FrictMat_MindlinPhys(krot=10, ktwist=5, eta=0.1), includeMoment.
+                if (c.law == LawKind::MindlinMoment) rolling = rollingResistance(10, 5, 0.1, r.radius1, r.radius2);
             }
-            real = mindlin.go(geom, mphys, b1, b2, Vector3r::Zero(), c.dt, isNew, kinematics(c), out);
+            const bool moments = c.law == LawKind::MindlinMoment;
+            real = mindlin.go(geom, mphys, b1, b2, Vector3r::Zero(), c.dt, isNew, kinematics(c), out,
+                              moments ? &rolling : nullptr);
+            if (moments && real &&
+                rolling.momentBend.norm() >= (1 - 1e-12) * rolling.maxBendPl * mphys.normalForce.norm())
+                ++rollingCapped;
         }
         lost = !real;
         if (lost) out = ContactForces{};
@@ -168,9 +179,12 @@ TEST(Law2_YadeReference, ReplayMatchesYadeStepByStep) {
             EXPECT_EQ(ct.radius1(), s.refR1) << c.name;
             EXPECT_EQ(ct.radius2(), s.refR2) << c.name;
             // Hertz stiffnesses go with sqrt(depth); depth = r1 + r2 - |x2 - x1| carries the rounding of
-            // |x2 - x1| (YADE's Eigen may sum the squares in another order), 1e-13 of depth here.
-            EXPECT_NEAR(ct.kn(), s.kn, 1e-12 * s.kn) << c.name << " step " << s.iter;
-            EXPECT_NEAR(ct.ks(), s.ks, 1e-12 * s.ks) << c.name << " step " << s.iter;
+            // |x2 - x1| (YADE's Eigen may sum the squares in another order): a few ulps of the distance,
+            // relative error 1/2 of that over depth in sqrt(depth).
+            const double dDepth = 4 * std::numeric_limits<double>::epsilon() * (c.radius1 + c.radius2);
+            const double relK = 1e-14 + 0.5 * dDepth / std::max(s.pen, 1e-300);
+            EXPECT_NEAR(ct.kn(), s.kn, relK * s.kn) << c.name << " step " << s.iter;
+            EXPECT_NEAR(ct.ks(), s.ks, relK * s.ks) << c.name << " step " << s.iter;
             EXPECT_DOUBLE_EQ(ct.tanPhi(), s.tanPhi) << c.name;
             EXPECT_NEAR(ct.geom.penetrationDepth, s.pen, 1e-15) << c.name << " step " << s.iter;
             EXPECT_LT((ct.geom.normal - v(s.normal)).norm(), 1e-15) << c.name << " step " << s.iter;
@@ -190,6 +204,10 @@ TEST(Law2_YadeReference, ReplayMatchesYadeStepByStep) {
                   << " force " << errF << " torque " << errT << " shear " << errShear << " shearInc " << errInc
                   << "\n";
         EXPECT_GT(realSteps, 100) << c.name;
+        if (c.law == LawKind::MindlinMoment) {
+            EXPECT_GT(ct.rollingCapped, 5) << "the rolling limit was not exercised";
+            EXPECT_LT(ct.rollingCapped, realSteps - 5) << "the elastic rolling was not exercised";
+        }
         EXPECT_GT(slipSteps, 5) << c.name << ": the Coulomb cap was not exercised";
         EXPECT_GT(stickSteps, 5) << c.name << ": the elastic shear was not exercised";
         EXPECT_LT(errF, 1e-13) << c.name;

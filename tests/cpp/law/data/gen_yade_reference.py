@@ -10,7 +10,8 @@ YADE's default functors (Ig2 avoidGranularRatcheting/noRatch true, Law2 spherica
   wallSphere   : spinning sphere hitting a fixed Wall obliquely
   facetSphere  : spinning sphere hitting a fixed Facet obliquely (kinematics from branch vectors)
   mindlin*     : the sphereSphere impact with Ip2_FrictMat_FrictMat_MindlinPhys and
-                 Law2_ScGeom_MindlinPhys_Mindlin, without and with damping (betan 0.3, betas 0.2)
+                 Law2_ScGeom_MindlinPhys_Mindlin, without and with damping (betan 0.3, betas 0.2), and
+                 with moments (krot 10, ktwist 5, eta 0.1, includeMoment)
 For every step of the contact's life (and three free steps either side) the states the InteractionLoop
 sees (positions, velocities) and what it produced (ScGeom, IPhys, O.forces) are recorded.
 """
@@ -155,6 +156,9 @@ if __name__ == '__main__':
                     Law2_ScGeom_MindlinPhys_Mindlin()))
     text.append(run('mindlinDampedSphereSphere', stiff, 400, 1e-5,
                     Ip2_FrictMat_FrictMat_MindlinPhys(betan=0.3, betas=0.2), Law2_ScGeom_MindlinPhys_Mindlin()))
+    text.append(run('mindlinMomentSphereSphere', stiff, 300, 1e-5,
+                    Ip2_FrictMat_FrictMat_MindlinPhys(krot=10, ktwist=5, eta=0.1),
+                    Law2_ScGeom_MindlinPhys_Mindlin(includeMoment=True)))
     path = os.path.join(os.path.dirname(os.path.abspath(__file__)), 'yade_reference.inc')
     with open(path, 'w') as f:
         f.write('\n'.join(text))
