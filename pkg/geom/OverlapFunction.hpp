@@ -33,6 +33,7 @@ struct OverlapPoint {
     Vector3r s2local;    // the same in body 2's frame [length]
     Vector3r D1sq, D2sq; // squared octant semi-axes at the two support points [length^2]
     Real h1, h2;         // support functions [length]
+    Real inv1, inv2;     // 1/h1, 1/h2 [1/length]
     int oct1, oct2;      // octants used (PolyEllipsoid::octant numbering)
 
     // grad g = s1 - s2 - d: the vector from body 2's touching point to body 1's.
@@ -56,11 +57,13 @@ inline void evaluateOverlap(const OverlapProblem& p, const Vector3r& n, OverlapP
     detail::octantSquared(p.shape1->semiAxes(), n, pt.D1sq, pt.oct1);
     // h = |D n| = sqrt(n^T D^2 n), s = D^2 n / h.
     pt.h1 = std::sqrt(pt.D1sq.dot(n.cwiseProduct(n)));
-    pt.s1 = pt.D1sq.cwiseProduct(n) / pt.h1;
+    pt.inv1 = 1 / pt.h1;
+    pt.s1 = pt.D1sq.cwiseProduct(n) * pt.inv1;
     const Vector3r u2 = -(p.R.transpose() * n);
     detail::octantSquared(p.shape2->semiAxes(), u2, pt.D2sq, pt.oct2);
     pt.h2 = std::sqrt(pt.D2sq.dot(u2.cwiseProduct(u2)));
-    pt.s2local = pt.D2sq.cwiseProduct(u2) / pt.h2;
+    pt.inv2 = 1 / pt.h2;
+    pt.s2local = pt.D2sq.cwiseProduct(u2) * pt.inv2;
     pt.s2 = p.R * pt.s2local;
     pt.g = pt.h1 + pt.h2 - n.dot(p.d);
 }
@@ -83,7 +86,7 @@ inline Eigen::Matrix2d overlapHessian(const OverlapProblem& p, const OverlapPoin
     const Vector3r b1 = p.R.transpose() * t1, b2 = p.R.transpose() * t2;
     const Real a1 = pt.s1.dot(t1), a2 = pt.s1.dot(t2);
     const Real e1 = pt.s2.dot(t1), e2 = pt.s2.dot(t2);
-    const Real i1 = 1 / pt.h1, i2 = 1 / pt.h2;
+    const Real i1 = pt.inv1, i2 = pt.inv2;
     Eigen::Matrix2d H;
     H(0, 0) = (pt.D1sq.dot(t1.cwiseProduct(t1)) - a1 * a1) * i1 + (pt.D2sq.dot(b1.cwiseProduct(b1)) - e1 * e1) * i2 - pt.g;
     H(1, 1) = (pt.D1sq.dot(t2.cwiseProduct(t2)) - a2 * a2) * i1 + (pt.D2sq.dot(b2.cwiseProduct(b2)) - e2 * e2) * i2 - pt.g;

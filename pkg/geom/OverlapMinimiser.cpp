@@ -41,7 +41,8 @@ OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const Vector3r& 
 
         // Closed-form eigenvalues of the symmetric 2x2 Hessian.
         const Real mean = 0.5 * (H(0, 0) + H(1, 1));
-        const Real rad = std::hypot(0.5 * (H(0, 0) - H(1, 1)), H(0, 1));
+        const Real half = 0.5 * (H(0, 0) - H(1, 1));
+        const Real rad = std::sqrt(half * half + H(0, 1) * H(0, 1)); // (std::hypot is slow)
         const Real lMax = mean + rad, lMin = mean - rad;
         const Real lAbsMax = std::max(std::abs(lMax), std::abs(lMin));
         const bool pd = lMin > 0;
@@ -60,17 +61,18 @@ OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const Vector3r& 
             const Eigen::Vector2d v2(-v1[1], v1[0]);
             x = -v1 * (v1.dot(gt) / std::max(std::abs(lMax), floorL)) - v2 * (v2.dot(gt) / std::max(std::abs(lMin), floorL));
         }
-        Real xn = x.norm();
+        // Squared lengths throughout: no square roots on the hot path.
+        Real xn2 = x.squaredNorm();
         // Depth moves by at most (1/2) lambda |x|^2 in a step; sqrt(tol) more caps the normal error
         // (~ |x|^2 after a quadratic step) at the tolerance too.
-        const Real stepTol = std::min(std::sqrt(2 * prm.depthTolerance / std::max(lAbsMax, std::numeric_limits<Real>::min())),
-                                      std::sqrt(prm.depthTolerance / (r.pt.h1 + r.pt.h2)));
+        const Real stepTol2 = std::min(2 * prm.depthTolerance / std::max(lAbsMax, std::numeric_limits<Real>::min()),
+                                       prm.depthTolerance / (r.pt.h1 + r.pt.h2));
         // Where the decrease Newton predicts is below what g's rounding resolves (ill-conditioned, e.g. a
         // sharp rim in one direction), a line search on g cannot judge the step but the gradient, a
         // difference of support points, is still exact enough for Newton: take the step unjudged.
         const Real gScale = r.pt.h1 + r.pt.h2 + std::abs(r.pt.n.dot(p.d));
         const bool roundingFloor = -0.5 * gt.dot(x) <= 64 * std::numeric_limits<Real>::epsilon() * gScale;
-        if (pd && (xn <= stepTol || roundingFloor)) {
+        if (pd && (xn2 <= stepTol2 || roundingFloor)) {
             // Final step: taken without a line search, whose test would sit at rounding level here.
             evaluateOverlap(p, retract(r.pt.n, t1, t2, x), trial);
             ++r.evaluations;
@@ -81,13 +83,13 @@ OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const Vector3r& 
                 return r;
             }
             // Below 1e-3 of the bound the octant may flip at will: the minimum is on a principal plane.
-            if (xn <= stepTol && (sameOctants || xn <= 1e-3 * stepTol)) {
+            if (xn2 <= stepTol2 && (sameOctants || xn2 <= 1e-6 * stepTol2)) {
                 r.status = signStatus(r.pt.g);
                 return r;
             }
             continue;
         }
-        if (!pd && xn <= 1e-3 * stepTol) {
+        if (!pd && xn2 <= 1e-6 * stepTol2) {
             // Stationary but not a minimum (a saddle or maximum of g): leave along negative curvature.
             if (!(lMin < 0)) {
                 r.status = signStatus(r.pt.g);
@@ -99,9 +101,9 @@ OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const Vector3r& 
             if (vMin.squaredNorm() == 0) vMin = Eigen::Vector2d(1, 0);
             x = 0.1 * vMin.normalized();
             if (gt.dot(x) > 0) x = -x;
-            xn = x.norm();
+            xn2 = x.squaredNorm();
         }
-        if (xn > maxStep) x *= maxStep / xn;
+        if (xn2 > maxStep * maxStep) x *= maxStep / std::sqrt(xn2);
         const Real slope = gt.dot(x); // < 0: x is a descent direction for both branches above
         Real alpha = 1;
         bool accepted = false;
