@@ -1,5 +1,6 @@
 #include "python/Exports.hpp"
 #include "law/Ip2_FrictMat_FrictMat_FrictPhys.hpp"
+#include "law/Ip2_FrictMat_FrictMat_MindlinPhys.hpp"
 #include "law/Law2_ScGeom_FrictPhys_CundallStrack.hpp"
 #include "python/Checks.hpp"
 
@@ -38,6 +39,18 @@ bp::tuple ip2FrictPhys(Real young1, Real poisson1, Real frictionAngle1, Real you
                        Real frictionAngle2, Real radius1, Real radius2) {
     const FrictPhys p = makePhys(young1, poisson1, frictionAngle1, young2, poisson2, frictionAngle2, radius1, radius2);
     return bp::make_tuple(p.kn, p.ks, p.tangensOfFrictionAngle);
+}
+
+bp::tuple ip2MindlinPhys(Real young1, Real poisson1, Real frictionAngle1, Real young2, Real poisson2,
+                         Real frictionAngle2, Real radius1, Real radius2) {
+    const FrictMat m1{young1, poisson1, frictionAngle1}, m2{young2, poisson2, frictionAngle2};
+    checkFrictMat(m1, "material1");
+    checkFrictMat(m2, "material2");
+    if (poisson1 >= 1) throw std::invalid_argument("material1.poisson must be < 1 for Hertz-Mindlin");
+    if (poisson2 >= 1) throw std::invalid_argument("material2.poisson must be < 1 for Hertz-Mindlin");
+    checkRadii(radius1, radius2);
+    const MindlinPhys p = Ip2_FrictMat_FrictMat_MindlinPhys::go(m1, m2, radius1, radius2);
+    return bp::make_tuple(p.kno, p.kso, p.tangensOfFrictionAngle);
 }
 
 // One contact under Law2_ScGeom_FrictPhys_CundallStrack, stepped from Python (tests, small checks).
@@ -115,6 +128,11 @@ void exportLaw() {
             "(YADE's ScGeom.refR1, refR2 [m]; a zero radius borrows the other): kn = 2 E1 R1 E2 R2 / "
             "(E1 R1 + E2 R2) [N/m], ks the same with E_i nu_i, tanPhi = tan(min(frictionAngle1, "
             "frictionAngle2)). Both poisson 0 gives ks = 0 (YADE: NaN). ValueError names a bad argument.");
+    bp::def("ip2MindlinPhys", &ip2MindlinPhys, matArgs,
+            "(kno, kso, tanPhi) of YADE's Ip2_FrictMat_FrictMat_MindlinPhys: Fn = kno depth^1.5 [N/m^1.5], "
+            "ks = kso depth^0.5, kno = 4/3 E* sqrt(R), kso = 8 sqrt(R) G*, with 1/E* = (1 - nu1^2)/E1 + "
+            "(1 - nu2^2)/E2, 1/G* = (2 - nu1)/G1 + (2 - nu2)/G2, R = R1 R2 / (R1 + R2); poisson is a true "
+            "Poisson ratio here (< 1).");
     bp::class_<PyFrictContact, std::shared_ptr<PyFrictContact>>(
         "FrictContact",
         "One contact under YADE's Law2_ScGeom_FrictPhys_CundallStrack, stepped by hand: made by "

@@ -81,6 +81,22 @@ def test_ip2_matches_yade_for_wall_facet_and_box_radii():
     assert set(seen) == {'Wall', 'Facet', 'Box'}
 
 
+@pytest.mark.parametrize('a,b', [(0, 1), (1, 0), (2, 3)])
+def test_ip2_mindlin_matches_yade(a, b):
+    scene()
+    O.engines[2].physDispatcher.functors = [wrapper.Ip2_FrictMat_FrictMat_MindlinPhys()]
+    O.engines[2].lawDispatcher.functors = [wrapper.Law2_ScGeom_MindlinPhys_Mindlin()]
+    m1, m2 = mat(*MATS[a]), mat(*MATS[b])
+    O.bodies.append(utils.sphere((0, 0, 0), 0.05, material=m1))
+    O.bodies.append(utils.sphere((0.079, 0.002, -0.001), 0.03, material=m2))
+    O.step()
+    i = O.interactions[0, 1]
+    kno, kso, tanPhi = pe.ip2MindlinPhys(*MATS[a], *MATS[b], i.geom.refR1, i.geom.refR2)
+    assert kno == pytest.approx(i.phys.kno, rel=1e-15)
+    assert kso == pytest.approx(i.phys.kso, rel=1e-15)
+    assert tanPhi == i.phys.tangensOfFrictionAngle
+
+
 def sphereGeom(x1, r1, x2, r2):
     n = x2 - x1
     d = n.norm()
