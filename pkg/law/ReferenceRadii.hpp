@@ -12,9 +12,12 @@
 //
 // A poly-ellipsoid with all six semi-axes equal to r must use these with r its radius to reproduce
 // YADE's sphere numbers. For a general poly-ellipsoid the recommended radius is its volume-equivalent
-// radius (constant, orientation-free, exact in the sphere limit); the support-plane distance
-// n . (contact point - centroid) + depth/2 at contact creation is also exact in the sphere limit but
-// freezes whatever orientation the pair met with.
+// radius (constant, orientation-free, exact in the sphere limit); the support-plane distances
+// branch1 . n + depth/2 and -branch2 . n + depth/2 at contact creation are also exact in the sphere limit
+// but freeze whatever orientation the pair met with. Either way, give non-spheres BranchVectors
+// kinematics and sphericalBodies = false: the radii then only set the stiffness.
+// Also from YADE's Law2 (pkg/dem/ElasticContactLaw.cpp): sphericalBodies = true uses these radii as
+// torque lever arms in periodic and non-periodic scenes alike.
 #include "shape/PolyEllipsoid.hpp"
 
 namespace pe {
