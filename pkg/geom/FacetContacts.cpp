@@ -38,7 +38,7 @@ void selectFacetContacts(const FacetContactRef* c, int count, bool* keep, Real t
                 if (j == i) continue;
                 const Facet& fj = *c[j].facet;
                 if (c[j].feature.type == FacetFeature::Face && hasEdge(fj, a, b, tol)) keep[i] = false;
-                if (j < i && keep[j] && c[j].feature.type == FacetFeature::Edge) {
+                if (c[j].feature.type == FacetFeature::Edge && (c[j].depth > c[i].depth || (c[j].depth == c[i].depth && j < i))) {
                     const int kj = c[j].feature.index;
                     const Vector3r &aj = fj.v[kj], &bj = fj.v[(kj + 1) % 3];
                     if ((same(a, aj, tol) && same(b, bj, tol)) || (same(a, bj, tol) && same(b, aj, tol)))
@@ -61,7 +61,8 @@ void selectFacetContacts(const FacetContactRef* c, int count, bool* keep, Real t
                     if (same(fj.v[kj], p, tol) || same(fj.v[(kj + 1) % 3], p, tol)) keep[i] = false;
                     break;
                 case FacetFeature::Vertex:
-                    if (j < i && keep[j] && same(fj.v[kj], p, tol)) keep[i] = false;
+                    if ((c[j].depth > c[i].depth || (c[j].depth == c[i].depth && j < i)) && same(fj.v[kj], p, tol))
+                        keep[i] = false;
                     break;
                 }
             }

@@ -10,7 +10,9 @@
 //   1. an edge contact is dropped if a facet that has that edge has a face contact;
 //   2. a vertex contact is dropped if a facet that has that vertex has a face contact, or there is an
 //      edge contact on an edge ending at that vertex;
-//   3. of several edge contacts on one edge, or vertex contacts on one vertex, the first is kept;
+//   3. of several edge contacts on one edge, or vertex contacts on one vertex, the deepest is kept
+//      (the first of equals): where the facet under the deepest point reports the shared edge by
+//      rounding (deepest point on it) its neighbour's edge contact is the shallower one;
 //   4. of two face contacts on facets sharing an edge with parallel normals (coplanar neighbours,
 //      deepest point on the shared edge) the first is kept.
 // On a flat mesh this leaves exactly one contact whose depth and normal are those of the plane, so
@@ -33,6 +35,7 @@ struct FacetContactRef {
     const Facet* facet;   // the facet's geometry (global vertices)
     FacetFeature feature; // as returned by Ig2_Facet_PolyEllipsoid_ScGeom
     Vector3r normal;      // the contact's unit normal
+    Real depth;           // its penetrationDepth [length]
 };
 
 // keep[i] is set to whether contact i of one particle survives the rule above. O(count^2), no

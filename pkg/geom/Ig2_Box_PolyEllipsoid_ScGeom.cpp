@@ -48,6 +48,7 @@ bool Ig2_Box_PolyEllipsoid_ScGeom::go(const Box& box, const PolyEllipsoid& shape
     // Faces: n = sigma a_i, m = -R^T n = -sigma M col i.
     Real best = INFINITY;
     Vector3r bestM = Vector3r::UnitX();
+    int faceAxis = 0, faceSign = 1;
     for (int i = 0; i < 3; ++i)
         for (int sg = -1; sg <= 1; sg += 2) {
             const Vector3r m = -sg * M.col(i);
@@ -55,10 +56,18 @@ bool Ig2_Box_PolyEllipsoid_ScGeom::go(const Box& box, const PolyEllipsoid& shape
             if (g < best) {
                 best = g;
                 bestM = m;
+                faceAxis = i;
+                faceSign = sg;
             }
         }
-    // Any particle point bounds g from below: z = the best face's deepest point, box frame.
+    const Real faceBest = best;
+    // Any particle point bounds g from below: z = the best face's deepest point, box frame. Along
+    // that face's axis the bound's coefficient is the face value itself (h(m) = m.s(m)); using it
+    // exactly lets the cones next to a face contact be pruned despite rounding.
     const Vector3r z = y + M.transpose() * shape.support(bestM);
+    auto exactFace = [&](Vector3r& w, const Vector3r& signs) {
+        if (signs[faceAxis] == faceSign) w[faceAxis] = faceBest;
+    };
     bool converged = true;
     int iterations = 0;
 
@@ -71,6 +80,10 @@ bool Ig2_Box_PolyEllipsoid_ScGeom::go(const Box& box, const PolyEllipsoid& shape
                 w[k] = 0;
                 w[j] = E[j] - sj * z[j];
                 w[l] = E[l] - sl * z[l];
+                Vector3r signs = Vector3r::Zero();
+                signs[j] = sj;
+                signs[l] = sl;
+                exactFace(w, signs);
                 const bool mask[3] = {k != 0, k != 1, k != 2};
                 if (coneMin(w, mask) >= best) continue;
                 Vector3r p = Vector3r::Zero();
@@ -79,12 +92,8 @@ bool Ig2_Box_PolyEllipsoid_ScGeom::go(const Box& box, const PolyEllipsoid& shape
                 const Vector3r x = M * (p - y); // an edge point, shape frame
                 // n(theta) = cos sj a_j + sin sl a_l, theta in [0, pi/2]; m = -M n.
                 const Vector3r u = -sj * M.col(j), v = -sl * M.col(l);
-                const Vector3r mr = radialNormal(shape, x - x.dot(M.col(k)) * M.col(k), u + v);
-                Real th0 = std::atan2(mr.dot(v), mr.dot(u));
-                th0 = std::clamp(th0, 0.0, M_PI / 2);
-                const SupportGap s = minimizeSupportGapOnCircle(shape, x, u, v, th0);
+                const SupportGap s = minimizeSupportGapOnArc(shape, x, u, v, 0, M_PI / 2);
                 iterations += s.iterations;
-                if (s.theta < 0 || s.theta > M_PI / 2) continue;
                 converged = converged && s.converged;
                 if (s.phi < best) {
                     best = s.phi;
@@ -95,15 +104,33 @@ bool Ig2_Box_PolyEllipsoid_ScGeom::go(const Box& box, const PolyEllipsoid& shape
     // Corners: n in the octant sigma, i.e. sigma_i (M^T m)_i <= 0.
     for (int c = 0; c < 8; ++c) {
         const Vector3r sg(c & 1 ? -1 : 1, c & 2 ? -1 : 1, c & 4 ? -1 : 1);
-        const Vector3r w = E - sg.cwiseProduct(z);
+        Vector3r w = E - sg.cwiseProduct(z);
+        exactFace(w, sg);
         const bool mask[3] = {true, true, true};
         if (coneMin(w, mask) >= best) continue;
         const Vector3r p = sg.cwiseProduct(E);
         const Vector3r x = M * (p - y);
-        const SupportGap s = minimizeSupportGap(shape, x, radialNormal(shape, x, -(M * sg)));
+        // The cone sigma_i n.a_i >= 0 in the shape frame: c_i.m >= 0, c_i = -sigma_i M col i.
+        const Vector3r cone[3] = {-sg[0] * M.col(0), -sg[1] * M.col(1), -sg[2] * M.col(2)};
+        // Start from the least of the radial normal (if in the cone) and a grid over the cone: with
+        // the corner inside the particle phi may have several minima, and only the cone's count.
+        Vector3r m0 = radialNormal(shape, x, -(M * sg));
+        Real phi0 = INFINITY;
+        if (cone[0].dot(m0) > 0 && cone[1].dot(m0) > 0 && cone[2].dot(m0) > 0) phi0 = shape.supportFunction(m0) - m0.dot(x);
+        // Barycentric grid over the octant's spherical triangle, pulled just inside its edges.
+        for (int a = 0; a <= 4; ++a)
+            for (int b2 = 0; a + b2 <= 4; ++b2) {
+                const Vector3r wgt = Vector3r(a, b2, 4 - a - b2).cwiseMax(0.1);
+                const Vector3r mg = -(M * sg.cwiseProduct(wgt)).normalized();
+                const Real pg = shape.supportFunction(mg) - mg.dot(x);
+                if (pg < phi0) {
+                    phi0 = pg;
+                    m0 = mg;
+                }
+            }
+        const SupportGap s = minimizeSupportGap(shape, x, m0, cone, 3);
         iterations += s.iterations;
-        const Vector3r nb = -(M.transpose() * s.m); // normal, box frame
-        if ((sg.cwiseProduct(nb).array() < 0).any()) continue;
+        // A boundary point is still in the closed cone: its value is g's (an edge's), valid.
         converged = converged && s.converged;
         if (s.phi < best) {
             best = s.phi;

@@ -57,6 +57,10 @@ bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& face
         best = gDown;
         bestM = mDown;
     }
+    // The lower bounds' normal coefficients N.(p - zUp) and -N.(p - zDown) are the face values less
+    // r (h(m) = m.s(m)); taken exactly so that cones next to a face contact are pruned despite
+    // rounding.
+    const Real nUp = gUp - r, nDown = gDown - r;
     bool converged = true;
     int iterations = 0;
 
@@ -71,19 +75,15 @@ bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& face
     for (int k = 0; k < 3; ++k) {
         const Vector3r& a = V[k];
         const Vector3r wU = a - zUp, wD = a - zDown;
-        const Real lb = r + std::min(arcMin(N.dot(wU), t[k].dot(wU), 0, M_PI / 2),
-                                     arcMin(N.dot(wD), t[k].dot(wD), M_PI / 2, M_PI));
+        const Real lb = r + std::min(arcMin(nUp, t[k].dot(wU), 0, M_PI / 2), arcMin(-nDown, t[k].dot(wD), M_PI / 2, M_PI));
         if (lb >= best) continue;
         const Vector3r x = Rt * (a - c);
-        const Vector3r e = Rt * (V[(k + 1) % 3] - a).normalized();
         const Vector3r u = -(Rt * N), w = -(Rt * t[k]);
-        const Vector3r mr = radialNormal(shape, x - x.dot(e) * e, w);
-        const Real th0 = std::clamp(std::atan2(mr.dot(w), mr.dot(u)), 0.0, M_PI);
-        const SupportGap s = minimizeSupportGapOnCircle(shape, x, u, w, th0);
+        const SupportGap s = minimizeSupportGapOnArc(shape, x, u, w, 0, M_PI);
         iterations += s.iterations;
-        if (s.theta < 0 || s.theta > M_PI) continue;
         converged = converged && s.converged;
-        if (r + s.phi < best) {
+        // At an end of the arc the value is a face's, already counted: not an edge contact.
+        if (r + s.phi < best && s.theta > 0 && s.theta < M_PI) {
             best = r + s.phi;
             bestM = s.m;
             feat = {FacetFeature::Edge, k};
@@ -97,14 +97,15 @@ bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& face
         if (tp.dot(tb) < 0) tp = -tp;
         const Real psi = std::atan2(tb.dot(tp), tb.dot(ta));
         const Vector3r wU = p - zUp, wD = p - zDown;
-        const Real lb = r + std::min(quarterMin(N.dot(wU), arcMin(ta.dot(wU), tp.dot(wU), 0, psi)),
-                                     quarterMin(-N.dot(wD), arcMin(ta.dot(wD), tp.dot(wD), 0, psi)));
+        const Real lb = r + std::min(quarterMin(nUp, arcMin(ta.dot(wU), tp.dot(wU), 0, psi)),
+                                     quarterMin(nDown, arcMin(ta.dot(wD), tp.dot(wD), 0, psi)));
         if (lb >= best) continue;
         const Vector3r x = Rt * (p - c);
         const SupportGap s = minimizeSupportGap(shape, x, radialNormal(shape, x, -(Rt * (ta + tb))));
         iterations += s.iterations;
         const Vector3r n = -(R * s.m);
-        if (n.dot(p - V[(k + 1) % 3]) < 0 || n.dot(p - V[(k + 2) % 3]) < 0) continue;
+        // On the cone's boundary the value is an edge's or a face's, already counted.
+        if (n.dot(p - V[(k + 1) % 3]) <= 0 || n.dot(p - V[(k + 2) % 3]) <= 0) continue;
         converged = converged && s.converged;
         if (r + s.phi < best) {
             best = r + s.phi;

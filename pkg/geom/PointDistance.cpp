@@ -58,7 +58,8 @@ Vector3r radialNormal(const PolyEllipsoid& shape, const Vector3r& x, const Vecto
     return n > 0 && std::isfinite(n) ? Vector3r(g / n) : fallback.normalized();
 }
 
-SupportGap minimizeSupportGap(const PolyEllipsoid& shape, const Vector3r& x, const Vector3r& m0) {
+SupportGap minimizeSupportGap(const PolyEllipsoid& shape, const Vector3r& x, const Vector3r& m0,
+                              const Vector3r* constraints, int nc) {
     SupportGap r;
     Vector3r m = m0.normalized();
     Eval e = eval(shape, m, x);
@@ -100,6 +101,39 @@ SupportGap minimizeSupportGap(const PolyEllipsoid& shape, const Vector3r& x, con
             v *= maxStep / vn;
             vn = maxStep;
         }
+        // Cone constraints: a step that would cross one ends on it (boundary values are counted
+        // by the callers separately).
+        Real aMax = 1;
+        for (int i = 0; i < nc; ++i) {
+            const Real cv = constraints[i].dot(v);
+            if (cv < 0) aMax = std::min(aMax, std::max(Real(0), constraints[i].dot(m)) / -cv);
+        }
+        if (aMax < 1) {
+            // Pinned against the boundary: the minimum of the closed cone is on it (counted by
+            // the caller as an edge's or a face's value).
+            if (aMax * vn < 1e-8) {
+                r.onBoundary = true;
+                r.converged = true;
+                break;
+            }
+            // Otherwise go half way to the boundary and look again: a Newton step from afar can
+            // overshoot an interior minimum that lies near the boundary.
+            v *= 0.5 * aMax;
+            vn *= 0.5 * aMax;
+            const Real slope = res.dot(v);
+            Eval eNew;
+            auto retract = [&](Real a) { return eval(shape, (m + a * v).normalized(), x); };
+            const Real a = slope < 0 ? lineSearch(retract, e.phi, slope, vn, eNew) : 0;
+            if (a > 0) {
+                m = (m + a * v).normalized();
+                e = eNew;
+            }
+            if (a == 0) {
+                r.converged = g.norm() <= 1e-12 * (shape.maxSemiAxis() + x.norm());
+                break;
+            }
+            continue;
+        }
         if (pd && vn < localAngle) {
             m = (m + v).normalized();
             e = eval(shape, m, x);
@@ -126,31 +160,38 @@ SupportGap minimizeSupportGap(const PolyEllipsoid& shape, const Vector3r& x, con
     return r;
 }
 
-SupportGap minimizeSupportGapOnCircle(const PolyEllipsoid& shape, const Vector3r& x, const Vector3r& u,
-                                      const Vector3r& w, Real theta0) {
+SupportGap minimizeSupportGapOnArc(const PolyEllipsoid& shape, const Vector3r& x, const Vector3r& u, const Vector3r& w,
+                                   Real lo, Real hi, int samples) {
     SupportGap r;
-    Real th = theta0;
     auto dir = [&](Real t) { return Vector3r(std::cos(t) * u + std::sin(t) * w); };
-    Vector3r m = dir(th);
-    Eval e = eval(shape, m, x);
+    Real th = lo;
+    Eval e = eval(shape, dir(lo), x);
+    for (int i = 1; i < samples; ++i) {
+        const Real t = lo + (hi - lo) * i / (samples - 1);
+        const Eval ei = eval(shape, dir(t), x);
+        if (ei.phi < e.phi) {
+            e = ei;
+            th = t;
+        }
+    }
     for (int it = 1; it <= maxIterations; ++it) {
         r.iterations = it;
         const Vector3r mt = -std::sin(th) * u + std::cos(th) * w;
         const Real g = mt.dot(e.s - x);
         const Real H = mt.dot(hessH(e, mt)) - e.phi;
         const bool pd = H > 0;
-        Real d;
-        if (pd) {
-            d = -g / H;
-        } else {
-            d = g > 0 ? -maxStep : g < 0 ? maxStep : 0.1;
-        }
+        Real d = pd ? -g / H : (g > 0 ? -maxStep : maxStep);
         d = std::clamp(d, -maxStep, maxStep);
+        d = std::clamp(th + d, lo, hi) - th;
         const Real dn = std::abs(d);
+        if (dn == 0) {
+            // At a bound with the descent pointing out of the arc: a constrained minimum.
+            r.converged = true;
+            break;
+        }
         if (pd && dn < localAngle) {
             th += d;
-            m = dir(th);
-            e = eval(shape, m, x);
+            e = eval(shape, dir(th), x);
             if (dn < tolAngle) {
                 r.converged = true;
                 break;
@@ -165,14 +206,10 @@ SupportGap minimizeSupportGapOnCircle(const PolyEllipsoid& shape, const Vector3r
             break;
         }
         th += a * d;
-        m = dir(th);
         e = eNew;
     }
-    // Keep theta within half a turn of the start so callers can test it against an arc.
-    while (th - theta0 > M_PI) th -= 2 * M_PI;
-    while (th - theta0 <= -M_PI) th += 2 * M_PI;
     r.theta = th;
-    r.m = m;
+    r.m = dir(th);
     r.phi = e.phi;
     return r;
 }

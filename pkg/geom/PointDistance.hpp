@@ -23,7 +23,8 @@ namespace pe {
 struct SupportGap {
     Vector3r m = Vector3r::UnitX(); // unit minimiser, shape frame
     Real phi = 0;                   // h(m) - m.x at m [length]
-    Real theta = 0;                 // angle of m on the circle (circle solver only) [rad]
+    Real theta = 0;                 // angle of m on the arc (arc solver only) [rad]
+    bool onBoundary = false;        // cone solver: stopped on the cone's boundary
     int iterations = 0;
     bool converged = false;
 };
@@ -33,12 +34,18 @@ struct SupportGap {
 // start for minimizeSupportGap with phi < 0 whenever x is outside the particle.
 Vector3r radialNormal(const PolyEllipsoid& shape, const Vector3r& x, const Vector3r& fallback);
 
-// Minimise phi over all unit m, starting from unit m0.
-SupportGap minimizeSupportGap(const PolyEllipsoid& shape, const Vector3r& x, const Vector3r& m0);
+// Minimise phi over all unit m, starting from unit m0. With constraints (nc planes c_i, shape
+// frame) the search stays in the cone c_i.m >= 0 (m0 must be in it): a step that would leave it
+// stops on its boundary with onBoundary set, since the callers count boundary values separately
+// (an edge's or a face's). Descent that stays inside never passes through another basin.
+SupportGap minimizeSupportGap(const PolyEllipsoid& shape, const Vector3r& x, const Vector3r& m0,
+                              const Vector3r* constraints = nullptr, int nc = 0);
 
-// Minimise phi over m = cos(theta) u + sin(theta) w (u, w orthonormal, shape frame), from theta0.
-// theta of the result is in (theta0 - pi, theta0 + pi].
-SupportGap minimizeSupportGapOnCircle(const PolyEllipsoid& shape, const Vector3r& x, const Vector3r& u,
-                                      const Vector3r& w, Real theta0);
+// Minimise phi over m = cos(theta) u + sin(theta) w (u, w orthonormal, shape frame) for theta in
+// the arc [lo, hi] (hi - lo <= pi): bounded Newton from the least of `samples` evenly spaced
+// points of the arc. On an arc phi can have several local minima once x is inside the particle's
+// projection; sampling first makes the one found the arc's least in all but narrow basins.
+SupportGap minimizeSupportGapOnArc(const PolyEllipsoid& shape, const Vector3r& x, const Vector3r& u, const Vector3r& w,
+                                   Real lo, Real hi, int samples = 9);
 
 } // namespace pe
