@@ -63,7 +63,8 @@ def body(shape, material=-1, pos=Vector3(0, 0, 0), ori=Quaternion((1, 0, 0), 0),
     The body's State holds what YADE integrates: mass = density * volume [kg], the principal moments
     of inertia [kg m^2], ``state.pos`` at the centroid and ``state.ori`` at the principal frame, both
     derived from ``pos``/``ori``; ``shapePose(b)`` gives the shape frame back. The body is aspherical
-    (NewtonIntegrator integrates its angular momentum), carries a proxy Sphere of the volume-equivalent
+    (NewtonIntegrator integrates its angular momentum; a shape with
+    equal principal moments, e.g. a sphere, takes YADE's spherical path, exact for it), carries a proxy Sphere of the volume-equivalent
     radius (for tools that expect spheres: PWaveTimeStep, the GUI, TriaxialStressController's
     porosity), and has groupMask 0, so YADE's own collider never makes a contact for it: its contacts
     are the poly-ellipsoid engine's.
@@ -90,7 +91,10 @@ def body(shape, material=-1, pos=Vector3(0, 0, 0), ori=Quaternion((1, 0, 0), 0),
     b.state.ori = q
     b.state.refPos = b.state.pos
     b.state.refOri = b.state.ori
-    b.aspherical = True
+    # NewtonIntegrator's spherical path is exact for an isotropic inertia (a sphere, or any shape
+    # whose principal moments coincide), and it is YADE's own path for spheres.
+    I = shape.principalInertia
+    b.aspherical = not (I[2] - I[0] <= 1e-14 * I[2])
     b.mask = 0
     b.bounded = False
     registry.remember(b, shape)

@@ -18,6 +18,7 @@ with a clear error rather than silently starting over.
 """
 import json
 import math
+import sys
 
 from ._yade import Vector3, wrapper
 from ._polyellipsoid import EngineCore
@@ -47,6 +48,10 @@ def Engine(label='polyEllipsoidEngine', verletFraction=0.1, tolerance=1e-12, nor
                   normalDamping=float(normalDamping), shearDamping=float(shearDamping),
                   neverErase=bool(neverErase), threads=int(threads))
     EngineCore(**params)  # checks every value now, with an error that names it
+    # YADE runs its engines in a worker thread while the script's thread waits in O.run/O.step; a
+    # PyRunner must get the GIL from the waiting thread, which by default lets go only every 5 ms
+    # (sys.getswitchinterval): measured here, 5 ms per step for a two-particle scene, 0.05 ms at 1e-5.
+    sys.setswitchinterval(min(sys.getswitchinterval(), 1e-5))
     if not isinstance(label, str) or not label.isidentifier():
         raise ValueError('label = %r must be a Python identifier' % (label,))
     _engines.pop(label, None)

@@ -27,6 +27,7 @@ def test_state_holds_exact_mass_and_principal_inertia():
     assert (b.state.inertia - 2650 * s.principalInertia).norm() <= 1e-15 * b.state.inertia.norm()
     assert (b.state.pos - (Vector3(1, 2, 3) + q * s.centroid)).norm() < 1e-15
     assert b.aspherical and b.mask == 0 and not b.bounded
+    assert not pe.body(pe.PolyEllipsoid((1e-3,) * 6), 'rock').aspherical
     assert b.shape.radius == pytest.approx(s.equivalentRadius)
     # The principal frame, seen globally, diagonalises the global inertia tensor.
     Rs = q.toRotationMatrix()
