@@ -13,7 +13,7 @@ sys.path.insert(0, os.path.join(HERE, '..', '..', 'py'))
 import yade  # noqa: E402,F401  (registers the Vector3 converters first)
 from yade import utils  # noqa: E402
 from yade import wrapper  # noqa: E402
-from yade.minieigenHP import Vector3  # noqa: E402
+from yade.minieigenHP import Vector3, Matrix3  # noqa: E402
 # Through the package, so that the module is loaded once even when conftest.py imported the package.
 from polyellipsoid import _polyellipsoid as pe  # noqa: E402
 
@@ -184,3 +184,45 @@ def test_damping_off_by_default_and_set_from_ratios():
     c.setDampingRatios(2.0, 3.0, 0.2, 0.1)
     assert c.cn == pytest.approx(2 * 0.2 * math.sqrt(c.kn * 1.2), rel=1e-15)
     assert c.cs == pytest.approx(2 * 0.1 * math.sqrt(c.ks * 1.2), rel=1e-15)
+
+
+def test_law_matches_yade_across_a_deforming_periodic_cell():
+    # Two blocked, spinning spheres touching through the periodic boundary of a sheared and compressed
+    # cell. YADE 2023.02a facts this pins down for the engine: body 2's image is shifted by
+    # hSize * cellDist with the hSize already integrated for this step (the cell moves before the
+    # InteractionLoop), while the image's velocity is velGrad * (previous step's hSize) * cellDist;
+    # the sphere kinematics multiply it by alpha like the velocities (ShearKinematics.hpp).
+    scene(withIntegrator=True)
+    O.periodic = True
+    O.cell.hSize = Matrix3(1, 0, 0, 0, 1, 0, 0, 0, 1)
+    m = mat(*MATS[0])
+    O.bodies.append(utils.sphere((0.5, 0.5, 0.05), 0.1, material=m))
+    O.bodies.append(utils.sphere((0.52, 0.5, 0.9505), 0.1, material=m))
+    O.cell.velGrad = Matrix3(0, 0, 0.7, 0, 0, 0, 0, 0, -0.5)
+    s1, s2 = O.bodies[0].state, O.bodies[1].state
+    s1.blockedDOFs = s2.blockedDOFs = 'xyzXYZ'
+    s1.angVel, s2.angVel = Vector3(1, 2, 3), Vector3(-3, 1, 2)
+    c = pe.FrictContact(*MATS[0], *MATS[0], 0.1, 0.1)
+    for k in range(20):
+        x1, x2 = Vector3(s1.pos), Vector3(s2.pos)
+        v1, v2, w1, w2 = Vector3(s1.vel), Vector3(s2.vel), Vector3(s1.angVel), Vector3(s2.angVel)
+        hPrev, L = Matrix3(O.cell.hSize), Matrix3(O.cell.velGrad)
+        O.step()
+        i = O.interactions[0, 1]
+        assert i.isReal
+        cd = Vector3(*[float(x) for x in i.cellDist])
+        assert cd != Vector3(0, 0, 0)
+        x2s = x2 + O.cell.hSize * cd
+        cp, n, pen, b1, b2 = sphereGeom(x1, 0.1, x2s, 0.1)
+        assert pen == i.geom.penetrationDepth
+        f2, t1, t2 = c.step(cp, n, pen, b1, b2, v1, w1, v2, w2, O.dt, L * hPrev * cd)
+        scale = i.phys.normalForce.norm()
+        assert (f2 - O.forces.f(1)).norm() <= 1e-13 * scale, k
+        assert (t1 - O.forces.t(0)).norm() <= 1e-13 * scale * 0.1, k
+        assert (t2 - O.forces.t(1)).norm() <= 1e-13 * scale * 0.1, k
+        assert (c.shearInc - i.geom.shearInc).norm() <= 1e-15 * i.geom.shearInc.norm(), k
+        # The other reading of the image velocity is measurably wrong here.
+        if k == 19:
+            wrong = pe.FrictContact(*MATS[0], *MATS[0], 0.1, 0.1)
+            wrong.step(cp, n, pen, b1, b2, v1, w1, v2, w2, O.dt, L * O.cell.hSize * cd)
+            assert (wrong.shearInc - i.geom.shearInc).norm() > 1e-9 * i.geom.shearInc.norm()
