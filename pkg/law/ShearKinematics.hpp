@@ -16,8 +16,10 @@
 //   BranchVectors (avoidGranularRatcheting = false, YADE's choice for facets and boxes seen from outside):
 //     v = (v2 + w2 x branch2) - (v1 + w1 x branch1) + shiftVel
 //   the true material velocity difference, right for any shape.
-// shiftVel is the velocity of body 2's periodic image relative to body 2 (YADE's
-// Cell::intrShiftVel(cellDist) = velGrad * hSize * cellDist), zero without a periodic cell.
+// shiftVel is the velocity of body 2's periodic image relative to body 2, zero without a periodic cell:
+// YADE's Cell::intrShiftVel(cellDist) = velGrad * prevHSize * cellDist, with the hSize of the previous
+// step, while the image itself sits at pos2 + hSize * cellDist with this step's hSize (YADE moves the
+// cell before the InteractionLoop); both checked against YADE in tests/python/test_law.py.
 #include "geom/ScGeom.hpp"
 
 namespace pe {
