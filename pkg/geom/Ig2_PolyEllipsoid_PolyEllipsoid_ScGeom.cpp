@@ -132,8 +132,9 @@ bool Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom::go(const PolyEllipsoid& s1, const P
             }
         }
         bool used[maxCand] = {};
-        for (int run = 0; run < std::max(prm.coldStarts, prm.deepStarts); ++run) {
-            if (run >= prm.coldStarts &&
+        const int firstRuns = std::max(1, prm.coldStarts); // at least one, or best would be empty
+        for (int run = 0; run < std::max(firstRuns, prm.deepStarts); ++run) {
+            if (run >= firstRuns &&
                 !(best.status == OverlapStatus::Overlap && best.pt.g > prm.deepOverlap * scale))
                 break;
             // Next best candidate not within ~0.3 rad of one already used.

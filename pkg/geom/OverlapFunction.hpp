@@ -43,11 +43,12 @@ struct OverlapPoint {
 namespace detail {
 inline void octantSquared(const std::array<Real, 6>& a, const Vector3r& u, Vector3r& Dsq, int& oct) {
     // Same rule as PolyEllipsoid::octantAxes: > 0 picks the + semi-axis, anything else the - one.
-    const Real x = u[0] > 0 ? a[0] : a[1];
-    const Real y = u[1] > 0 ? a[2] : a[3];
-    const Real z = u[2] > 0 ? a[4] : a[5];
+    // Indices, not branches: the signs are random from pair to pair and mispredictions cost more
+    // than the rest of an evaluation.
+    const int ix = !(u[0] > 0), iy = !(u[1] > 0), iz = !(u[2] > 0);
+    const Real x = a[ix], y = a[2 + iy], z = a[4 + iz];
     Dsq = Vector3r(x * x, y * y, z * z);
-    oct = PolyEllipsoid::octant(u);
+    oct = ix | (iy << 1) | (iz << 2);
 }
 } // namespace detail
 
