@@ -13,8 +13,15 @@
 //   3. of several edge contacts on one edge, or vertex contacts on one vertex, the deepest is kept
 //      (the first of equals): where the facet under the deepest point reports the shared edge by
 //      rounding (deepest point on it) its neighbour's edge contact is the shallower one;
-//   4. of two face contacts on facets sharing an edge with parallel normals (coplanar neighbours,
-//      deepest point on the shared edge) the first is kept.
+//   4. of contacts whose normal is their facet's normal on coplanar facets sharing a vertex (the
+//      deepest point on a shared edge or vertex of a flat patch) the first is kept.
+//   5. an edge contact on an edge shared with another listed facet is dropped if its normal is not
+//      on the arc between the two facets' normals (the mesh's normal cone there; for coplanar
+//      facets the normal itself), and a vertex contact is dropped if all listed facets around the
+//      vertex are coplanar and its normal is not theirs. This removes, on a fan of coplanar
+//      facets, the tilted edge and vertex contacts of facets that do not neighbour the one under
+//      the deepest point. Neighbours are looked for among the listed contacts only: a facet the
+//      particle does not touch does not take part (the weak point of the rule).
 // On a flat mesh this leaves exactly one contact whose depth and normal are those of the plane, so
 // the force is continuous as a particle slides across edges and vertices and never doubled; on a
 // convex ridge the face contact hands over continuously to the shared edge contact (both facets

@@ -71,8 +71,15 @@ bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& face
         t[k] = (b - a).cross(N).normalized();
         if (t[k].dot(o - a) > 0) t[k] = -t[k];
     }
+    // Face contact when the particle's deepest point along the face normal lies over the
+    // triangle (closed: on a shared edge both neighbours claim it and the mesh rule keeps one).
+    // This is the mesh's contact whether or not this facet alone could be escaped more cheaply
+    // sideways (a flat-bottomed particle near an edge): it is what makes the contact hand over
+    // between coplanar neighbours with the same depth and normal.
+    const Vector3r zFace = gDown < gUp ? zDown : zUp;
+    const bool overFace = t[0].dot(zFace - V[0]) <= 0 && t[1].dot(zFace - V[1]) <= 0 && t[2].dot(zFace - V[2]) <= 0;
     // Edges: n(theta) = cos N + sin t_k, theta in [0, pi].
-    for (int k = 0; k < 3; ++k) {
+    for (int k = 0; k < 3 && !overFace; ++k) {
         const Vector3r& a = V[k];
         const Vector3r wU = a - zUp, wD = a - zDown;
         const Real lb = r + std::min(arcMin(nUp, t[k].dot(wU), 0, M_PI / 2), arcMin(-nDown, t[k].dot(wD), M_PI / 2, M_PI));
@@ -90,7 +97,7 @@ bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& face
         }
     }
     // Vertices: n with n.(v_k - v_i) >= 0; in-plane part in the wedge from t_k to t_{k-1}.
-    for (int k = 0; k < 3; ++k) {
+    for (int k = 0; k < 3 && !overFace; ++k) {
         const Vector3r& p = V[k];
         const Vector3r &ta = t[k], &tb = t[(k + 2) % 3];
         Vector3r tp = N.cross(ta);
@@ -101,11 +108,25 @@ bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& face
                                      quarterMin(nDown, arcMin(ta.dot(wD), tp.dot(wD), 0, psi)));
         if (lb >= best) continue;
         const Vector3r x = Rt * (p - c);
-        const SupportGap s = minimizeSupportGap(shape, x, radialNormal(shape, x, -(Rt * (ta + tb))));
+        // The cone n.(v_k - v_i) >= 0 in the shape frame: c_i.m >= 0, c_i = -R^T (v_k - v_i).
+        const Vector3r cone[2] = {-(Rt * (p - V[(k + 1) % 3])), -(Rt * (p - V[(k + 2) % 3]))};
+        // Start from the least of the radial normal (if in the cone) and a grid over the cone.
+        Vector3r m0 = radialNormal(shape, x, -(Rt * (ta + tb)));
+        Real phi0 = cone[0].dot(m0) > 0 && cone[1].dot(m0) > 0 ? shape.supportFunction(m0) - m0.dot(x) : INFINITY;
+        for (Real fa : {0.1, 0.5, 0.9})
+            for (Real el : {-1.0, -0.45, 0.0, 0.45, 1.0}) {
+                const Vector3r d = std::cos(fa * psi) * ta + std::sin(fa * psi) * tp;
+                const Vector3r mg = -(Rt * (std::cos(el) * d + std::sin(el) * N));
+                const Real pg = shape.supportFunction(mg) - mg.dot(x);
+                if (pg < phi0) {
+                    phi0 = pg;
+                    m0 = mg;
+                }
+            }
+        const SupportGap s = minimizeSupportGap(shape, x, m0, cone, 2);
         iterations += s.iterations;
-        const Vector3r n = -(R * s.m);
         // On the cone's boundary the value is an edge's or a face's, already counted.
-        if (n.dot(p - V[(k + 1) % 3]) <= 0 || n.dot(p - V[(k + 2) % 3]) <= 0) continue;
+        if (s.onBoundary) continue;
         converged = converged && s.converged;
         if (r + s.phi < best) {
             best = r + s.phi;

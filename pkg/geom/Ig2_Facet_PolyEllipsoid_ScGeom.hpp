@@ -2,9 +2,12 @@
 // Poly-ellipsoid against a YADE Facet (radius 0) or PFacet (radius > 0: the triangle swept by a
 // ball). Body 1 = facet, body 2 = particle, as Ig2_Facet_Sphere_ScGeom.
 //
-// The overlap along n, g(n) = h_tri(n) + r + h_pe(-n) - n.c_pe, is minimised over unit n. h_tri is
-// linear on the normal cone of each triangle feature, so the minimum is the least of
-//   - the two face normals +-N: closed form, exact;
+// Face contact (closed form, exact) when the particle's deepest point along the face normal on its
+// side (+-N, the smaller overlap) lies over the triangle: the mesh's contact, so that it hands over
+// between neighbours with equal depth and normal. Otherwise the overlap along n,
+// g(n) = h_tri(n) + r + h_pe(-n) - n.c_pe, is minimised over unit n. h_tri is linear on the normal
+// cone of each triangle feature, so the minimum is the least of
+//   - the two face normals +-N;
 //   - for each edge, the minimum over the half circle of normals orthogonal to it on its outer side
 //     (support gap of a line, geom/PointDistance.hpp), if inside that half circle;
 //   - for each vertex, the minimum over all normals (support gap of the point), if inside the

@@ -1,0 +1,317 @@
+#include "geom/FacetContacts.hpp"
+#include "geom/Ig2_Facet_PolyEllipsoid_ScGeom.hpp"
+#include "support/RandomShapes.hpp"
+
+#include <cmath>
+#include <gtest/gtest.h>
+#include <vector>
+
+using namespace pe;
+
+namespace {
+
+Pose pose(const Vector3r& c, const Eigen::Quaterniond& q) { return {c, q, c + q * Vector3r(0.01, -0.02, 0.03)}; }
+
+PolyEllipsoid scaled(const PolyEllipsoid& s, Real f) {
+    const auto& a = s.semiAxes();
+    return PolyEllipsoid(f * a[0], f * a[1], f * a[2], f * a[3], f * a[4], f * a[5]);
+}
+
+// Overlap along n from its definition: h_tri(n) = max_k n.v_k, plus the facet's radius.
+Real overlap(const Facet& f, const PolyEllipsoid& s, const Pose& p, const Vector3r& n) {
+    const Real h = std::max({n.dot(f.v[0]), n.dot(f.v[1]), n.dot(f.v[2])});
+    return h + f.radius + s.supportFunction(p.ori.conjugate() * (-n)) - n.dot(p.centre);
+}
+
+std::vector<Vector3r> fibonacciSphere(int n) {
+    std::vector<Vector3r> v;
+    const Real ga = M_PI * (3 - std::sqrt(5.0));
+    for (int i = 0; i < n; ++i) {
+        const Real z = 1 - (2 * i + 1.0) / n, r = std::sqrt(1 - z * z);
+        v.emplace_back(r * std::cos(ga * i), r * std::sin(ga * i), z);
+    }
+    return v;
+}
+
+// Nearest triangle point, independently of the functor: the plane projection if inside, else
+// the nearest of the three segments.
+Vector3r nearestOnTriangle(const Facet& f, const Vector3r& c) {
+    const Vector3r N = (f.v[1] - f.v[0]).cross(f.v[2] - f.v[0]).normalized();
+    const Vector3r pr = c - N.dot(c - f.v[0]) * N;
+    bool inside = true;
+    for (int k = 0; k < 3; ++k)
+        inside = inside && (f.v[(k + 1) % 3] - f.v[k]).cross(pr - f.v[k]).dot(N) >= 0;
+    if (inside) return pr;
+    Vector3r best;
+    Real bd = INFINITY;
+    for (int k = 0; k < 3; ++k) {
+        const Vector3r a = f.v[k], e = f.v[(k + 1) % 3] - a;
+        const Vector3r q = a + std::clamp((c - a).dot(e) / e.squaredNorm(), 0.0, 1.0) * e;
+        if ((c - q).norm() < bd) {
+            bd = (c - q).norm();
+            best = q;
+        }
+    }
+    return best;
+}
+
+Facet randomFacet(std::mt19937_64& rng) {
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (;;) {
+        Facet f{{Vector3r(u(rng), u(rng), u(rng)), Vector3r(u(rng), u(rng), u(rng)), Vector3r(u(rng), u(rng), u(rng))}, 0};
+        // Counter-clockwise seen from +N by construction; skip slivers.
+        const Real area = 0.5 * (f.v[1] - f.v[0]).cross(f.v[2] - f.v[0]).norm();
+        if (area > 0.1) return f;
+    }
+}
+
+bool missesBoundingSphere(const Facet& f, const PolyEllipsoid& s, const Pose& p) {
+    return (p.centre - nearestOnTriangle(f, p.centre)).norm() > s.maxSemiAxis() + f.radius;
+}
+
+} // namespace
+
+TEST(Ig2_Facet_PolyEllipsoid_ScGeom, SphereIsYadeFacetSphere) {
+    // YADE Ig2_Facet_Sphere_ScGeom (shrinkFactor 0): depth r - distance to the triangle, normal from
+    // the nearest triangle point to the centre, contactPoint = c - (r - depth/2) normal. A PFacet
+    // adds its radius. The normal's accuracy is limited by eps times coordinates / distance.
+    std::mt19937_64 rng(41);
+    std::uniform_real_distribution<double> u(-1, 1);
+    int contacts = 0, faces = 0;
+    for (int k = 0; k < 3000; ++k) {
+        Facet f = randomFacet(rng);
+        f.radius = k % 2 ? 0.0 : 0.1 * std::abs(u(rng));
+        const Real r = 0.05 + 0.5 * std::abs(u(rng));
+        const PolyEllipsoid s(r, r, r, r, r, r);
+        const Vector3r c = (f.v[0] + f.v[1] + f.v[2]) / 3 + 1.2 * Vector3r(u(rng), u(rng), u(rng));
+        ScGeom g;
+        FacetFeature feat;
+        const Vector3r bodyPos(0.3, 0.2, 0.1);
+        const bool touch = Ig2_Facet_PolyEllipsoid_ScGeom::go(f, bodyPos, s, pose(c, test::randomRotation(rng)), g, &feat);
+        const Vector3r q = nearestOnTriangle(f, c);
+        const Real dist = (c - q).norm();
+        const Real depth = r + f.radius - dist;
+        if (depth < 0) {
+            EXPECT_FALSE(touch);
+            continue;
+        }
+        ++contacts;
+        faces += feat.type == FacetFeature::Face;
+        const Vector3r n = (c - q) / dist;
+        const Real kappa = 1 + (c.norm() + 2) / dist;
+        EXPECT_TRUE(touch);
+        EXPECT_NEAR(g.penetrationDepth, depth, 1e-14 * 4);
+        EXPECT_LT((g.normal - n).norm(), 2e-14 * kappa);
+        EXPECT_LT((g.contactPoint - (c - (r - 0.5 * depth) * n)).norm(), 2e-14 * kappa);
+        EXPECT_LT((g.branch1 - (g.contactPoint - bodyPos)).norm(), 1e-15 * 4);
+        EXPECT_TRUE(g.converged);
+    }
+    EXPECT_GT(contacts, 250);
+    EXPECT_GT(faces, 50);
+    EXPECT_LT(faces, contacts - 50);
+}
+
+TEST(Ig2_Facet_PolyEllipsoid_ScGeom, RandomContactsAreGlobalMinima) {
+    std::mt19937_64 rng(42);
+    std::uniform_real_distribution<double> u(-1, 1);
+    const auto dirs = fibonacciSphere(6000);
+    int failures = 0, contacts = 0;
+    int byType[3] = {0, 0, 0};
+    for (int k = 0; k < 600; ++k) {
+        Facet f = randomFacet(rng);
+        f.radius = k % 3 ? 0.0 : 0.05 * std::abs(u(rng));
+        const PolyEllipsoid s = test::randomShape(rng, 0.05, 0.5);
+        // A point of the triangle or near its boundary, the particle beside it.
+        const Real a = 1.3 * std::abs(u(rng)), b = 1.3 * std::abs(u(rng)) * (1 - std::min(a, 1.0));
+        const Vector3r on = f.v[0] + a * (f.v[1] - f.v[0]) + b * (f.v[2] - f.v[0]);
+        const Pose p = pose(on + s.maxSemiAxis() * std::abs(u(rng)) * Vector3r(u(rng), u(rng), u(rng)).normalized(),
+                            test::randomRotation(rng));
+        ScGeom g;
+        FacetFeature feat;
+        const bool touch = Ig2_Facet_PolyEllipsoid_ScGeom::go(f, Vector3r::Zero(), s, p, g, &feat);
+        Real sampled = INFINITY;
+        for (const auto& n : dirs) sampled = std::min(sampled, overlap(f, s, p, n));
+        if (missesBoundingSphere(f, s, p)) {
+            EXPECT_FALSE(touch);
+            EXPECT_LT(sampled, 0);
+            continue;
+        }
+        if (!std::isfinite(g.penetrationDepth) || !g.normal.allFinite() || !g.converged) ++failures;
+        contacts += touch;
+        byType[feat.type] += touch;
+        EXPECT_NEAR(overlap(f, s, p, g.normal), g.penetrationDepth, 1e-13);
+        if (feat.type == FacetFeature::Face) {
+            // The face's deepest point lies over the triangle: the mesh's contact, by definition
+            // (a single facet might be escaped sideways for less).
+            const Vector3r q = g.contactPoint - 0.5 * g.penetrationDepth * g.normal;
+            const Vector3r N = (f.v[1] - f.v[0]).cross(f.v[2] - f.v[0]).normalized();
+            EXPECT_LT(g.normal.cross(N).norm(), 1e-15);
+            const Vector3r pr = q - N.dot(q - f.v[0]) * N;
+            EXPECT_LT((nearestOnTriangle(f, pr) - pr).norm(), 1e-14);
+            continue;
+        }
+        EXPECT_GE(sampled, g.penetrationDepth - 1e-13) << k;
+        EXPECT_LT(sampled - g.penetrationDepth, 0.05);
+        for (Real sgn : {1.0, -1.0}) {
+            const Real eps = 1e-5 * s.minSemiAxis();
+            Pose p2 = p;
+            p2.centre += (g.penetrationDepth - sgn * eps) * g.normal;
+            ScGeom g2;
+            Ig2_Facet_PolyEllipsoid_ScGeom::go(f, Vector3r::Zero(), s, p2, g2);
+            EXPECT_NEAR(g2.penetrationDepth, sgn * eps, 1e-12) << k;
+        }
+        // Reversing the vertex order (the facet's normal) changes nothing.
+        ScGeom gs;
+        Ig2_Facet_PolyEllipsoid_ScGeom::go(Facet{{f.v[0], f.v[2], f.v[1]}, f.radius}, Vector3r::Zero(), s, p, gs);
+        EXPECT_NEAR(gs.penetrationDepth, g.penetrationDepth, 1e-13);
+        EXPECT_LT((gs.normal - g.normal).norm(), 1e-7);
+    }
+    EXPECT_EQ(failures, 0);
+    EXPECT_GT(contacts, 150);
+    EXPECT_GT(byType[FacetFeature::Face], 30);
+    EXPECT_GT(byType[FacetFeature::Edge], 30);
+    EXPECT_GT(byType[FacetFeature::Vertex], 10);
+}
+
+TEST(Ig2_Facet_PolyEllipsoid_ScGeom, ScaleAndRigidMotionInvariant) {
+    std::mt19937_64 rng(43);
+    std::uniform_real_distribution<double> u(-1, 1);
+    int n = 0;
+    for (int k = 0; k < 300; ++k) {
+        Facet f = randomFacet(rng);
+        f.radius = k % 2 ? 0.0 : 0.03;
+        const PolyEllipsoid s = test::randomShape(rng, 0.05, 0.5);
+        const Vector3r on = f.v[k % 3] + 0.2 * (f.v[(k + 1) % 3] - f.v[k % 3]) * std::abs(u(rng));
+        const Pose p = pose(on + 0.8 * s.maxSemiAxis() * Vector3r(u(rng), u(rng), u(rng)).normalized(), test::randomRotation(rng));
+        if (missesBoundingSphere(f, s, p)) continue;
+        ++n;
+        ScGeom g;
+        Ig2_Facet_PolyEllipsoid_ScGeom::go(f, Vector3r::Zero(), s, p, g);
+        for (Real fs : {1e-3, 1e3}) {
+            ScGeom gf;
+            Ig2_Facet_PolyEllipsoid_ScGeom::go(Facet{{fs * f.v[0], fs * f.v[1], fs * f.v[2]}, fs * f.radius}, Vector3r::Zero(),
+                                               scaled(s, fs), Pose{fs * p.centre, p.ori, fs * p.centroid}, gf);
+            EXPECT_NEAR(gf.penetrationDepth / fs, g.penetrationDepth, 1e-12);
+            EXPECT_LT((gf.normal - g.normal).norm(), 1e-12);
+            EXPECT_LT((gf.contactPoint / fs - g.contactPoint).norm(), 1e-12 * (1 + g.contactPoint.norm()));
+        }
+        const Eigen::Quaterniond Q = test::randomRotation(rng);
+        const Vector3r T(u(rng), u(rng), u(rng));
+        ScGeom gr;
+        Ig2_Facet_PolyEllipsoid_ScGeom::go(Facet{{Q * f.v[0] + T, Q * f.v[1] + T, Q * f.v[2] + T}, f.radius}, T, s,
+                                           Pose{Q * p.centre + T, Q * p.ori, Q * p.centroid + T}, gr);
+        EXPECT_NEAR(gr.penetrationDepth, g.penetrationDepth, 1e-13);
+        EXPECT_LT((gr.normal - Q * g.normal).norm(), 1e-10);
+        EXPECT_LT((gr.contactPoint - (Q * g.contactPoint + T)).norm(), 1e-11);
+    }
+    EXPECT_GT(n, 100);
+}
+
+namespace {
+
+// Total kept depth, kept count and the kept normals of one particle against a mesh.
+struct MeshResult {
+    Real depth = 0;
+    int count = 0;
+    Vector3r normal = Vector3r::Zero();
+};
+
+MeshResult meshContact(const std::vector<Facet>& mesh, const PolyEllipsoid& s, const Pose& p) {
+    std::vector<FacetContactRef> refs;
+    for (const auto& f : mesh) {
+        ScGeom g;
+        FacetFeature feat;
+        if (Ig2_Facet_PolyEllipsoid_ScGeom::go(f, Vector3r::Zero(), s, p, g, &feat))
+            refs.push_back({&f, feat, g.normal, g.penetrationDepth});
+    }
+    bool keep[16];
+    selectFacetContacts(refs.data(), int(refs.size()), keep, 1e-12);
+    MeshResult r;
+    for (size_t i = 0; i < refs.size(); ++i)
+        if (keep[i]) {
+            r.depth += refs[i].depth;
+            ++r.count;
+            r.normal += refs[i].depth * refs[i].normal;
+        }
+    return r;
+}
+
+} // namespace
+
+TEST(Ig2_Facet_PolyEllipsoid_ScGeom, FlatMeshSlideIsContinuousAndNeverDoubled) {
+    // Two coplanar triangles sharing the diagonal of the unit square, and a fan of six around a
+    // vertex: a particle sliding across the shared edge, through the shared vertex and along the
+    // shared edge itself keeps exactly one contact with the plane's depth and normal.
+    std::vector<Facet> square{Facet{{Vector3r(0, 0, 0), Vector3r(1, 0, 0), Vector3r(0, 1, 0)}, 0},
+                              Facet{{Vector3r(1, 0, 0), Vector3r(1, 1, 0), Vector3r(0, 1, 0)}, 0}};
+    std::vector<Facet> fan;
+    for (int i = 0; i < 6; ++i)
+        fan.push_back(Facet{{Vector3r(0.5, 0.5, 0), Vector3r(0.5, 0.5, 0) + Vector3r(std::cos(i * M_PI / 3), std::sin(i * M_PI / 3), 0),
+                             Vector3r(0.5, 0.5, 0) + Vector3r(std::cos((i + 1) * M_PI / 3), std::sin((i + 1) * M_PI / 3), 0)},
+                            0});
+    std::mt19937_64 rng(44);
+    const PolyEllipsoid shapes[] = {PolyEllipsoid(0.1, 0.07, 0.06, 0.05, 0.05, 0.035), PolyEllipsoid(0.1, 0.1, 0.1, 0.1, 0.1, 0.002),
+                                    PolyEllipsoid(0.15, 0.15, 0.01, 0.01, 0.01, 0.01)};
+    int checked = 0;
+    for (const auto& s : shapes)
+        for (int trial = 0; trial < 6; ++trial) {
+            const Eigen::Quaterniond q = test::randomRotation(rng);
+            const Real h = s.supportFunction(q.conjugate() * Vector3r(0, 0, -1));
+            const Real depth = 0.004;
+            // Paths: across the diagonal, through the square's... and the fan's centre, along the diagonal.
+            const Vector3r starts[] = {Vector3r(0.2, 0.3, 0), Vector3r(0.2, 0.5, 0), Vector3r(0.8, 0.2, 0)};
+            const Vector3r ends[] = {Vector3r(0.7, 0.8, 0), Vector3r(0.8, 0.5, 0), Vector3r(0.2, 0.8, 0)};
+            for (int path = 0; path < 3; ++path)
+                for (int i = 0; i <= 400; ++i) {
+                    // The particle's deepest point moves along the path.
+                    const Vector3r deepest = q * s.support(q.conjugate() * Vector3r(0, 0, -1));
+                    Vector3r at = starts[path] + (ends[path] - starts[path]) * (i / 400.0);
+                    at.z() = h - depth;
+                    const Pose p = pose(at - Vector3r(deepest.x(), deepest.y(), 0), q);
+                    for (const auto* mesh : {&square, &fan}) {
+                        const MeshResult r = meshContact(*mesh, s, p);
+                        ASSERT_EQ(r.count, 1) << "path " << path << " i " << i;
+                        EXPECT_NEAR(r.depth, depth, 1e-14);
+                        EXPECT_LT((r.normal / r.depth - Vector3r::UnitZ()).norm(), 1e-12);
+                        ++checked;
+                    }
+                }
+        }
+    EXPECT_GT(checked, 10000);
+}
+
+TEST(Ig2_Facet_PolyEllipsoid_ScGeom, RidgeAndValley) {
+    // Convex ridge along the y axis (two facets tilted down by 20 degrees): sliding over it, one
+    // contact, depth and normal continuous. Concave valley: both faces kept where both touch.
+    const Real t = 20 * M_PI / 180;
+    auto mesh = [&](Real sgn) {
+        const Vector3r l(-std::cos(t), 0, -sgn * std::sin(t)), r(std::cos(t), 0, -sgn * std::sin(t));
+        return std::vector<Facet>{Facet{{Vector3r(0, -1, 0), Vector3r(0, 1, 0), l + Vector3r(0, 1, 0)}, 0},
+                                  Facet{{Vector3r(0, -1, 0), l + Vector3r(0, 1, 0), l + Vector3r(0, -1, 0)}, 0},
+                                  Facet{{Vector3r(0, -1, 0), r + Vector3r(0, -1, 0), r + Vector3r(0, 1, 0)}, 0},
+                                  Facet{{Vector3r(0, -1, 0), r + Vector3r(0, 1, 0), Vector3r(0, 1, 0)}, 0}};
+    };
+    const std::vector<Facet> ridge = mesh(1), valley = mesh(-1);
+    const PolyEllipsoid s(0.1, 0.07, 0.06, 0.05, 0.05, 0.035);
+    const Eigen::Quaterniond q(Eigen::AngleAxisd(0.3, Vector3r(1, 2, 3).normalized()));
+    MeshResult prev;
+    Real maxJump = 0;
+    const int steps = 2000;
+    for (int i = 0; i <= steps; ++i) {
+        const Real x = -0.3 + 0.6 * i / steps;
+        // Centre height: the particle sinks a little into whichever face is below it.
+        const Pose p = pose(Vector3r(x, 0.1, 0.06 - 0.36 * std::abs(x)), q);
+        const MeshResult r = meshContact(ridge, s, p);
+        if (r.count == 0) continue;
+        EXPECT_EQ(r.count, 1) << i;
+        if (prev.count == 1) maxJump = std::max(maxJump, std::abs(r.depth - prev.depth) + (r.normal / r.depth - prev.normal / prev.depth).norm());
+        prev = r;
+    }
+    // Smooth motion of step 3e-4: the contact changes by about that much per step, no jump.
+    EXPECT_LT(maxJump, 5e-3);
+    EXPECT_GT(prev.count, 0);
+    // A particle sitting in the valley touching both faces keeps both contacts.
+    const PolyEllipsoid ball(0.1, 0.1, 0.1, 0.1, 0.1, 0.1);
+    const MeshResult v = meshContact(valley, ball, pose(Vector3r(0, 0.1, 0.1 / std::cos(t) - 0.005), q));
+    EXPECT_EQ(v.count, 2);
+}
