@@ -5,8 +5,9 @@
 // minimum is the penetration depth, the minimiser the normal from body 1 to body 2.
 //  - two spheres: YADE's Ig2_Sphere_Sphere_ScGeom formula, exactly;
 //  - bounding spheres apart: rejected before any rotation is formed;
-//  - warm start (the pair's previous normal, overlapping or separating): Newton on the sphere from it
-//    (OverlapMinimiser.hpp); the first g(n) < 0 ends a separated pair, usually at the first evaluation;
+//  - warm start (the pair's previous normal, overlapping or separating): g there straight from the
+//    quaternions first (a pair still separated by its last plane costs that one evaluation), then
+//    Newton on the sphere from it (OverlapMinimiser.hpp), ended by the first g(n) < 0 if any;
 //  - cold start, or a warm start whose Newton did not converge: g at 13 candidate directions (the
 //    centre line and both particles' six axis directions), Newton from the best coldStarts of them,
 //    lowest minimum kept; deep overlaps (rival minima appear once the depth is a few % of the least
