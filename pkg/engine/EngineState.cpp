@@ -102,7 +102,8 @@ void PolyEllipsoidEngine::stateFromText(const std::string& text) {
         const long id = r.integer(), kind = r.integer();
         if (id != bodies_.yadeId[s] || kind != int(bodies_.kind[s]))
             r.fail("slot " + std::to_string(s) + " is body " + std::to_string(id) + " of kind " + std::to_string(kind) +
-                   ", the engine has body " + std::to_string(bodies_.yadeId[s]));
+                   ", the engine has body " + std::to_string(bodies_.yadeId[s]) + " of kind " +
+                   std::to_string(int(bodies_.kind[s])));
     }
     r.expect("pairs");
     const long np = r.integer();

@@ -101,12 +101,13 @@ int PolyEllipsoidEngine::addWall(int id, int axis, int sense, int material) {
     return s;
 }
 
-void PolyEllipsoidEngine::setCell(const Matrix3r* hSize, const Matrix3r& velGrad) {
+void PolyEllipsoidEngine::setCell(const Matrix3r* hSize, const Matrix3r& velGrad, const Matrix3r* prevHSize) {
     const bool had = hasCell_;
     hasCell_ = hSize != nullptr;
     if (hasCell_) {
         cell_ = PeriodicCell(*hSize);
         velGrad_ = velGrad;
+        prevHSize_ = prevHSize ? *prevHSize : *hSize;
     }
     if (had != hasCell_) broad_.setPeriodic(hasCell_ ? &cell_ : nullptr);
 }
@@ -283,7 +284,14 @@ bool PolyEllipsoidEngine::geometry(EngineContact& c) const {
 
 void PolyEllipsoidEngine::evaluate(EngineContact& c, Real dt) const {
     c.created = false;
-    const bool touching = geometry(c);
+    bool touching = geometry(c);
+    if (touching && !c.real && c.hasNormal) {
+        // A new contact is solved again from a cold start, so that its geometry does not depend on
+        // whether the pair was followed (warm) while apart, which hangs on when the broad phase last
+        // rebuilt: that keeps a run resumed from a checkpoint on the very bits of the straight run.
+        c.hasNormal = false;
+        touching = geometry(c);
+    }
     c.hasNormal = c.geom.normal.allFinite() && c.geom.normal.squaredNorm() > 0.5;
     if (!touching) {
         if (c.real && params_.neverErase) c.phys.normalForce = c.phys.shearForce = Vector3r::Zero();
@@ -312,7 +320,7 @@ void PolyEllipsoidEngine::evaluate(EngineContact& c, Real dt) const {
     }
     const BodyState &st1 = bodies_.state[c.b1], &st2 = bodies_.state[c.b2];
     const BodyVelocity v1{st1.vel, st1.angVel}, v2{st2.vel, st2.angVel};
-    const Vector3r shiftVel = hasCell_ ? Vector3r(velGrad_ * cell_.intrShiftPos(c.cellDist)) : Vector3r::Zero();
+    const Vector3r shiftVel = hasCell_ ? Vector3r(velGrad_ * prevHSize_ * c.cellDist.cast<Real>()) : Vector3r::Zero();
     // YADE's sphere kinematics (avoidGranularRatcheting) where YADE uses them: spheres against spheres
     // and walls; true material velocities for boxes, facets and any non-spherical particle.
     const bool radiiKin = c.sphereLike && (k1 == BodyKind::PolyEllipsoid || k1 == BodyKind::Sphere || k1 == BodyKind::Wall);

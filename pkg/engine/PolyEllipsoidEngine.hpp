@@ -60,8 +60,11 @@ class PolyEllipsoidEngine {
     // States: pos = YADE State.pos (a poly-ellipsoid's centroid), ori = State.ori (its principal
     // frame), vel, angVel.
     void setState(int slot, const BodyState& s) { bodies_.state[slot] = s; }
-    // A periodic cell (nullptr: none). velGrad feeds the velocity of periodic images.
-    void setCell(const Matrix3r* hSize, const Matrix3r& velGrad = Matrix3r::Zero());
+    // A periodic cell (nullptr: none). Periodic images move at velGrad * prevHSize * cellDist
+    // relative to their body, with prevHSize the cell of the previous step (YADE's Cell.prevHSize:
+    // the velocity gradient acted on it to make this step's cell).
+    void setCell(const Matrix3r* hSize, const Matrix3r& velGrad = Matrix3r::Zero(),
+                 const Matrix3r* prevHSize = nullptr);
 
     void step(Real dt);
 
@@ -102,6 +105,7 @@ class PolyEllipsoidEngine {
     bool hasCell_ = false;
     PeriodicCell cell_;
     Matrix3r velGrad_ = Matrix3r::Zero();
+    Matrix3r prevHSize_ = Matrix3r::Identity();
     std::vector<Pose> pose_;        // per slot (poly-ellipsoids only)
     std::vector<Aabb> boxes_;       // per slot, tight
     std::vector<char> inBroad_;     // per slot: takes part in the broad phase

@@ -3,12 +3,14 @@
 // pos, vel, angVel, ori per body), forces and torques out through O.forces.addF/addT, called from
 // here for the bodies that got any, with no Python loop in between.
 #include "engine/PolyEllipsoidEngine.hpp"
+#include "engine/Readouts.hpp"
 #include "python/Checks.hpp"
 #include "python/Exports.hpp"
 #include "python/PyPolyEllipsoid.hpp"
 
 #include <boost/python.hpp>
 #include <chrono>
+#include <cmath>
 #include <memory>
 
 namespace bp = boost::python;
@@ -69,9 +71,9 @@ bp::list ids(const PyEngine& e) {
 }
 
 // states: the flat list Subdomain.getStateValuesFromIds returns for ids(): per body pos(3), vel(3),
-// angVel(3), ori(4, as x y z w). forces: O.forces. cell: O.cell.hSize and velGrad, or None.
+// angVel(3), ori(4, as x y z w). forces: O.forces. cell: O.cell.hSize, velGrad, prevHSize, or None.
 void step(PyEngine& e, const bp::object& states, Real dt, bp::object forces, const bp::object& hSize,
-          const bp::object& velGrad) {
+          const bp::object& velGrad, const bp::object& prevHSize) {
     const auto t0 = Clock::now();
     PolyEllipsoidEngine& eng = e.engine;
     const int n = eng.bodies().size();
@@ -94,7 +96,8 @@ void step(PyEngine& e, const bp::object& states, Real dt, bp::object forces, con
     } else {
         const Matrix3r h = bp::extract<Matrix3r>(hSize)();
         const Matrix3r g = bp::extract<Matrix3r>(velGrad)();
-        eng.setCell(&h, g);
+        const Matrix3r hp = bp::extract<Matrix3r>(prevHSize)();
+        eng.setCell(&h, g, &hp);
     }
     const auto t1 = Clock::now();
     eng.step(dt);
@@ -156,6 +159,23 @@ bp::dict contacts(const PyEngine& e) {
     return d;
 }
 
+Matrix3r stress(const PyEngine& e, Real volume) {
+    if (!(std::isfinite(volume) && volume > 0))
+        throw std::invalid_argument("stress: volume = " + std::to_string(volume) + " must be > 0");
+    return loveWeberStress(e.engine, volume);
+}
+bp::tuple fabric(const PyEngine& e) {
+    int n = 0;
+    const Matrix3r F = fabricTensor(e.engine, &n);
+    return bp::make_tuple(F, n);
+}
+Real unbalanced(const PyEngine& e, const Vector3r& g) { return unbalancedForce(e.engine, g); }
+bp::list forcesOf(const PyEngine& e) {
+    bp::list l;
+    for (int s = 0; s < e.engine.bodies().size(); ++s) l.append(bp::make_tuple(e.engine.force(s), e.engine.torque(s)));
+    return l;
+}
+
 std::string stateToText(const PyEngine& e) { return e.engine.stateToText(); }
 void stateFromText(PyEngine& e, const std::string& s) { e.engine.stateFromText(s); }
 int size(const PyEngine& e) { return e.engine.bodies().size(); }
@@ -181,9 +201,13 @@ void exportEngine() {
              (bp::arg("id"), bp::arg("v0"), bp::arg("v1"), bp::arg("v2"), bp::arg("radius"), bp::arg("material")))
         .def("addWall", &addWall, (bp::arg("id"), bp::arg("axis"), bp::arg("sense"), bp::arg("material")))
         .def("ids", &ids, "YADE ids of the bodies, in slot order.")
-        .def("step", &step, (bp::arg("states"), bp::arg("dt"), bp::arg("forces"), bp::arg("hSize"), bp::arg("velGrad")))
+        .def("step", &step, (bp::arg("states"), bp::arg("dt"), bp::arg("forces"), bp::arg("hSize"), bp::arg("velGrad"), bp::arg("prevHSize")))
         .def("counters", &counters)
         .def("contacts", &contacts)
+        .def("stress", &stress, bp::arg("volume"), "Love-Weber stress [Pa], compression negative.")
+        .def("fabric", &fabric, "(fabric tensor, number of particle-particle contacts)")
+        .def("unbalancedForce", &unbalanced, bp::arg("gravity"))
+        .def("forces", &forcesOf, "[(force, torque)] per slot, this step's contact sums.")
         .def("stateToText", &stateToText)
         .def("stateFromText", &stateFromText)
         .def("smallestSize", &smallestSize)

@@ -18,6 +18,6 @@ from ._polyellipsoid import PolyEllipsoid  # noqa: F401
 from .body import body, shapePose, shapeOf, isPolyEllipsoid, setAngularVelocity  # noqa: F401
 
 __all__ = ['PolyEllipsoid', 'body', 'shapePose', 'shapeOf', 'isPolyEllipsoid', 'setAngularVelocity']
-from .engine import Engine, save, counters, criticalTimeStep  # noqa: E402,F401
+from .engine import Engine, save, counters, criticalTimeStep, stress, fabric, unbalancedForce, contacts  # noqa: E402,F401
 
-__all__ += ['Engine', 'save', 'counters', 'criticalTimeStep']
+__all__ += ['Engine', 'save', 'counters', 'criticalTimeStep', 'stress', 'fabric', 'unbalancedForce', 'contacts']

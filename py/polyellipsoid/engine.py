@@ -18,6 +18,7 @@ with a clear error rather than silently starting over.
 """
 import json
 import math
+import random
 import sys
 
 from ._yade import Vector3, wrapper
@@ -79,15 +80,20 @@ class _Handle:
         self.label = label
         self.params = params
         self.core = None
-        self.sentinel = None
         self.nBodies = -1
+        self.nextIter = None
+        self.token = None
+        self.loadedShapes = {}  # id -> shape for bodies that came from a checkpoint
         self.sub = wrapper.Subdomain()
 
     def bind(self):
         O = wrapper.Omega()
         core = EngineCore(**self.params)
         mats = {}
-        shapes = registry.inScene(O.bodies)
+        # Bodies loaded from a file are new Python objects on every access, so the registry cannot
+        # recognise them; the checkpoint's id -> shape map stands in for it.
+        shapes = {i: s for i, s in self.loadedShapes.items() if i < len(O.bodies) and O.bodies[i] is not None}
+        shapes.update(registry.inScene(O.bodies))
         self.shapes = shapes
         for b in O.bodies:
             if b is None:
@@ -111,28 +117,33 @@ class _Handle:
         self.core = core
         self.ids = core.ids()
         self.nBodies = len(O.bodies)
-        # A body of this scene: when O.bodies no longer holds this very object, the scene was reset
-        # or loaded and this handle is stale.
-        self.sentinel = next(((b.id, b) for b in O.bodies if b is not None), None)
         O.tags[_TAG + '.' + self.label + '.params'] = json.dumps(self.params)
+        # Marks the scene this handle serves: a reset scene lacks it, and a loaded one comes back at
+        # another step than the handle expects next.
+        self.token = '%016x' % random.getrandbits(64)
+        O.tags[_TAG + '.' + self.label + '.token'] = self.token
 
     def step(self):
         O = wrapper.Omega()
         if self.core is None or len(O.bodies) != self.nBodies:
             self.bind()
         states = self.sub.getStateValuesFromIds(self.ids)
+        self.nextIter = O.iter + 1
         if O.periodic:
-            self.core.step(states, O.dt, O.forces, O.cell.hSize, O.cell.velGrad)
+            c = O.cell
+            self.core.step(states, O.dt, O.forces, c.hSize, c.velGrad, c.prevHSize)
         else:
-            self.core.step(states, O.dt, O.forces, None, None)
+            self.core.step(states, O.dt, O.forces, None, None, None)
 
 
 def _stale(h):
-    if h.core is None or h.sentinel is None:
+    if h.core is None:
         return False
-    bodies = wrapper.Omega().bodies
-    i, b = h.sentinel
-    return not (i < len(bodies) and bodies[i] is b)
+    O = wrapper.Omega()
+    key = _TAG + '.' + h.label + '.token'
+    if key not in O.tags.keys() or O.tags[key] != h.token:
+        return True
+    return h.nextIter is not None and O.iter != h.nextIter
 
 
 def _step(label):
@@ -174,7 +185,7 @@ def _restore(label):
         if it != O.iter:
             raise ValueError('engine %r: engine state is from step %d but the scene is at step %d; save '
                              'checkpoints with polyellipsoid.save(path), not O.save' % (label, it, O.iter))
-        _shapesFromTags(label)
+        h.loadedShapes = _shapesFromTags(label)
         h.bind()
         h.core.stateFromText(body)
     return h
@@ -192,11 +203,13 @@ def _shapesFromTags(label):
         shapes = json.loads(O.tags[key])
     except ValueError:
         raise ValueError('engine %r: the shapes in O.tags are corrupt' % label)
+    out = {}
     for sid, axes in shapes.items():
-        b = O.bodies[int(sid)]
-        if b is None:
+        i = int(sid)
+        if not 0 <= i < len(O.bodies) or O.bodies[i] is None:
             raise ValueError('engine %r: checkpoint names poly-ellipsoid %s, absent from O.bodies' % (label, sid))
-        registry.remember(b, PolyEllipsoid(tuple(axes)))
+        out[i] = PolyEllipsoid(tuple(axes))
+    return out
 
 
 def save(path):
@@ -214,6 +227,18 @@ def save(path):
         O.tags[_TAG + '.' + label + '.shapes'] = json.dumps(
             {str(i): list(s.semiAxes) for i, s in sorted(h.shapes.items())})
     O.save(path)
+
+
+def sceneShapes():
+    """{id: PolyEllipsoid} of every poly-ellipsoid in O.bodies, including those loaded from a
+    checkpoint (which the engine knows, the body registry not)."""
+    O = wrapper.Omega()
+    out = {}
+    for h in _engines.values():
+        if h.core is not None and not _stale(h):
+            out.update({i: s for i, s in h.loadedShapes.items() if i < len(O.bodies) and O.bodies[i] is not None})
+    out.update(registry.inScene(O.bodies))
+    return out
 
 
 def handle(label='polyEllipsoidEngine'):
@@ -261,3 +286,60 @@ def criticalTimeStep():
     if math.isinf(dt):
         raise ValueError('criticalTimeStep: no poly-ellipsoid in O.bodies')
     return dt
+
+
+def stress(volume=None, label='polyEllipsoidEngine'):
+    """Love-Weber stress tensor of the poly-ellipsoid contacts [Pa], compression negative (YADE's
+    utils.getStress convention), as a Matrix3.
+
+    :param volume: the volume it is averaged over [m^3]; default O.cell.volume in a periodic scene.
+
+    >>> s = stress()            # periodic
+    >>> s = stress(0.1 * 0.1 * 0.2)   # a sample in a box
+    """
+    O = wrapper.Omega()
+    if volume is None:
+        if not O.periodic:
+            raise ValueError('stress: give the volume [m^3] of a non-periodic sample')
+        volume = O.cell.volume
+    return handle(label).core.stress(float(volume))
+
+
+def fabric(label='polyEllipsoidEngine'):
+    """(F, n): fabric tensor (1/n) sum of normal (x) normal over the n particle-particle contacts.
+
+    >>> F, n = fabric()
+    """
+    return handle(label).core.fabric()
+
+
+def unbalancedForce(gravity=None, label='polyEllipsoidEngine'):
+    """YADE's unbalanced force of the poly-ellipsoids [-]: mean |sum of contact forces + m g| per
+    particle over the mean contact force; gravity [m/s^2] defaults to the NewtonIntegrator's.
+
+    >>> unbalancedForce() < 0.01
+    """
+    O = wrapper.Omega()
+    if gravity is None:
+        gravity = next((e.gravity for e in O.engines if isinstance(e, wrapper.NewtonIntegrator)), Vector3(0, 0, 0))
+    return handle(label).core.unbalancedForce(Vector3(gravity))
+
+
+def contacts(label='polyEllipsoidEngine'):
+    """The engine's contacts as numpy arrays: id1, id2 (int), contactPoint, normal (1 -> 2),
+    normalForce, shearForce, force (on body 2) [N], centroidVector (body 2 minus body 1) [m] (n x 3),
+    penetrationDepth [m] (n).
+
+    >>> c = contacts(); c['id1'].shape
+    """
+    import numpy as np
+    c = handle(label).core.contacts()
+    out = {}
+    for k, v in c.items():
+        if k in ('id1', 'id2'):
+            out[k] = np.array(v, dtype=int)
+        elif k == 'penetrationDepth':
+            out[k] = np.array(v, dtype=float)
+        else:
+            out[k] = np.array([list(x) for x in v], dtype=float).reshape(-1, 3)
+    return out

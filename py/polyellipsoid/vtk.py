@@ -44,7 +44,8 @@ def writeSurfaces(path, resolution=6):
     """
     bodies = wrapper.Omega().bodies
     pts, polys, ids = [], [], []
-    for bid, shape in sorted(registry.inScene(bodies).items()):
+    from .engine import sceneShapes
+    for bid, shape in sorted(sceneShapes().items()):
         pos, ori = shapePose(bodies[bid], shape)
         verts, tris = shape.mesh(resolution)
         base = len(pts)

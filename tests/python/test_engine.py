@@ -1,0 +1,187 @@
+"""The engine in YADE's loop: energy, checkpoints, periodic cells, deposition, bad states."""
+import math
+import os
+import random
+
+import numpy as np
+import pytest
+
+import polyellipsoid as pe
+from yade import wrapper as W, utils
+from yade.minieigenHP import Vector3, Quaternion
+
+O = W.Omega()
+SHAPE = (0.01, 0.007, 0.006, 0.005, 0.005, 0.0035)
+
+
+def kinetic(ids):
+    E = 0.
+    for i in ids:
+        st = O.bodies[i].state
+        wb = st.ori.conjugate() * st.angVel
+        E += 0.5 * st.mass * st.vel.squaredNorm() + 0.5 * sum(st.inertia[k] * wb[k] ** 2 for k in range(3))
+    return E
+
+
+def collide(dtFraction):
+    """Elastic frictionless collision of two asymmetric particles, no damping: relative change of
+    the kinetic energy from before to after contact."""
+    O.reset()
+    mat = O.materials.append(W.FrictMat(young=1e7, poisson=0.3, frictionAngle=0, density=2600))
+    s = pe.PolyEllipsoid(SHAPE)
+    a = O.bodies.append(pe.body(s, mat, pos=Vector3(0, 0, 0), ori=Quaternion(Vector3(1, 2, 3).normalized(), 0.4)))
+    b = O.bodies.append(pe.body(s, mat, pos=Vector3(0.02, 0.004, 0.002), ori=Quaternion(Vector3(-1, 0, 2).normalized(), 1.1)))
+    O.bodies[a].state.vel = Vector3(0.5, 0, 0)
+    O.bodies[b].state.vel = Vector3(-0.5, 0, 0)
+    O.engines = [W.ForceResetter(), pe.Engine(), W.NewtonIntegrator(damping=0)]
+    O.dt = dtFraction * pe.criticalTimeStep()
+    E0 = kinetic([a, b])
+    steps = int(0.04 / O.dt)
+    O.run(steps, True)
+    c = pe.counters()
+    assert c['newContacts'] >= 1 and c['contacts'] == 0 and c['nonConverged'] == 0
+    return abs(kinetic([a, b]) - E0) / E0
+
+
+def test_elastic_collision_conserves_energy_and_converges_with_dt():
+    errs = [collide(f) for f in (0.1, 0.05, 0.025)]
+    assert errs[0] < 0.01
+    # Second order: each halving of dt cuts the error about fourfold.
+    for e1, e2 in zip(errs, errs[1:]):
+        assert 2.5 < e1 / e2 < 6, errs
+
+
+def deposit(n, seed=1, steps=30000, shapes=None):
+    O.reset()
+    mat = O.materials.append(W.FrictMat(young=5e6, poisson=0.3, frictionAngle=0.4, density=2600))
+    rng = random.Random(seed)
+    shapes = shapes or [pe.PolyEllipsoid(tuple(a * rng.uniform(0.8, 1.2) for a in SHAPE)) for _ in range(8)]
+    side = int(math.ceil(n ** (1 / 3.)))
+    ids = []
+    for k in range(n):
+        i, j, l = k % side, (k // side) % side, k // side ** 2
+        q = Quaternion(Vector3(rng.gauss(0, 1), rng.gauss(0, 1), rng.gauss(0, 1)).normalized(), rng.uniform(0, 6.28))
+        ids.append(O.bodies.append(pe.body(shapes[k % len(shapes)], mat,
+                                           pos=Vector3(0.022 * (i - side / 2 + 0.5), 0.022 * (j - side / 2 + 0.5), 0.015 + 0.022 * l),
+                                           ori=q)))
+    half = 0.011 * side + 0.01
+    walls = O.bodies.append(utils.aabbWalls([Vector3(-half, -half, 0), Vector3(half, half, 0.05 + 0.022 * (n // side ** 2 + 1))],
+                                            thickness=0.01, material=mat))
+    O.engines = [W.ForceResetter(), pe.Engine(), W.NewtonIntegrator(damping=0.4, gravity=(0, 0, -9.81))]
+    O.dt = 0.5 * pe.criticalTimeStep()
+    O.run(steps, True)
+    return ids, walls, half
+
+
+def test_deposition_settles_and_walls_carry_the_weight():
+    ids, walls, half = deposit(125)
+    c = pe.counters()
+    assert c['nonConverged'] == 0
+    assert pe.unbalancedForce() < 0.01
+    weight = sum(O.bodies[i].state.mass for i in ids) * 9.81
+    Fz = sum(O.forces.f(w)[2] for w in walls)
+    assert -Fz == pytest.approx(weight, rel=1e-3)
+    for i in ids:
+        p = O.bodies[i].state.pos
+        assert abs(p[0]) < half and abs(p[1]) < half and p[2] > 0
+    # No particle inside another by more than half its least semi-axis.
+    cc = pe.contacts()
+    assert cc['penetrationDepth'].max() < 0.5 * min(SHAPE)
+    # The Love-Weber stress of a settled heap is compressive vertically.
+    s = pe.stress(volume=(2 * half) ** 2 * 0.05)
+    assert s[2, 2] < 0
+
+
+def test_checkpoint_resumes_exactly(tmp_path):
+    ids, walls, half = deposit(27, steps=3000)
+    path = str(tmp_path / 'run.yade.gz')
+    pe.save(path)
+    O.run(2000, True)
+    straight = [tuple(O.bodies[i].state.pos) + tuple(O.bodies[i].state.vel) for i in ids]
+    O.load(path)
+    assert O.iter == 3000
+    O.run(2000, True)
+    resumed = [tuple(O.bodies[i].state.pos) + tuple(O.bodies[i].state.vel) for i in ids]
+    assert np.max(np.abs(np.array(straight) - np.array(resumed))) <= 1e-12 * np.max(np.abs(straight))
+
+
+def test_checkpoint_saved_with_plain_O_save_is_refused(tmp_path):
+    deposit(8, steps=500)
+    path = str(tmp_path / 'plain.yade.gz')
+    O.save(path)
+    O.run(100, True)   # the live engine moves on: the file's scene is now an earlier one
+    O.load(path)
+    with pytest.raises(Exception, match='no engine state'):
+        O.step()
+
+
+def test_corrupt_checkpoint_state_is_refused(tmp_path):
+    deposit(8, steps=500)
+    path = str(tmp_path / 'run.yade.gz')
+    pe.save(path)
+    O.run(100, True)
+    O.load(path)
+    key = [k for k in O.tags.keys() if k.endswith('.state')][0]
+    O.tags[key] = O.tags[key].replace('pairs', 'pears')
+    with pytest.raises(Exception, match='corrupt'):
+        O.step()
+    # Nothing was lost: the same file loads and runs.
+    O.load(path)
+    O.step()
+    assert O.iter == 501
+
+
+def test_periodic_contact_across_the_boundary():
+    # Two particles touching through the cell boundary, and the same pair inside the cell: same force.
+    def run(periodic):
+        O.reset()
+        mat = O.materials.append(W.FrictMat(young=1e7, poisson=0.3, frictionAngle=0.4, density=2600))
+        s = pe.PolyEllipsoid(SHAPE)
+        L = 0.1
+        if periodic:
+            O.periodic = True
+            O.cell.setBox(L, L, L)
+            xa, xb = 0.004, L - 0.0125   # 0.5 mm overlap through the boundary
+        else:
+            xa, xb = 0.05 + 0.004, 0.05 - 0.0125
+        a = O.bodies.append(pe.body(s, mat, pos=Vector3(xa, 0.05, 0.05)))
+        b = O.bodies.append(pe.body(s, mat, pos=Vector3(xb, 0.05, 0.05)))
+        O.engines = [W.ForceResetter(), pe.Engine(), W.NewtonIntegrator(damping=0)]
+        O.dt = 0.1 * pe.criticalTimeStep()
+        O.run(1, True)
+        return O.forces.f(a), O.forces.f(b), pe.counters()['contacts']
+    fa, fb, n = run(True)
+    ga, gb, m = run(False)
+    assert n == m == 1
+    assert (fa - ga).norm() <= 1e-9 * ga.norm() and ga.norm() > 0
+    assert (fb + fa).norm() <= 1e-12 * fa.norm()
+
+
+def test_periodic_particle_crossing_keeps_its_contact():
+    O.reset()
+    mat = O.materials.append(W.FrictMat(young=1e7, poisson=0.3, frictionAngle=0.4, density=2600))
+    s = pe.PolyEllipsoid(SHAPE)
+    O.periodic = True
+    O.cell.setBox(0.1, 0.1, 0.1)
+    a = O.bodies.append(pe.body(s, mat, pos=Vector3(0.095, 0.05, 0.05)))
+    b = O.bodies.append(pe.body(s, mat, pos=Vector3(0.095, 0.05, 0.05 + 0.0084)))
+    # Both carried at a prescribed velocity: the 0.1 mm overlap stays while they cross.
+    for i in (a, b):
+        O.bodies[i].state.blockedDOFs = 'xyzXYZ'
+        O.bodies[i].state.vel = Vector3(0.5, 0, 0)
+    O.engines = [W.ForceResetter(), pe.Engine(), W.NewtonIntegrator(damping=0)]
+    O.dt = 0.2 * pe.criticalTimeStep()
+    counts = []
+    for k in range(40):
+        O.run(int(0.0004 / O.dt) + 1, True)
+        counts.append(pe.counters()['contacts'])
+    assert O.bodies[a].state.pos[0] > 0.1   # crossed the boundary
+    assert all(c == 1 for c in counts), counts
+    assert pe.counters()['newContacts'] == 1
+
+
+def test_nan_state_is_refused_with_the_body_named():
+    deposit(8, steps=10)
+    O.bodies[3].state.vel = Vector3(float('nan'), 0, 0)
+    with pytest.raises(Exception, match='body 3'):
+        O.step()
