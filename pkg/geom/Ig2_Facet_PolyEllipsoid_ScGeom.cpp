@@ -77,7 +77,11 @@ bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& face
     // sideways (a flat-bottomed particle near an edge): it is what makes the contact hand over
     // between coplanar neighbours with the same depth and normal.
     const Vector3r zFace = gDown < gUp ? zDown : zUp;
-    const bool overFace = t[0].dot(zFace - V[0]) <= 0 && t[1].dot(zFace - V[1]) <= 0 && t[2].dot(zFace - V[2]) <= 0;
+    // Rounding must not leave a point on a shared edge outside both neighbours: a tolerance of
+    // 1e-12 of the triangle's size (the edge value there equals the face value to its square).
+    const Real tolOver = 1e-12 * std::max({(V[1] - V[0]).norm(), (V[2] - V[1]).norm(), (V[0] - V[2]).norm()});
+    const bool overFace = t[0].dot(zFace - V[0]) <= tolOver && t[1].dot(zFace - V[1]) <= tolOver &&
+                          t[2].dot(zFace - V[2]) <= tolOver;
     // Edges: n(theta) = cos N + sin t_k, theta in [0, pi].
     for (int k = 0; k < 3 && !overFace; ++k) {
         const Vector3r& a = V[k];

@@ -296,20 +296,28 @@ TEST(Ig2_Facet_PolyEllipsoid_ScGeom, RidgeAndValley) {
     const Eigen::Quaterniond q(Eigen::AngleAxisd(0.3, Vector3r(1, 2, 3).normalized()));
     MeshResult prev;
     Real maxJump = 0;
-    const int steps = 2000;
+    const int steps = 6000;
+    int touching = 0;
+    const Vector3r nL(-std::sin(t), 0, std::cos(t)), nR(std::sin(t), 0, std::cos(t));
+    const Real hL = s.supportFunction(q.conjugate() * (-nL)), hR = s.supportFunction(q.conjugate() * (-nR));
     for (int i = 0; i <= steps; ++i) {
         const Real x = -0.3 + 0.6 * i / steps;
-        // Centre height: the particle sinks a little into whichever face is below it.
-        const Pose p = pose(Vector3r(x, 0.1, 0.06 - 0.36 * std::abs(x)), q);
+        // Centre height: 0.003 into the lower of the two face planes, the ridge surface (continuous).
+        const Real z = std::min((hL - 0.003 - nL.x() * x) / nL.z(), (hR - 0.003 - nR.x() * x) / nR.z());
+        const Pose p = pose(Vector3r(x, 0.1, z), q);
         const MeshResult r = meshContact(ridge, s, p);
-        if (r.count == 0) continue;
-        EXPECT_EQ(r.count, 1) << i;
-        if (prev.count == 1) maxJump = std::max(maxJump, std::abs(r.depth - prev.depth) + (r.normal / r.depth - prev.normal / prev.depth).norm());
+        // Near the ridge this path can lift the particle off the mesh: a contact may end, but
+        // only by its depth going to zero, and there is never more than one.
+        ASSERT_LE(r.count, 1) << i;
+        if (r.count != prev.count && i > 0) EXPECT_LT(std::max(r.depth, prev.depth), 2e-4) << i;
+        touching += r.count;
+        if (prev.count == 1 && r.count == 1) maxJump = std::max(maxJump, std::abs(r.depth - prev.depth) + (r.normal / r.depth - prev.normal / prev.depth).norm());
         prev = r;
     }
-    // Smooth motion of step 3e-4: the contact changes by about that much per step, no jump.
-    EXPECT_LT(maxJump, 5e-3);
-    EXPECT_GT(prev.count, 0);
+    // Smooth motion of step 1e-4: over the ridge the normal turns by 2t within about the particle's
+    // local radius, a few 1e-3 per step; a lost, doubled or wrong contact would jump by far more.
+    EXPECT_LT(maxJump, 1e-2);
+    EXPECT_GT(touching, steps / 2);
     // A particle sitting in the valley touching both faces keeps both contacts.
     const PolyEllipsoid ball(0.1, 0.1, 0.1, 0.1, 0.1, 0.1);
     const MeshResult v = meshContact(valley, ball, pose(Vector3r(0, 0.1, 0.1 / std::cos(t) - 0.005), q));
