@@ -118,7 +118,7 @@ bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& face
         Vector3r m0 = radialNormal(shape, x, -(Rt * (ta + tb)));
         Real phi0 = cone[0].dot(m0) > 0 && cone[1].dot(m0) > 0 ? shape.supportFunction(m0) - m0.dot(x) : INFINITY;
         for (Real fa : {0.1, 0.5, 0.9})
-            for (Real el : {-1.0, -0.45, 0.0, 0.45, 1.0}) {
+            for (Real el : {-1.35, -0.9, -0.45, 0.0, 0.45, 0.9, 1.35}) {
                 const Vector3r d = std::cos(fa * psi) * ta + std::sin(fa * psi) * tp;
                 const Vector3r mg = -(Rt * (std::cos(el) * d + std::sin(el) * N));
                 const Real pg = shape.supportFunction(mg) - mg.dot(x);
