@@ -1,0 +1,288 @@
+"""Drained triaxial compression of poly-ellipsoid pebbles between six rigid walls.
+
+A loose random packing of pebbles (polyellipsoid.pack) in a box of six walls (utils.aabbWalls) is
+consolidated isotropically to sigma3 by YADE's TriaxialStressController at low friction
+(compactionFriction), then the friction is set to ``friction`` and the sample is compressed along y at
+a constant strain rate with sigma3 kept on the lateral walls, until ``axialStrain``.
+
+Run:  yade -n -x scripts/triaxialWalls.py                 (defaults)
+      yade-batch scripts/triaxialWalls.table scripts/triaxialWalls.py
+      /usr/bin/python3 scripts/triaxialWalls.py           (defaults, no YADE launcher)
+
+Output in outDir: loading.csv (one line per record, flushed), loading.png, particles.vtk, summary.txt.
+Signs in the output: compression positive (stresses [Pa], strains [-]).
+"""
+import math
+import os
+import sys
+import time
+
+# Plain python3 loads OpenMP with one thread per core; on a shared, loaded machine its barriers cost
+# milliseconds per engine and step (measured: NewtonIntegrator on 100 bodies, 8 ms per step with 2
+# threads, 16 us with 1). The yade launcher already sets it (-j, default 1).
+os.environ.setdefault('OMP_NUM_THREADS', '1')
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'py'))
+import polyellipsoid as pe  # noqa: E402  (imports YADE)
+from polyellipsoid import pack, triaxial, vtk  # noqa: E402
+from yade import wrapper, utils  # noqa: E402
+from yade.minieigenHP import Vector3  # noqa: E402
+
+readParamsFromTable = utils.readParamsFromTable
+readParamsFromTable(
+    nParticles=300,          # number of pebbles [-]
+    sigma3=100e3,            # confining stress [Pa]
+    strainRate=5.0,          # axial strain rate in shear [1/s]
+    axialStrain=0.15,        # stop at this axial strain [-]
+    friction=30.,            # interparticle friction angle in shear [deg]
+    compactionFriction=5.,   # interparticle friction angle during consolidation [deg]
+    young=1e8,               # particle Young's modulus (contact kn = young * r) [Pa]
+    density=2650.,           # solid density [kg/m^3]
+    dMin=3e-3, dMax=6e-3,    # gradation: equivalent diameters from dMin to dMax [m], log-uniform by mass
+    shapeSpread=0.2,         # log-normal spread of the pebble semi-axes [-]
+    solidFraction0=0.3,      # solid fraction of the initial loose packing [-]
+    damping=0.3,             # NewtonIntegrator damping [-]
+    dtFactor=0.5,            # O.dt = dtFactor * polyellipsoid.criticalTimeStep() [-]
+    consolidationTol=0.005,  # isotropic stage ends when every wall stress is within this of sigma3 [-]
+    unbalancedTol=0.02,      # ... and the unbalanced force is below this [-]
+    seed=1,
+    outDir='triaxialWalls-out',
+    overwrite=0,
+    maxSteps=400000,
+    threads=1,               # OpenMP threads of the engines [-]
+    recordEvery=200,         # steps between CSV lines [-]
+    progressSeconds=10.,     # wall-clock seconds between progress lines [s]
+    unknownOk=True,
+)
+from yade.params import table as P  # noqa: E402
+
+O = wrapper.Omega()
+t0 = time.time()
+
+out = P.outDir
+csvPath = os.path.join(out, 'loading.csv')
+if os.path.exists(csvPath) and not int(P.overwrite):
+    sys.exit('triaxialWalls: %s already holds a run (loading.csv); set overwrite=1 or choose another outDir' % out)
+os.makedirs(out, exist_ok=True)
+
+# --- sample -------------------------------------------------------------------------------------
+grains = wrapper.FrictMat(young=P.young, poisson=0.3, frictionAngle=math.radians(P.compactionFriction),
+                          density=P.density, label='grains')
+wallMat = wrapper.FrictMat(young=P.young, poisson=0.3, frictionAngle=0., density=0., label='walls')
+O.materials.append(grains)
+O.materials.append(wallMat)
+
+library = pack.ShapeLibrary.pebbles(300, spread=P.shapeSpread, seed=P.seed)
+sizes = pack.sizesFromGradation([P.dMin, P.dMax], [0, 100], n=int(P.nParticles), density=P.density, seed=P.seed)
+solidVolume = sum(math.pi / 6 * d ** 3 for d in sizes)
+L = (solidVolume / P.solidFraction0) ** (1. / 3)
+lo, hi = Vector3(0, 0, 0), Vector3(L, L, L)
+walls = utils.aabbWalls([lo, hi], thickness=0, material=wallMat)
+wallIds = O.bodies.append(walls)
+grainIds = O.bodies.append(pack.randomPacking(library, sizes, (lo, hi), seed=P.seed, material=grains))
+
+# --- engines ------------------------------------------------------------------------------------
+triax = wrapper.TriaxialStressController(
+    thickness=0, stressMask=7, internalCompaction=False,
+    goal1=-P.sigma3, goal2=-P.sigma3, goal3=-P.sigma3,
+    wall_left_id=wallIds[0], wall_right_id=wallIds[1], wall_bottom_id=wallIds[2],
+    wall_top_id=wallIds[3], wall_back_id=wallIds[4], wall_front_id=wallIds[5], label='triax')
+peEngine = pe.Engine(threads=int(P.threads))
+O.engines = [
+    wrapper.ForceResetter(),
+    peEngine,
+    triax,
+    wrapper.NewtonIntegrator(damping=P.damping),
+]
+
+O.dt = P.dtFactor * pe.criticalTimeStep()
+
+# TriaxialStressController sizes a wall's step from the stiffness of the YADE interactions touching
+# it; the poly-ellipsoid contacts are not YADE interactions, so it moves every stress-controlled wall
+# at max_vel towards its goal. Tying max_vel to the stress error makes that a proportional control:
+# the walls slow down as the stresses near sigma3 instead of oscillating at full speed.
+kWall = P.young * 0.5 * sum(sizes) / len(sizes) * 10   # [N/m] about ten grain contacts per wall
+S = {'stage': 'consolidation', 'steps0': 0, 'h0': None, 'shearStart': None, 'done': False,
+     'nextProgress': time.time(), 'rows': 0, 'eps0': (0., 0.), 'ok': 0}
+COLUMNS = ['time', 'iter', 'stage', 'axialStrain', 'volumetricStrain', 'sigma1', 'sigma3', 'p', 'q', 'qOverP',
+           'porosity', 'coordination', 'unbalanced', 'sigmaX', 'sigmaY', 'sigmaZ']
+csv = open(csvPath, 'w')
+csv.write(','.join(COLUMNS) + '\n')
+csv.flush()
+
+
+def wallStresses():
+    """Compressive stresses on the x, y, z wall pairs [Pa] (mean of the two walls of each pair)."""
+    size = boxSize()
+    out = []
+    for k in range(3):
+        f = O.forces.f(wallIds[2 * k + 1])[k] - O.forces.f(wallIds[2 * k])[k]
+        out.append(0.5 * f / (size[(k + 1) % 3] * size[(k + 2) % 3]))
+    return out
+
+
+def boxSize():
+    """Inner dimensions of the box along x, y, z [m] (the walls have no thickness)."""
+    return [O.bodies[wallIds[2 * k + 1]].state.pos[k] - O.bodies[wallIds[2 * k]].state.pos[k] for k in range(3)]
+
+
+def strains():
+    """(axial, volumetric) strain since the start of shearing, compression positive [-]."""
+    ea = -triax.strain[1]
+    ev = -triax.volumetricStrain
+    return ea - S['eps0'][0], ev - S['eps0'][1]
+
+
+def adaptSpeed(errors, floor):
+    A = L * L
+    e = max(abs(x) for x in errors)
+    # a wall step dx changes its force by kWall dx; aim at a fifth of the force error per step
+    v = 0.2 * e * P.sigma3 * A / (kWall * O.dt)
+    triax.max_vel = max(floor, min(v, 0.05 * L / (200 * O.dt)))
+
+
+def controller():
+    s = wallStresses()
+    if S['stage'] == 'consolidation':
+        err = [x / P.sigma3 - 1 for x in s]
+        adaptSpeed(err, 1e-4 * L / O.dt * 1e-3)
+        if O.iter % 100 == 0:
+            if max(abs(x) for x in err) < P.consolidationTol:
+                ub = triaxial.unbalancedForce(peEngine_contacts())
+                S['ok'] = S['ok'] + 1 if ub < P.unbalancedTol else 0
+                if S['ok'] >= 3:
+                    startShear()
+            else:
+                S['ok'] = 0
+    elif S['stage'] == 'shear':
+        err = [s[0] / P.sigma3 - 1, 0, s[2] / P.sigma3 - 1]
+        adaptSpeed(err, 2 * P.strainRate * L)
+        if strains()[0] >= P.axialStrain:
+            finish()
+    if O.iter >= P.maxSteps and not S['done']:
+        print('triaxialWalls: maxSteps = %d reached in stage %s' % (P.maxSteps, S['stage']))
+        finish()
+    if time.time() >= S['nextProgress']:
+        progress()
+        S['nextProgress'] = time.time() + P.progressSeconds
+
+
+def peEngine_contacts():
+    return pe.engine.handle().core.contacts()
+
+
+def startShear():
+    recorder()
+    S['consolidated'] = dict(iter=O.iter, stresses=wallStresses(), porosity=triax.porosity,
+                             unbalanced=triaxial.unbalancedForce(peEngine_contacts()))
+    triaxial.setFriction(math.radians(P.friction), [grains])
+    S['eps0'] = (-triax.strain[1], -triax.volumetricStrain)
+    triax.stressMask = 5
+    triax.goal1 = triax.goal3 = -P.sigma3
+    triax.goal2 = -P.strainRate
+    S['stage'] = 'shear'
+    S['shearStart'] = (O.iter, time.time())
+    print('triaxialWalls: consolidated at step %d, stresses %s Pa, porosity %.4f; shearing'
+          % (O.iter, ' '.join('%.0f' % x for x in S['consolidated']['stresses']), triax.porosity))
+
+
+def recorder():
+    if S.get('lastRecord') == O.iter:
+        return
+    S['lastRecord'] = O.iter
+    c = peEngine_contacts()
+    s = wallStresses()
+    ea, ev = strains()
+    s1, s3 = s[1], 0.5 * (s[0] + s[2])
+    p, q, eta = triaxial.invariants(s1, s3)
+    row = [O.time, O.iter, S['stage'], ea, ev, s1, s3, p, q, eta, triax.porosity,
+           triaxial.coordinationNumber(c, grainIds), triaxial.unbalancedForce(c), s[0], s[1], s[2]]
+    csv.write(','.join(x if isinstance(x, str) else '%.10g' % x for x in row) + '\n')
+    csv.flush()
+    S['rows'] += 1
+
+
+def progress():
+    el = time.time() - t0
+    if S['stage'] == 'consolidation':
+        s = wallStresses()
+        frac = max(0., min(1., min(s) / P.sigma3))
+        left = 'unknown'
+    else:
+        frac = max(0., min(1., strains()[0] / P.axialStrain))
+        it0, tt0 = S['shearStart']
+        rate = (time.time() - tt0) / max(frac, 1e-9)
+        left = '%.0f s' % max(0., rate * (1 - frac)) if frac > 0.01 else 'unknown'
+    print('triaxialWalls: stage %s %5.1f %%, step %d, elapsed %.0f s, time left %s; wall stresses %s kPa'
+          % (S['stage'], 100 * frac, O.iter, el, left, ' '.join('%.1f' % (x / 1e3) for x in wallStresses())))
+    sys.stdout.flush()
+
+
+def finish():
+    if S['done']:
+        return
+    S['done'] = True
+    recorder()
+
+
+# O.step() from this thread runs the PyRunners (the engine among them) without handing the GIL to
+# YADE's worker thread, which on a loaded machine costs milliseconds per step under O.run. The
+# controller and the recorder run here between steps, when the engine's state is complete.
+while not S['done']:
+    O.step()
+    controller()
+    if O.iter % int(P.recordEvery) == 0:
+        recorder()
+csv.close()
+
+# --- results ------------------------------------------------------------------------------------
+import csv as csvmod  # noqa: E402
+rows = list(csvmod.DictReader(open(csvPath)))
+shear = [r for r in rows if r['stage'] == 'shear']
+ea = [float(r['axialStrain']) for r in shear]
+ev = [float(r['volumetricStrain']) for r in shear]
+q = [float(r['q']) for r in shear]
+eta = [float(r['qOverP']) for r in shear]
+import matplotlib  # noqa: E402
+matplotlib.use('Agg')
+import matplotlib.pyplot as plt  # noqa: E402
+fig, ax = plt.subplots(2, 1, figsize=(6, 7), sharex=True)
+ax[0].plot([100 * x for x in ea], [x / 1e3 for x in q])
+ax[0].set_ylabel('q [kPa]')
+ax[0].set_title('poly-ellipsoid triaxial, %d pebbles, sigma3 = %g kPa' % (len(grainIds), P.sigma3 / 1e3))
+ax[1].plot([100 * x for x in ea], [100 * x for x in ev])
+ax[1].set_ylabel('volumetric strain [%] (compression +)')
+ax[1].set_xlabel('axial strain [%]')
+for a in ax:
+    a.grid(True)
+fig.tight_layout()
+fig.savefig(os.path.join(out, 'loading.png'), dpi=100)
+vtk.writeSurfaces(os.path.join(out, 'particles.vtk'))
+
+runTime = time.time() - t0
+lines = ['triaxialWalls summary', 'particles %d, sigma3 %g Pa, strain rate %g 1/s, friction %g deg (compaction %g deg)'
+         % (len(grainIds), P.sigma3, P.strainRate, P.friction, P.compactionFriction),
+         'steps %d, dt %.4g s, run time %.1f s' % (O.iter, O.dt, runTime)]
+if 'consolidated' in S:
+    c = S['consolidated']
+    lines.append('consolidated at step %d: wall stresses %s Pa, porosity %.4f, unbalanced %.4f'
+                 % (c['iter'], ' '.join('%.1f' % x for x in c['stresses']), c['porosity'], c['unbalanced']))
+if shear:
+    k = max(range(len(eta)), key=lambda i: eta[i])
+    phiPeak = triaxial.frictionAngles(eta[k])[0]
+    # dilatancy: steepest dilation over a 1 % axial strain window
+    psi = float('nan')
+    for i in range(len(ea)):
+        j = next((j for j in range(i, len(ea)) if ea[j] - ea[i] >= 0.01), None)
+        if j is None:
+            break
+        v = triaxial.frictionAngles(0, ev[j] - ev[i], ea[j] - ea[i])[1]
+        if math.isnan(psi) or v > psi:
+            psi = v
+    lines += ['peak q/p %.4f at axial strain %.4f (q %.1f Pa)' % (eta[k], ea[k], q[k]),
+              'peak friction angle %.2f deg' % phiPeak,
+              'max dilatancy angle %.2f deg (1 %% axial strain window)' % psi,
+              'final axial strain %.4f, volumetric strain %.4f, q/p %.4f' % (ea[-1], ev[-1], eta[-1])]
+lines.append('counters %s' % pe.counters())
+text = '\n'.join(lines)
+print(text)
+open(os.path.join(out, 'summary.txt'), 'w').write(text + '\n')
