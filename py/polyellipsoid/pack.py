@@ -109,7 +109,7 @@ def fitShape(aspectRatio, sphericity, tol=1e-4):
         return PolyEllipsoid(_fitFamily(R, m, e)).sphericity - S
 
     best = None
-    for e in (1.0, 0.8, 0.6, 0.45, 0.3, 0.2, 0.12):
+    for e in [1.0 - 0.05 * k for k in range(19)]:
         ms = [1 / R + (1 - 1 / R) * k / 24 for k in range(25)]
         vals = [phi(m, e) for m in ms]
         for k, v in enumerate(vals):
