@@ -6,14 +6,14 @@
 // linear, n.p for any point p of the feature, so the global minimum is the least of
 //   - the 6 face normals: closed form, exact (the common case of a particle on a wall);
 //   - for each of the 12 edges, the minimum over the quarter circle of normals orthogonal to it
-//     (the support gap of a line, geom/PointDistance.hpp) if it lies inside that arc;
-//   - for each of the 8 corners, the minimum over all normals (the support gap of the corner point)
-//     if it lies inside the corner's normal octant.
+//     (support gap of a line, geom/PointDistance.hpp: bounded Newton from the least of 9 samples);
+//   - for each of the 8 corners, the minimum over the corner's normal octant (support gap of the
+//     corner point: Newton kept inside the octant, from the least of a grid of 15 starts).
 // Edges and corners whose cone cannot beat the best face are skipped, by the lower bound
 // g(n) >= n.(p - q) valid for any point q of the particle (q = the best face's deepest point).
-// Failure mode: an edge or corner deep inside the particle can have several local minima and the
-// one found may lie outside its cone while another lies inside (a box edge buried deeper than the
-// particle's local radius of curvature); shallow contacts are exact to rounding.
+// Failure mode: an edge or corner buried deep in the particle (deeper than about its local radius
+// of curvature) can make the gap multi-modal on its cone and a narrow basin may be missed; the
+// random tests (depth up to the particle's size) found none; shallow contacts are exact to rounding.
 // Conventions as YADE's Ig2_Box_Sphere_ScGeom: normal from the box to the particle, depth the
 // minimal separating translation (for a sphere centre inside the box: the nearest face plus the
 // radius), contactPoint in the middle of the overlap along the normal.

@@ -4,9 +4,10 @@
 // The overlap along n, g(n) = r + h_pe(-n) - n.(c_pe - c_sph), is minimised over unit n; the
 // minimum is the depth (r minus the signed distance from the sphere's centre to the particle's
 // surface) and its minimiser the normal. Solved as the support gap of the sphere's centre
-// (geom/PointDistance.hpp): Newton on the sphere, started from the warm normal if given, else from
-// the normal at the radial projection of the centre, which is in the basin of the unique minimum
-// whenever the centre is outside the particle. A centre deep inside (deeper than a tenth of the
+// (geom/PointDistance.hpp): Newton on the sphere, started from whichever of the warm normal (if
+// given) and the normal at the radial projection of the centre has the smaller gap; the radial one
+// is in the basin of the unique minimum whenever the centre is outside the particle, so a stale
+// warm normal cannot lead to a spurious minimum there. A centre deep inside (deeper than a tenth of the
 // smallest semi-axis) gets six more starts along the shape axes and keeps the least depth.
 // Conventions are YADE's Ig2_Sphere_Sphere_ScGeom: normal from the sphere to the particle,
 // contactPoint in the middle of the overlap along the normal; with all six semi-axes equal the
