@@ -100,7 +100,7 @@ O.dt = P.dtFactor * pe.criticalTimeStep()
 # it; the poly-ellipsoid contacts are not YADE interactions, so it moves every stress-controlled wall
 # at max_vel towards its goal. Tying max_vel to the stress error makes that a proportional control:
 # the walls slow down as the stresses near sigma3 instead of oscillating at full speed.
-kWall = P.young * 0.5 * sum(sizes) / len(sizes) * 10   # [N/m] about ten grain contacts per wall
+S0 = {'kWall': P.young * 0.25 * (P.dMin + P.dMax)}  # [N/m] one contact, until measured
 S = {'stage': 'consolidation', 'steps0': 0, 'h0': None, 'shearStart': None, 'done': False,
      'nextProgress': time.time(), 'rows': 0, 'eps0': (0., 0.), 'ok': 0}
 COLUMNS = ['time', 'iter', 'stage', 'axialStrain', 'volumetricStrain', 'sigma1', 'sigma3', 'p', 'q', 'qOverP',
@@ -132,19 +132,32 @@ def strains():
     return ea - S['eps0'][0], ev - S['eps0'][1]
 
 
+def measureWallStiffness(contacts):
+    """Largest wall stiffness [N/m]: the sum of Fn / depth (linear contacts) over each wall's contacts."""
+    k = dict.fromkeys(wallIds, 0.)
+    for a, b, fn, d in zip(contacts['id1'], contacts['id2'], contacts['normalForce'], contacts['penetrationDepth']):
+        w = a if a in k else b if b in k else None
+        if w is not None and d > 0:
+            k[w] += fn.norm() / d
+    S0['kWall'] = max(max(k.values()), P.young * 0.25 * (P.dMin + P.dMax))
+
+
 def adaptSpeed(errors, floor):
-    A = L * L
+    size = boxSize()
     e = max(abs(x) for x in errors)
-    # a wall step dx changes its force by kWall dx; aim at a fifth of the force error per step
-    v = 0.2 * e * P.sigma3 * A / (kWall * O.dt)
-    triax.max_vel = max(floor, min(v, 0.05 * L / (200 * O.dt)))
+    # a wall step dx changes its force by kWall dx: aim at 0.3 of the force error per step, and at
+    # most 1 % of the box per 100 steps
+    v = 0.3 * e * P.sigma3 * size[0] * size[2] / (S0['kWall'] * O.dt)
+    triax.max_vel = max(floor, min(v, 0.01 * L / (100 * O.dt)))
 
 
 def controller():
+    if O.iter % 50 == 0:
+        measureWallStiffness(peEngine_contacts())
     s = wallStresses()
     if S['stage'] == 'consolidation':
         err = [x / P.sigma3 - 1 for x in s]
-        adaptSpeed(err, 1e-4 * L / O.dt * 1e-3)
+        adaptSpeed(err, 0.)
         if O.iter % 100 == 0:
             if max(abs(x) for x in err) < P.consolidationTol:
                 ub = triaxial.unbalancedForce(peEngine_contacts())
@@ -155,7 +168,7 @@ def controller():
                 S['ok'] = 0
     elif S['stage'] == 'shear':
         err = [s[0] / P.sigma3 - 1, 0, s[2] / P.sigma3 - 1]
-        adaptSpeed(err, 2 * P.strainRate * L)
+        adaptSpeed(err, 0.)
         if strains()[0] >= P.axialStrain:
             finish()
     if O.iter >= P.maxSteps and not S['done']:
@@ -282,6 +295,8 @@ if shear:
               'peak friction angle %.2f deg' % phiPeak,
               'max dilatancy angle %.2f deg (1 %% axial strain window)' % psi,
               'final axial strain %.4f, volumetric strain %.4f, q/p %.4f' % (ea[-1], ev[-1], eta[-1])]
+bounds = [(O.bodies[wallIds[2 * k]].state.pos[k], O.bodies[wallIds[2 * k + 1]].state.pos[k]) for k in range(3)]
+lines.append('box ' + ' '.join('%.10g %.10g' % b for b in bounds) + ' (x, y, z inner faces [m])')
 lines.append('counters %s' % pe.counters())
 text = '\n'.join(lines)
 print(text)

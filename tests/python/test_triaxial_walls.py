@@ -1,0 +1,90 @@
+"""scripts/triaxialWalls.py end to end on a small sample: consolidation reaches sigma3 on every wall,
+no particle leaves the box, the loading-path CSV parses with its columns, a used outDir is refused."""
+import csv
+import os
+import subprocess
+import sys
+
+import pytest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SCRIPT = os.path.join(HERE, '..', '..', 'scripts', 'triaxialWalls.py')
+COLUMNS = ['time', 'iter', 'stage', 'axialStrain', 'volumetricStrain', 'sigma1', 'sigma3', 'p', 'q', 'qOverP',
+           'porosity', 'coordination', 'unbalanced', 'sigmaX', 'sigmaY', 'sigmaZ']
+SIGMA3 = 80e3
+DMIN = 3e-3
+
+
+def _run(tmp_path, outDir, extra=''):
+    table = tmp_path / 'small.table'
+    table.write_text('description nParticles sigma3 strainRate axialStrain seed outDir maxSteps%s\n'
+                     'small 60 %r 10.0 0.02 3 %r 60000%s\n'
+                     % (' overwrite' if extra else '', SIGMA3, str(outDir), ' ' + extra if extra else ''))
+    env = dict(os.environ, YADE_BATCH='%s:2' % table, OMP_NUM_THREADS='1')
+    return subprocess.run([sys.executable, SCRIPT], env=env, capture_output=True, text=True, timeout=150)
+
+
+@pytest.fixture(scope='module')
+def small_run(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp('triax')
+    out = tmp / 'out'
+    r = _run(tmp, out)
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    return tmp, out, r
+
+
+def test_csv_parses_with_columns_and_both_stages(small_run):
+    _, out, _ = small_run
+    with open(out / 'loading.csv') as f:
+        rows = list(csv.DictReader(f))
+        assert rows and list(rows[0].keys()) == COLUMNS
+    for r in rows:
+        for c in COLUMNS:
+            if c != 'stage':
+                float(r[c])
+    stages = [r['stage'] for r in rows]
+    assert 'consolidation' in stages and stages[-1] == 'shear'
+    shear = [r for r in rows if r['stage'] == 'shear']
+    assert float(shear[-1]['axialStrain']) >= 0.02
+    assert float(shear[-1]['sigma1']) > 1.2 * SIGMA3  # the sample carries deviatoric load
+    for name in ('loading.png', 'particles.vtk', 'summary.txt'):
+        assert (out / name).stat().st_size > 0
+
+
+def test_consolidation_reaches_sigma3_on_every_wall(small_run):
+    _, out, _ = small_run
+    with open(out / 'loading.csv') as f:
+        rows = list(csv.DictReader(f))
+    last = [r for r in rows if r['stage'] == 'consolidation'][-1]
+    for c in ('sigmaX', 'sigmaY', 'sigmaZ'):
+        assert abs(float(last[c]) / SIGMA3 - 1) < 0.01, (c, last[c])
+    # in shear the lateral walls keep sigma3 (a proportional control lags: within 5 %)
+    shear = [r for r in rows if r['stage'] == 'shear']
+    for r in shear[len(shear) // 2:]:
+        for c in ('sigmaX', 'sigmaZ'):
+            assert abs(float(r[c]) / SIGMA3 - 1) < 0.05, (r['iter'], c, r[c])
+
+
+def test_no_particle_leaves_the_box(small_run):
+    _, out, _ = small_run
+    summary = (out / 'summary.txt').read_text()
+    box = next(l for l in summary.splitlines() if l.startswith('box '))
+    b = [float(x) for x in box.split()[1:7]]
+    with open(out / 'particles.vtk') as f:
+        lines = f.read().splitlines()
+    k = next(i for i, l in enumerate(lines) if l.startswith('POINTS'))
+    n = int(lines[k].split()[1])
+    pts = [[float(x) for x in l.split()] for l in lines[k + 1:k + 1 + n]]
+    assert n > 60 * 10
+    slack = 0.05 * DMIN   # contact overlap with a wall is a small fraction of a diameter
+    for p in pts:
+        for a in range(3):
+            assert b[2 * a] - slack <= p[a] <= b[2 * a + 1] + slack, (p, b)
+
+
+def test_used_out_dir_is_refused(small_run):
+    tmp, out, _ = small_run
+    before = (out / 'loading.csv').read_text()
+    r = _run(tmp, out)
+    assert r.returncode != 0 and 'overwrite' in (r.stdout + r.stderr)
+    assert (out / 'loading.csv').read_text() == before
