@@ -100,8 +100,9 @@ bp::object contactFacet(const Vector3r& v0, const Vector3r& v1, const Vector3r& 
         throw std::invalid_argument("v0, v1, v2 = a degenerate triangle (zero area)");
     ScGeom g;
     FacetFeature f;
-    // branch1 from the triangle's centroid: the position YADE gives a facet body made by utils.facet.
-    const Vector3r bodyPos = (v0 + v1 + v2) / 3;
+    // branch1 from the triangle's incentre: the position utils.facet gives a YADE facet body.
+    const Real a = (v2 - v1).norm(), b = (v0 - v2).norm(), cc = (v1 - v0).norm();
+    const Vector3r bodyPos = (a * v0 + b * v1 + cc * v2) / (a + b + cc);
     const bool touch =
         Ig2_Facet_PolyEllipsoid_ScGeom::go(Facet{{v0, v1, v2}, radius}, bodyPos, s.shape, pose(s, pos, ori), g, &f);
     const std::string feature = f.type == FacetFeature::Face   ? "face"
@@ -136,7 +137,7 @@ void exportBoundaryGeom() {
                       "midway across the overlap otherwise.")
         .add_property("branch1", bp::make_getter(&PyBoundaryContact::branch1, V()),
                       "contactPoint - position of body 1 [m] (wall: position * e_axis; box and sphere: centre; "
-                      "facet: the triangle's centroid).")
+                      "facet: the triangle's incentre, where utils.facet puts the body).")
         .add_property("branch2", bp::make_getter(&PyBoundaryContact::branch2, V()),
                       "contactPoint - centroid of the particle [m].")
         .def_readonly("converged", &PyBoundaryContact::converged,

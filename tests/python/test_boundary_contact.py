@@ -39,6 +39,7 @@ def yadeGeom(boundary, center, radius, ig2):
     i = O.interactions[b, s]
     assert i.id1 == b  # the boundary is body 1, as in our functors
     g = i.geom
+    yadeGeom.bodyPos = Vector3(O.bodies[b].state.pos)
     return g.penetrationDepth, Vector3(g.normal), Vector3(g.contactPoint)
 
 
@@ -112,6 +113,7 @@ def test_facet_sphere_matches_yade():
         assert close(res.normal, n, 1e-12)
         assert close(res.contactPoint, cp, 1e-12)
         assert res.feature == ['face', 'edge1', 'vertex0'][k % 3]
+        assert close(res.branch1, res.contactPoint - yadeGeom.bodyPos, 1e-14)
 
 
 def test_poly_ellipsoid_on_wall_closed_form():
