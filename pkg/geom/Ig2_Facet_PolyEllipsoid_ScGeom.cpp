@@ -117,18 +117,32 @@ bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& face
         // Start from the least of the radial normal (if in the cone) and a grid over the cone.
         Vector3r m0 = radialNormal(shape, x, -(Rt * (ta + tb)));
         Real phi0 = cone[0].dot(m0) > 0 && cone[1].dot(m0) > 0 ? shape.supportFunction(m0) - m0.dot(x) : INFINITY;
+        Vector3r m1 = m0;
+        Real phi1 = INFINITY;
         for (Real fa : {0.1, 0.5, 0.9})
             for (Real el : {-1.35, -0.9, -0.45, 0.0, 0.45, 0.9, 1.35}) {
                 const Vector3r d = std::cos(fa * psi) * ta + std::sin(fa * psi) * tp;
                 const Vector3r mg = -(Rt * (std::cos(el) * d + std::sin(el) * N));
                 const Real pg = shape.supportFunction(mg) - mg.dot(x);
                 if (pg < phi0) {
+                    phi1 = phi0;
+                    m1 = m0;
                     phi0 = pg;
                     m0 = mg;
+                } else if (pg < phi1) {
+                    phi1 = pg;
+                    m1 = mg;
                 }
             }
-        const SupportGap s = minimizeSupportGap(shape, x, m0, cone, 2);
+        SupportGap s = minimizeSupportGap(shape, x, m0, cone, 2);
         iterations += s.iterations;
+        // Run out onto the boundary with the vertex inside the particle (phi > 0, where phi can be
+        // multi-modal): the cone may still hold a minimum in another basin.
+        if (s.onBoundary && s.phi > 0 && phi1 < INFINITY) {
+            const SupportGap s1 = minimizeSupportGap(shape, x, m1, cone, 2);
+            iterations += s1.iterations;
+            if (!s1.onBoundary) s = s1;
+        }
         // On the cone's boundary the value is an edge's or a face's, already counted.
         if (s.onBoundary) continue;
         converged = converged && s.converged;

@@ -18,7 +18,7 @@
 // which the engine applies to all facet contacts of one particle (no double contact on shared
 // edges and vertices, continuous force across them).
 // Failure mode as the box: a feature buried deeper than the particle's local radius of curvature
-// may show several local minima; measured: 2 of 131 random contacts deeper than half the smallest
+// may show several local minima; measured: 1 of 131 random contacts deeper than half the smallest
 // semi-axis missed the global minimum, none shallower. With a sphere this is YADE's Ig2_Facet_Sphere_ScGeom (shrinkFactor
 // 0): normal from the facet to the sphere, contactPoint in the middle of the overlap.
 // The triangle must not be degenerate (the bindings check).
