@@ -21,7 +21,9 @@ import time
 # milliseconds per engine and step (measured: NewtonIntegrator on 100 bodies, 8 ms per step with 2
 # threads, 16 us with 1). The yade launcher already sets it (-j, default 1).
 os.environ.setdefault('OMP_NUM_THREADS', '1')
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'py'))
+# this file's own path: under `yade -x` __file__ is the launcher's, the code object knows the script
+HERE = os.path.dirname(os.path.abspath(sys._getframe().f_code.co_filename))
+sys.path.insert(0, os.path.join(HERE, '..', 'py'))
 import polyellipsoid as pe  # noqa: E402  (imports YADE)
 from polyellipsoid import pack, triaxial, vtk  # noqa: E402
 from yade import wrapper, utils  # noqa: E402
@@ -101,8 +103,8 @@ O.dt = P.dtFactor * pe.criticalTimeStep()
 # at max_vel towards its goal. Tying max_vel to the stress error makes that a proportional control:
 # the walls slow down as the stresses near sigma3 instead of oscillating at full speed.
 S0 = {'kWall': P.young * 0.25 * (P.dMin + P.dMax)}  # [N/m] one contact, until measured
-S = {'stage': 'consolidation', 'steps0': 0, 'h0': None, 'shearStart': None, 'done': False,
-     'nextProgress': time.time(), 'rows': 0, 'eps0': (0., 0.), 'ok': 0}
+S = {'stage': 'consolidation', 'shearStart': None, 'done': False, 'nextProgress': time.time(),
+     'eps0': (0., 0.), 'ok': 0}
 COLUMNS = ['time', 'iter', 'stage', 'axialStrain', 'volumetricStrain', 'sigma1', 'sigma3', 'p', 'q', 'qOverP',
            'porosity', 'coordination', 'unbalanced', 'sigmaX', 'sigmaY', 'sigmaZ']
 csv = open(csvPath, 'w')
@@ -211,7 +213,6 @@ def recorder():
            triaxial.coordinationNumber(c, grainIds), triaxial.unbalancedForce(c), s[0], s[1], s[2]]
     csv.write(','.join(x if isinstance(x, str) else '%.10g' % x for x in row) + '\n')
     csv.flush()
-    S['rows'] += 1
 
 
 def progress():
@@ -274,7 +275,9 @@ vtk.writeSurfaces(os.path.join(out, 'particles.vtk'))
 runTime = time.time() - t0
 lines = ['triaxialWalls summary', 'particles %d, sigma3 %g Pa, strain rate %g 1/s, friction %g deg (compaction %g deg)'
          % (len(grainIds), P.sigma3, P.strainRate, P.friction, P.compactionFriction),
-         'steps %d, dt %.4g s, run time %.1f s' % (O.iter, O.dt, runTime)]
+         'steps %d, dt %.4g s, run time %.1f s' % (O.iter, O.dt, runTime),
+         'inertial number in shear I = strainRate d50 sqrt(density / sigma3) = %.2g'
+         % (P.strainRate * sorted(sizes)[len(sizes) // 2] * math.sqrt(P.density / P.sigma3))]
 if 'consolidated' in S:
     c = S['consolidated']
     lines.append('consolidated at step %d: wall stresses %s Pa, porosity %.4f, unbalanced %.4f'

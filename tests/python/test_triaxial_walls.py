@@ -1,6 +1,7 @@
 """scripts/triaxialWalls.py end to end on a small sample: consolidation reaches sigma3 on every wall,
 no particle leaves the box, the loading-path CSV parses with its columns, a used outDir is refused."""
 import csv
+import math
 import os
 import subprocess
 import sys
@@ -88,3 +89,43 @@ def test_used_out_dir_is_refused(small_run):
     r = _run(tmp, out)
     assert r.returncode != 0 and 'overwrite' in (r.stdout + r.stderr)
     assert (out / 'loading.csv').read_text() == before
+
+
+def test_set_friction_keeps_contacts_and_caps_shear():
+    import math
+    import polyellipsoid as pe
+    from polyellipsoid import triaxial
+    from yade import wrapper
+    from yade.minieigenHP import Vector3
+    O = wrapper.Omega()
+    O.reset()
+    m = wrapper.FrictMat(young=1e8, poisson=.3, frictionAngle=0., density=2650)
+    O.materials.append(m)
+    s = pe.PolyEllipsoid((1e-3, .8e-3, .9e-3, 1e-3, .7e-3, .9e-3))
+    a = O.bodies.append(pe.body(s, m, pos=Vector3(0, 0, 0)))
+    b = O.bodies.append(pe.body(s, m, pos=Vector3(0, 0, 1.55e-3)))
+    for i in (a, b):
+        O.bodies[i].state.blockedDOFs = 'xyzXYZ'
+    O.bodies[b].state.vel = Vector3(5, 0, 0)   # sliding
+    O.engines = [wrapper.ForceResetter(), pe.Engine(), wrapper.NewtonIntegrator()]
+    O.dt = 1e-7
+    for _ in range(20):
+        O.step()
+    before = pe.engine.handle().core.contacts()
+    assert before['shearForce'][0].norm() == 0 and before['normalForce'][0].norm() > 1
+    triaxial.setFriction(0.5, [m])
+    after = pe.engine.handle().core.contacts()
+    assert (after['normalForce'][0] - before['normalForce'][0]).norm() == 0   # the contact survived
+    for _ in range(400):
+        O.step()
+    c = pe.engine.handle().core.contacts()
+    assert c['shearForce'][0].norm() / c['normalForce'][0].norm() == pytest.approx(math.tan(0.5), rel=1e-9)
+
+
+def test_invariants_and_angles():
+    from polyellipsoid import triaxial
+    assert triaxial.invariants(300e3, 100e3) == pytest.approx((500e3 / 3, 200e3, 1.2))
+    assert triaxial.frictionAngles(1.2)[0] == pytest.approx(30.)
+    # no volume change: psi = 0; dilation dEv = -dEa (compression +): sin(psi) = 1/3
+    assert triaxial.frictionAngles(1., 0., .01)[1] == pytest.approx(0.)
+    assert triaxial.frictionAngles(1., -.01, .01)[1] == pytest.approx(math.degrees(math.asin(1 / 3)))
