@@ -155,7 +155,11 @@ class ShapeLibrary:
 
     @classmethod
     def pebbles(cls, n=300, **kw):
-        """A library of ``n`` pebbles from ``pebbleShapes(n, **kw)``."""
+        """A library of ``n`` pebbles from ``pebbleShapes(n, **kw)`` (unit equivalent radius).
+
+        >>> len(ShapeLibrary.pebbles(300, spread=0.2, seed=1))
+        300
+        """
         return cls(pebbleShapes(n, **kw))
 
     def __len__(self):
@@ -165,11 +169,20 @@ class ShapeLibrary:
         return self.shapes[i]
 
     def draw(self, rng):
-        """(id, shape) of one shape, each with probability 1/len (rng: a random.Random)."""
+        """(id, shape) of one shape, each with probability 1/len (rng: a random.Random).
+
+        >>> i, shape = ShapeLibrary(pebbleShapes(5)).draw(random.Random(1))
+        """
         i = rng.randrange(len(self.shapes))
         return i, self.shapes[i]
 
     def save(self, path):
+        """Write the library as text (one line per shape: id and six semi-axes [-], 17 digits, so
+        ``load`` gives the same shapes bit for bit). Returns the path.
+
+        >>> ShapeLibrary(pebbleShapes(5)).save('/tmp/five.txt')
+        '/tmp/five.txt'
+        """
         with open(path, 'w') as f:
             f.write('# polyellipsoid ShapeLibrary: id a+ a- b+ b- c+ c- (unit equivalent radius)\n')
             for i, s in enumerate(self.shapes):
@@ -178,7 +191,11 @@ class ShapeLibrary:
 
     @classmethod
     def load(cls, path):
-        """Read a library written by ``save``. ValueError names the first bad line."""
+        """Read a library written by ``save``. ValueError names the file and the first bad line
+        (wrong field count, a non-number, ids out of order, a semi-axis <= 0 or not finite).
+
+        >>> lib = ShapeLibrary.load('/tmp/five.txt')
+        """
         shapes = []
         with open(path) as f:
             for lineNo, line in enumerate(f, 1):
@@ -294,7 +311,10 @@ def gradation(diameters, sieveSizes):
 
 
 def randomOrientation(rng):
-    """A uniformly distributed rotation (Shoemake's method) from a random.Random."""
+    """A uniformly distributed rotation (Shoemake's method) from a random.Random.
+
+    >>> q = randomOrientation(random.Random(0))
+    """
     u1, u2, u3 = rng.random(), rng.random(), rng.random()
     a, b = math.sqrt(1 - u1), math.sqrt(u1)
     q = Quaternion(a * math.cos(2 * math.pi * u2), a * math.sin(2 * math.pi * u2),
