@@ -115,15 +115,16 @@ def _curve(d):
 
 
 def test_gradation_of_drawn_sample_matches_curve():
-    # 200 kg of particles up to 16 mm: ~11000 particles, of which ~170 in the coarsest interval carry
-    # 40 % of the mass; the binomial noise on a mass share is then ~3 points there. Tolerance 4 points.
+    # 8 kg of particles of 2 to 16 mm: ~77000 particles, ~1900 of them in the coarsest interval that
+    # carries 40 % of the mass. Over 20 seeds the largest deviation at any probe was 1.7 points
+    # (sampling noise): tolerance 2.5 points at 8 sizes, sieves and in between (log-linear).
     probe = SIEVES + [3e-3, 5.5e-3, 11e-3, 13e-3]
     for seed in range(3):
-        d = pack.sizesFromGradation(SIEVES, PASSING, totalMass=200 * 2650 * 1e-6 * 4, density=2650, seed=seed)
+        d = pack.sizesFromGradation(SIEVES, PASSING, totalMass=8., density=2650, seed=seed)
         assert min(d) >= SIEVES[0] and max(d) <= SIEVES[-1]
         got = pack.gradation(d, probe)
         for s, g in zip(probe, got):
-            assert abs(g - _curve(s)) < 4, (seed, s, g, _curve(s))
+            assert abs(g - _curve(s)) < 2.5, (seed, s, g, _curve(s))
 
 
 def test_gradation_mass_and_count_modes():
