@@ -104,7 +104,7 @@ O.dt = P.dtFactor * pe.criticalTimeStep()
 # the walls slow down as the stresses near sigma3 instead of oscillating at full speed.
 S0 = {'kWall': P.young * 0.25 * (P.dMin + P.dMax)}  # [N/m] one contact, until measured
 S = {'stage': 'consolidation', 'shearStart': None, 'done': False, 'nextProgress': time.time(),
-     'eps0': (0., 0.), 'ok': 0}
+     'ok': 0}
 COLUMNS = ['time', 'iter', 'stage', 'axialStrain', 'volumetricStrain', 'sigma1', 'sigma3', 'p', 'q', 'qOverP',
            'porosity', 'coordination', 'unbalanced', 'sigmaX', 'sigmaY', 'sigmaZ']
 csv = open(csvPath, 'w')
@@ -128,10 +128,11 @@ def boxSize():
 
 
 def strains():
-    """(axial, volumetric) strain since the start of shearing, compression positive [-]."""
-    ea = -triax.strain[1]
-    ev = -triax.volumetricStrain
-    return ea - S['eps0'][0], ev - S['eps0'][1]
+    """(axial, volumetric) engineering strains from the box size, compression positive [-]: since the
+    start of shearing in shear, since the initial loose box before."""
+    h0 = S['ref']
+    h = boxSize()
+    return 1 - h[1] / h0[1], 1 - h[0] * h[1] * h[2] / (h0[0] * h0[1] * h0[2])
 
 
 def measureWallStiffness(contacts):
@@ -190,7 +191,7 @@ def startShear():
     S['consolidated'] = dict(iter=O.iter, stresses=wallStresses(), porosity=triax.porosity,
                              unbalanced=triaxial.unbalancedForce(peEngine_contacts()))
     triaxial.setFriction(math.radians(P.friction), [grains])
-    S['eps0'] = (-triax.strain[1], -triax.volumetricStrain)
+    S['ref'] = boxSize()
     triax.stressMask = 5
     triax.goal1 = triax.goal3 = -P.sigma3
     triax.goal2 = -P.strainRate
@@ -241,6 +242,7 @@ def finish():
 # O.step() from this thread runs the PyRunners (the engine among them) without handing the GIL to
 # YADE's worker thread, which on a loaded machine costs milliseconds per step under O.run. The
 # controller and the recorder run here between steps, when the engine's state is complete.
+S['ref'] = boxSize()
 while not S['done']:
     O.step()
     controller()
