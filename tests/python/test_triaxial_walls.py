@@ -16,12 +16,16 @@ SIGMA3 = 80e3
 DMIN = 3e-3
 
 
-def _run(tmp_path, outDir, extra=''):
+def _table(tmp_path, outDir, extra=''):
     table = tmp_path / 'small.table'
     table.write_text('description nParticles sigma3 strainRate axialStrain seed outDir maxSteps%s\n'
                      'small 60 %r 10.0 0.02 3 %r 60000%s\n'
                      % (' overwrite' if extra else '', SIGMA3, str(outDir), ' ' + extra if extra else ''))
-    env = dict(os.environ, YADE_BATCH='%s:2' % table, OMP_NUM_THREADS='1')
+    return dict(os.environ, YADE_BATCH='%s:2' % table, OMP_NUM_THREADS='1')
+
+
+def _run(tmp_path, outDir, extra=''):
+    env = _table(tmp_path, outDir, extra)
     return subprocess.run([sys.executable, SCRIPT], env=env, capture_output=True, text=True, timeout=150)
 
 
@@ -129,3 +133,26 @@ def test_invariants_and_angles():
     # no volume change: psi = 0; dilation dEv = -dEa (compression +): sin(psi) = 1/3
     assert triaxial.frictionAngles(1., 0., .01)[1] == pytest.approx(0.)
     assert triaxial.frictionAngles(1., -.01, .01)[1] == pytest.approx(math.degrees(math.asin(1 / 3)))
+
+
+def test_interrupted_run_leaves_a_csv_that_parses(tmp_path):
+    import time
+    out = tmp_path / 'killed'
+    env = _table(tmp_path, out)
+    p = subprocess.Popen([sys.executable, SCRIPT], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        t0 = time.time()
+        while time.time() - t0 < 60:
+            time.sleep(0.5)
+            if (out / 'loading.csv').exists() and len((out / 'loading.csv').read_text().splitlines()) >= 4:
+                break
+        assert p.poll() is None, 'the run ended before it could be interrupted'
+    finally:
+        p.kill()
+        p.wait()
+    with open(out / 'loading.csv') as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) >= 3 and list(rows[0].keys()) == COLUMNS
+    for r in rows:
+        assert all(r[c] not in (None, '') for c in COLUMNS)
+        float(r['sigmaY'])
