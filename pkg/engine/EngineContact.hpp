@@ -2,6 +2,7 @@
 // One pair the engine follows: a candidate of the broad phase (or a particle near a wall), in contact
 // or not. Kept from step to step, sorted by (slot1, slot2), so that a pair finds its warm-start normal
 // and shear history again by a merge, not a hash look-up.
+#include "geom/FacetContacts.hpp"
 #include "geom/ScGeom.hpp"
 #include "law/FrictPhys.hpp"
 #include "law/Law2_ScGeom_FrictPhys_CundallStrack.hpp"
@@ -20,6 +21,7 @@ struct EngineContact {
     bool hasNormal = false;  // geom.normal holds a warm start from an earlier step
     bool sphereLike = false; // both bodies spheres: YADE's sphere kinematics and torque arms
     bool created = false;    // became a contact this step
+    FacetFeature feature;    // facet contacts: the triangle feature touched (face, edge, vertex)
     ScGeom geom;             // this step's geometry (normal 1 -> 2)
     FrictPhys phys;          // stiffnesses and shear history; meaningful while real
     ContactForces forces;    // this step's forces and torques

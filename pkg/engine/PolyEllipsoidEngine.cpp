@@ -2,6 +2,7 @@
 
 #include "bound/Bo1_PolyEllipsoid_Aabb.hpp"
 #include "geom/Ig2_Box_PolyEllipsoid_ScGeom.hpp"
+#include "geom/Ig2_Facet_PolyEllipsoid_ScGeom.hpp"
 #include "geom/Ig2_Sphere_PolyEllipsoid_ScGeom.hpp"
 #include "geom/Ig2_Wall_PolyEllipsoid_ScGeom.hpp"
 #include "law/Ip2_FrictMat_FrictMat_FrictPhys.hpp"
@@ -140,6 +141,7 @@ void PolyEllipsoidEngine::computePoses() {
 void PolyEllipsoidEngine::computeBoxes() {
     const int n = bodies_.size();
     boxes_.resize(n);
+    facetGlobal_.resize(n);
     for (int s = 0; s < n; ++s) {
         const BodyState& st = bodies_.state[s];
         Aabb& b = boxes_[s];
@@ -160,8 +162,11 @@ void PolyEllipsoidEngine::computeBoxes() {
         case BodyKind::Facet: {
             b.min = Vector3r::Constant(std::numeric_limits<Real>::infinity());
             b.max = -b.min;
-            for (const Vector3r& v : bodies_.facetVertices[s]) {
-                const Vector3r x = st.pos + st.ori * v;
+            Facet& f = facetGlobal_[s];
+            f.radius = bodies_.radius[s];
+            for (int k = 0; k < 3; ++k) {
+                const Vector3r x = st.pos + st.ori * bodies_.facetVertices[s][k];
+                f.v[k] = x;
                 b.min = b.min.cwiseMin(x);
                 b.max = b.max.cwiseMax(x);
             }
@@ -275,7 +280,7 @@ bool PolyEllipsoidEngine::geometry(EngineContact& c) const {
         touching = Ig2_Box_PolyEllipsoid_ScGeom::go(Box{st1.pos, bodies_.extents[c.b1], st1.ori}, s2, p2, c.geom);
         break;
     case BodyKind::Facet:
-        touching = false;  // facet functor: not wired yet
+        touching = Ig2_Facet_PolyEllipsoid_ScGeom::go(facetGlobal_[c.b1], st1.pos, s2, p2, c.geom, &c.feature);
         break;
     }
     // Functors report touching at depth 0 too; a contact needs overlap, as YADE's Law2 (un < 0 erases).
@@ -330,6 +335,40 @@ void PolyEllipsoidEngine::evaluate(EngineContact& c, Real dt) const {
     if (!c.real) c.forces = ContactForces();
 }
 
+void PolyEllipsoidEngine::selectOnMeshes() {
+    // Facet contacts of each particle, grouped: where neighbouring facets of a mesh report the same
+    // contact (a shared edge or vertex) only one is kept (geom/FacetContacts.hpp).
+    std::vector<int> idx;
+    for (int i = 0; i < int(pairs_.size()); ++i)
+        if (pairs_[i].real && bodies_.kind[pairs_[i].b1] == BodyKind::Facet) idx.push_back(i);
+    std::stable_sort(idx.begin(), idx.end(), [&](int a, int b) { return pairs_[a].b2 < pairs_[b].b2; });
+    std::vector<FacetContactRef> refs;
+    std::vector<char> keep;
+    for (std::size_t g = 0; g < idx.size();) {
+        std::size_t e = g;
+        while (e < idx.size() && pairs_[idx[e]].b2 == pairs_[idx[g]].b2) ++e;
+        if (e - g > 1) {
+            refs.clear();
+            for (std::size_t k = g; k < e; ++k) {
+                const EngineContact& c = pairs_[idx[k]];
+                refs.push_back({&facetGlobal_[c.b1], c.feature, c.geom.normal, c.geom.penetrationDepth});
+            }
+            static_assert(sizeof(bool) == sizeof(char), "keep is passed as bool*");
+            keep.assign(refs.size(), 1);
+            const Real tol = 1e-9 * bodies_.shapes[bodies_.shape[pairs_[idx[g]].b2]].shape.maxSemiAxis();
+            selectFacetContacts(refs.data(), int(refs.size()), reinterpret_cast<bool*>(keep.data()), tol);
+            for (std::size_t k = g; k < e; ++k) {
+                if (keep[k - g]) continue;
+                EngineContact& c = pairs_[idx[k]];
+                c.real = false;
+                c.created = false;
+                c.forces = ContactForces();
+            }
+        }
+        g = e;
+    }
+}
+
 void PolyEllipsoidEngine::accumulate() {
     const int n = bodies_.size();
     force_.assign(n, Vector3r::Zero());
@@ -363,6 +402,7 @@ void PolyEllipsoidEngine::step(Real dt) {
         inBroad_.assign(n, 1);
         for (int s = 0; s < n; ++s) {
             if (bodies_.kind[s] == BodyKind::PolyEllipsoid) particles_.push_back(s);
+            if (bodies_.kind[s] == BodyKind::Facet) hasFacets_ = true;
             if (bodies_.kind[s] == BodyKind::Wall) {
                 walls_.push_back(s);
                 inBroad_[s] = 0;
@@ -388,6 +428,7 @@ void PolyEllipsoidEngine::step(Real dt) {
     // loaded machine, where waking threads waits for the scheduler).
 #pragma omp parallel for schedule(dynamic, 32) num_threads(threads) if (threads > 1 && m >= 512)
     for (int i = 0; i < m; ++i) evaluate(pairs_[i], dt);
+    if (hasFacets_) selectOnMeshes();
     accumulate();
     ++counters_.steps;
 }

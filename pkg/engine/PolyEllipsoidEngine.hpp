@@ -97,6 +97,7 @@ class PolyEllipsoidEngine {
     void collectPairs();
     void evaluate(EngineContact& c, Real dt) const;
     bool geometry(EngineContact& c) const;
+    void selectOnMeshes();
     void accumulate();
 
     EngineParams params_;
@@ -113,6 +114,8 @@ class PolyEllipsoidEngine {
     std::vector<Vector3r> force_, torque_;
     std::vector<int> loaded_;
     std::vector<int> walls_, particles_;
+    std::vector<Facet> facetGlobal_;  // per slot: a facet's triangle in global coordinates
+    bool hasFacets_ = false;
     EngineCounters counters_;
     Law2_ScGeom_FrictPhys_CundallStrack lawSpheres_, lawShapes_;
 };

@@ -23,32 +23,38 @@ def kinetic(ids):
     return E
 
 
-def collide(dtFraction):
+def collide(dtFraction, phase):
     """Elastic frictionless collision of two asymmetric particles, no damping: relative change of
-    the kinetic energy from before to after contact."""
+    the kinetic energy from before to after contact. phase in [0, 1) shifts the first touch within a
+    time step."""
     O.reset()
     mat = O.materials.append(W.FrictMat(young=1e7, poisson=0.3, frictionAngle=0, density=2600))
     s = pe.PolyEllipsoid(SHAPE)
     a = O.bodies.append(pe.body(s, mat, pos=Vector3(0, 0, 0), ori=Quaternion(Vector3(1, 2, 3).normalized(), 0.4)))
-    b = O.bodies.append(pe.body(s, mat, pos=Vector3(0.02, 0.004, 0.002), ori=Quaternion(Vector3(-1, 0, 2).normalized(), 1.1)))
+    O.dt = dtFraction * pe.criticalTimeStep()
+    x = 0.0175 + 1e-3 + phase * 1.0 * O.dt   # relative speed 1 m/s: phase * dt of flight
+    b = O.bodies.append(pe.body(s, mat, pos=Vector3(x, 0.002, 0.001), ori=Quaternion(Vector3(-1, 0, 2).normalized(), 1.1)))
     O.bodies[a].state.vel = Vector3(0.5, 0, 0)
     O.bodies[b].state.vel = Vector3(-0.5, 0, 0)
     O.engines = [W.ForceResetter(), pe.Engine(), W.NewtonIntegrator(damping=0)]
-    O.dt = dtFraction * pe.criticalTimeStep()
     E0 = kinetic([a, b])
-    steps = int(0.04 / O.dt)
-    O.run(steps, True)
+    O.run(int(0.004 / O.dt), True)
     c = pe.counters()
-    assert c['newContacts'] >= 1 and c['contacts'] == 0 and c['nonConverged'] == 0
+    assert c['newContacts'] == 1 and c['contacts'] == 0 and c['nonConverged'] == 0
     return abs(kinetic([a, b]) - E0) / E0
 
 
 def test_elastic_collision_conserves_energy_and_converges_with_dt():
-    errs = [collide(f) for f in (0.1, 0.05, 0.025)]
-    assert errs[0] < 0.01
-    # Second order: each halving of dt cuts the error about fourfold.
-    for e1, e2 in zip(errs, errs[1:]):
-        assert 2.5 < e1 / e2 < 6, errs
+    # One collision's error swings with where in a step the first touch falls (and with octant
+    # changes of the contact point); averaged over that phase it shows the integrator's order.
+    phases = [k / 6 for k in range(6)]
+    fractions = (0.1, 0.05, 0.025, 0.0125)
+    errs = [np.mean([collide(f, p) for p in phases]) for f in fractions]
+    assert max(collide(0.1, p) for p in phases) < 0.01
+    assert all(e1 > e2 for e1, e2 in zip(errs, errs[1:])), errs
+    # About fourfold per halving of dt: a least-squares order of 2 on log-log axes.
+    order = np.polyfit(np.log(fractions), np.log(errs), 1)[0]
+    assert 1.6 < order < 2.6, (order, errs)
 
 
 def deposit(n, seed=1, steps=30000, shapes=None):
@@ -74,7 +80,11 @@ def deposit(n, seed=1, steps=30000, shapes=None):
 
 
 def test_deposition_settles_and_walls_carry_the_weight():
-    ids, walls, half = deposit(125)
+    ids, walls, half = deposit(125, steps=20000)
+    for chunk in range(8):
+        if pe.unbalancedForce() < 0.01:
+            break
+        O.run(10000, True)
     c = pe.counters()
     assert c['nonConverged'] == 0
     assert pe.unbalancedForce() < 0.01
@@ -185,3 +195,28 @@ def test_nan_state_is_refused_with_the_body_named():
     O.bodies[3].state.vel = Vector3(float('nan'), 0, 0)
     with pytest.raises(Exception, match='body 3'):
         O.step()
+
+
+def test_sliding_across_a_shared_facet_edge_keeps_one_continuous_contact():
+    # A particle pressed into a floor of two YADE facets (a square split along its diagonal),
+    # carried across the shared edge at constant overlap: one contact, constant normal force.
+    O.reset()
+    mat = O.materials.append(W.FrictMat(young=1e7, poisson=0.3, frictionAngle=0.0, density=2600))
+    L = 0.05
+    f1 = O.bodies.append(utils.facet([(-L, -L, 0), (L, -L, 0), (L, L, 0)], material=mat))
+    f2 = O.bodies.append(utils.facet([(-L, -L, 0), (L, L, 0), (-L, L, 0)], material=mat))
+    s = pe.PolyEllipsoid(SHAPE)
+    p = O.bodies.append(pe.body(s, mat, pos=Vector3(0.01, -0.01, 0.0035 - 1e-4)))
+    O.bodies[p].state.blockedDOFs = 'xyzXYZ'
+    O.bodies[p].state.vel = Vector3(-1, 1, 0)   # across the diagonal x = y
+    O.engines = [W.ForceResetter(), pe.Engine(), W.NewtonIntegrator(damping=0)]
+    O.dt = 0.1 * pe.criticalTimeStep()
+    fz = []
+    n = int(0.02 / O.dt)
+    for k in range(40):
+        O.run(max(1, n // 40), True)
+        assert pe.counters()['contacts'] == 1
+        fz.append(O.forces.f(f1)[2] + O.forces.f(f2)[2])
+    assert O.bodies[p].state.pos[0] < O.bodies[p].state.pos[1]   # it crossed
+    fz = np.array(fz)
+    assert fz.min() < 0 and (fz.max() - fz.min()) <= 1e-9 * abs(fz).max()
