@@ -22,12 +22,15 @@ test: build
 demo: build
 	@$(PY) scripts/demo.py --out $(BUILD)/demo
 
-bench: bench-contact
+bench: bench-contact bench-engine
 
 bench-contact: build
 	@mkdir -p $(BUILD)/bench
 	@$(BUILD)/bench_contact $(BUILD)/bench/contact.csv
 	@$(PY) scripts/bench/plot_contact.py $(BUILD)/bench/contact.csv $(BUILD)/bench/contact.png
+
+bench-engine: build
+	@$(PY) scripts/bench/bench_engine.py --out $(BUILD)/bench
 
 clean:
 	rm -rf $(BUILD) py/polyellipsoid/_polyellipsoid.so

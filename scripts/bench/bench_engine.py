@@ -1,0 +1,147 @@
+"""Engine benchmark: microseconds per particle-step of a dense poly-ellipsoid deposition in a box,
+next to the same scene made of YADE spheres of equal volume (YADE's own collider and
+InteractionLoop), timed in the same run.
+
+Run: make bench-engine   (or /usr/bin/python3 scripts/bench/bench_engine.py [--n 1000 4000 16000])
+Writes build/bench/engine.csv and build/bench/engine.png; prints the table.
+"""
+import argparse
+import csv
+import math
+import os
+import random
+import sys
+import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', 'py'))
+import polyellipsoid as pe  # noqa: E402
+from yade import wrapper as W, utils  # noqa: E402
+from yade.minieigenHP import Vector3, Quaternion  # noqa: E402
+
+O = W.Omega()
+BASE = (1.0, 0.7, 0.6, 0.5, 0.5, 0.35)
+SCALE = 0.005
+
+
+def scene(n, spheres, threads, seed=1):
+    """A column of particles on a loose lattice (spacing 1.02 of the longest extent), falling
+    into a box; after settling steps the packing is dense and every particle has contacts."""
+    O.reset()
+    mat = O.materials.append(W.FrictMat(young=5e6, poisson=0.3, frictionAngle=0.5, density=2600))
+    rng = random.Random(seed)
+    shapes = [pe.PolyEllipsoid(tuple(SCALE * a * rng.uniform(0.85, 1.15) for a in BASE)) for _ in range(16)]
+    pitch = 2.04 * SCALE
+    side = max(2, int(round((n / 4.) ** (1 / 3.))))   # a column twice... four times as tall as wide
+    nz = int(math.ceil(n / float(side * side)))
+    k = 0
+    for l in range(nz):
+        for j in range(side):
+            for i in range(side):
+                if k == n:
+                    break
+                s = shapes[k % len(shapes)]
+                pos = Vector3(pitch * (i + 0.5), pitch * (j + 0.5), pitch * (l + 0.5))
+                if spheres:
+                    O.bodies.append(utils.sphere(pos, s.equivalentRadius, material=mat))
+                else:
+                    q = Quaternion(Vector3(rng.gauss(0, 1), rng.gauss(0, 1), rng.gauss(0, 1)).normalized(), rng.uniform(0, 6.28))
+                    O.bodies.append(pe.body(s, mat, pos=pos, ori=q))
+                k += 1
+    O.bodies.append(utils.aabbWalls([Vector3(0, 0, 0), Vector3(pitch * side, pitch * side, pitch * (nz + 2))],
+                                    thickness=pitch, material=mat))
+    g = (0, 0, -9.81)
+    if spheres:
+        O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Box_Aabb()]),
+                     W.InteractionLoop([W.Ig2_Sphere_Sphere_ScGeom(), W.Ig2_Box_Sphere_ScGeom()],
+                                       [W.Ip2_FrictMat_FrictMat_FrictPhys()], [W.Law2_ScGeom_FrictPhys_CundallStrack()]),
+                     W.NewtonIntegrator(damping=0.4, gravity=g)]
+        O.dt = 0.5 * utils.PWaveTimeStep()
+    else:
+        O.engines = [W.ForceResetter(), pe.Engine(threads=threads), W.NewtonIntegrator(damping=0.4, gravity=g)]
+        O.dt = 0.5 * pe.criticalTimeStep()
+
+
+def contactsNow(spheres):
+    if spheres:
+        return sum(1 for i in O.interactions if i.isReal)
+    return pe.counters()['contacts']
+
+
+def measure(n, spheres, threads, settle, steps):
+    scene(n, spheres, threads)
+    # Settle in simulated time, not steps, so both scenes are equally dense when timed.
+    O.run(max(1, int(settle / O.dt)), True)
+    c0 = None if spheres else pe.counters()
+    t = time.time()
+    O.run(steps, True)
+    wall = time.time() - t
+    row = dict(n=n, threads=threads, us_per_particle_step=1e6 * wall / (steps * n),
+               contacts_per_particle=2. * contactsNow(spheres) / n)
+    if not spheres:
+        c1 = pe.counters()
+        row['bridge_us'] = 1e6 * (c1['bridgeSeconds'] - c0['bridgeSeconds']) / (steps * n)
+        row['compute_us'] = 1e6 * (c1['computeSeconds'] - c0['computeSeconds']) / (steps * n)
+        assert c1['nonConverged'] == 0
+    return row
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument('--n', type=int, nargs='+', default=[1000, 4000, 16000])
+    ap.add_argument('--steps', type=int, default=200)
+    ap.add_argument('--settle', type=float, default=0.06, help='simulated settling time [s]')
+    ap.add_argument('--out', default='build/bench')
+    a = ap.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    rows = []
+    for n in a.n:
+        ref = measure(n, True, 1, a.settle, a.steps)
+        ref['case'] = 'spheres'
+        ref['ratio_to_spheres'] = 1.0
+        rows.append(ref)
+        for threads in (1, 2):
+            r = measure(n, False, threads, a.settle, a.steps)
+            r['case'] = 'polyellipsoids'
+            r['ratio_to_spheres'] = r['us_per_particle_step'] / ref['us_per_particle_step']
+            rows.append(r)
+    cols = ['case', 'n', 'threads', 'us_per_particle_step', 'contacts_per_particle', 'ratio_to_spheres',
+            'bridge_us', 'compute_us']
+    path = os.path.join(a.out, 'engine.csv')
+    with open(path + '.tmp', 'w', newline='') as f:
+        w = csv.DictWriter(f, cols)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: r.get(k, '') for k in cols})
+    os.replace(path + '.tmp', path)
+    print('%-15s %6s %7s %10s %9s %8s %9s %10s' % tuple(c[:10] for c in cols))
+    for r in rows:
+        print('%-15s %6d %7d %10.3f %9.2f %8.2f %9s %10s' % (
+            r['case'], r['n'], r['threads'], r['us_per_particle_step'], r['contacts_per_particle'],
+            r['ratio_to_spheres'], '%.3f' % r['bridge_us'] if 'bridge_us' in r else '-',
+            '%.3f' % r['compute_us'] if 'compute_us' in r else '-'))
+    pes = [r for r in rows if r['case'] == 'polyellipsoids']
+    for n in a.n:
+        one = [r for r in pes if r['n'] == n and r['threads'] == 1][0]
+        two = [r for r in pes if r['n'] == n and r['threads'] == 2][0]
+        print('N=%d: compiled work 2 threads vs 1: %.2fx faster' % (n, one['compute_us'] / two['compute_us']))
+    try:
+        import matplotlib
+        matplotlib.use('Agg')
+        import matplotlib.pyplot as plt
+        fig, ax = plt.subplots(figsize=(6, 4))
+        for case, th in (('spheres', 1), ('polyellipsoids', 1), ('polyellipsoids', 2)):
+            rs = [r for r in rows if r['case'] == case and r['threads'] == th]
+            ax.plot([r['n'] for r in rs], [r['us_per_particle_step'] for r in rs], 'o-', label='%s, %d thread(s)' % (case, th))
+        ax.set_xscale('log')
+        ax.set_xlabel('particles')
+        ax.set_ylabel('us per particle-step')
+        ax.legend()
+        fig.tight_layout()
+        fig.savefig(os.path.join(a.out, 'engine.png'), dpi=100)
+    except ImportError:
+        pass
+    print('wrote %s' % path)
+
+
+if __name__ == '__main__':
+    main()
