@@ -7,7 +7,8 @@ import math
 import os
 import sys
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'py'))
+# Under `yade -x` __file__ names yade's launcher: take this script's own path from its code.
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(sys._getframe().f_code.co_filename)), '..', 'py'))
 import polyellipsoid as pe  # noqa: E402
 from polyellipsoid import vtk  # noqa: E402
 from yade.minieigenHP import Vector3, Quaternion  # noqa: E402

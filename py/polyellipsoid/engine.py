@@ -143,7 +143,9 @@ def _stale(h):
     key = _TAG + '.' + h.label + '.token'
     if key not in O.tags.keys() or O.tags[key] != h.token:
         return True
-    return h.nextIter is not None and O.iter != h.nextIter
+    # The engine ran at step nextIter - 1: later engines of that same step (O.iter still
+    # nextIter - 1) and the next step are this scene; any other step means a loaded checkpoint.
+    return h.nextIter is not None and O.iter not in (h.nextIter - 1, h.nextIter)
 
 
 def _step(label):
