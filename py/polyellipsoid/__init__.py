@@ -15,9 +15,10 @@ Units are SI throughout (m, kg, s, Pa, rad).
 """
 from . import _yade  # noqa: F401  (must come first: registers YADE's converters)
 from ._polyellipsoid import PolyEllipsoid  # noqa: F401
+from ._polyellipsoid import contact, contactWall, contactBox, contactSphere, contactFacet  # noqa: F401
 from .body import body, shapePose, shapeOf, isPolyEllipsoid, setAngularVelocity  # noqa: F401
 
-__all__ = ['PolyEllipsoid', 'body', 'shapePose', 'shapeOf', 'isPolyEllipsoid', 'setAngularVelocity']
+__all__ = ['PolyEllipsoid', 'contact', 'contactWall', 'contactBox', 'contactSphere', 'contactFacet', 'body', 'shapePose', 'shapeOf', 'isPolyEllipsoid', 'setAngularVelocity']
 from .engine import Engine, save, counters, criticalTimeStep, stress, fabric, unbalancedForce, contacts  # noqa: E402,F401
 
 __all__ += ['Engine', 'save', 'counters', 'criticalTimeStep', 'stress', 'fabric', 'unbalancedForce', 'contacts']

@@ -6,11 +6,12 @@ import random
 import sys
 
 sys.path.insert(0, '/usr/lib/x86_64-linux-gnu/yade-double/py')
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', 'py', 'polyellipsoid'))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', 'py'))
 import yade  # noqa: E402  (registers the Vector3/Quaternion converters first)
 from yade import utils  # noqa: E402
 from yade.minieigenHP import Quaternion, Vector3  # noqa: E402
-import _polyellipsoid as pe  # noqa: E402
+# Through the package, so that the module is loaded once (two names would register it twice).
+from polyellipsoid import _polyellipsoid as pe  # noqa: E402
 import pytest  # noqa: E402
 
 O = yade.Omega()

@@ -6,13 +6,10 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, '/usr/lib/x86_64-linux-gnu/yade-double/py')
-sys.path.insert(0, os.path.join(HERE, '..', '..', 'py', 'polyellipsoid'))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', 'py'))
 import yade  # noqa: E402,F401  (registers YADE's Vector3/Quaternion converters first)
 # One module object only: loading the .so under a second name would register its classes twice.
-if 'polyellipsoid._polyellipsoid' in sys.modules:
-    pe = sys.modules['polyellipsoid._polyellipsoid']
-else:
-    import _polyellipsoid as pe  # noqa: E402
+from polyellipsoid import _polyellipsoid as pe  # noqa: E402
 from yade.minieigenHP import Vector3, Quaternion  # noqa: E402
 
 import pytest  # noqa: E402
