@@ -19,8 +19,11 @@ test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 	@$(PY) -m pytest -q tests/python
 
+# The main job: the wall-based triaxial test on a small default sample (300 pebbles, ~3 min), into
+# a new time-stamped folder so that earlier results are never overwritten; then the shape gallery.
 demo: build
 	@$(PY) scripts/demo.py --out $(BUILD)/demo
+	@$(PY) scripts/triaxialWalls.py outDir=$(BUILD)/demo/triaxialWalls-$$(date +%Y%m%d-%H%M%S)
 
 bench: bench-contact bench-engine
 

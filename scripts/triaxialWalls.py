@@ -57,6 +57,18 @@ readParamsFromTable(
 )
 from yade.params import table as P  # noqa: E402
 
+# name=value arguments override the defaults (and a table line), e.g.
+#   /usr/bin/python3 scripts/triaxialWalls.py nParticles=150 outDir="'run1'"
+for _arg in sys.argv[1:]:
+    _name, _eq, _value = _arg.partition('=')
+    if not _eq or not hasattr(P, _name):
+        sys.exit('triaxialWalls: unknown argument %r (expected name=value with a parameter name)' % _arg)
+    import ast
+    try:
+        setattr(P, _name, ast.literal_eval(_value))
+    except (ValueError, SyntaxError):
+        setattr(P, _name, _value)
+
 O = wrapper.Omega()
 t0 = time.time()
 

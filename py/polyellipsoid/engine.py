@@ -20,6 +20,7 @@ import json
 import math
 import random
 import sys
+import time
 
 from ._yade import Vector3, wrapper
 from ._polyellipsoid import EngineCore
@@ -84,6 +85,7 @@ class _Handle:
         self.nextIter = None
         self.token = None
         self.loadedShapes = {}  # id -> shape for bodies that came from a checkpoint
+        self.seconds = 0.  # wall time of the engine's steps, exchange with YADE included [s]
         self.sub = wrapper.Subdomain()
 
     def bind(self):
@@ -127,6 +129,7 @@ class _Handle:
         O = wrapper.Omega()
         if self.core is None or len(O.bodies) != self.nBodies:
             self.bind()
+        t0 = time.perf_counter()
         states = self.sub.getStateValuesFromIds(self.ids)
         self.nextIter = O.iter + 1
         if O.periodic:
@@ -134,6 +137,7 @@ class _Handle:
             self.core.step(states, O.dt, O.forces, c.hSize, c.velGrad, c.prevHSize)
         else:
             self.core.step(states, O.dt, O.forces, None, None, None)
+        self.seconds += time.perf_counter() - t0
 
 
 def _stale(h):
@@ -256,12 +260,19 @@ def handle(label='polyEllipsoidEngine'):
 
 def counters(label='polyEllipsoidEngine'):
     """The engine's counters: steps, pairsTested, contacts, newContacts, nonConverged,
-    broadPhaseRebuilds, candidatePairs, bridgeSeconds, computeSeconds.
+    broadPhaseRebuilds, candidatePairs, stepSeconds (the engine's wall time), computeSeconds (its
+    compiled work), bridgeSeconds (the rest: the exchange of states and forces with YADE).
 
     >>> counters()['nonConverged']
     0
     """
-    return handle(label).core.counters()
+    h = handle(label)
+    c = h.core.counters()
+    # Everything but the compiled work is exchange with YADE: the bulk read of states in Python,
+    # parsing them, and the addF/addT calls.
+    c['stepSeconds'] = h.seconds
+    c['bridgeSeconds'] = max(0., h.seconds - c['computeSeconds'])
+    return c
 
 
 def criticalTimeStep():

@@ -49,7 +49,8 @@ def scene(n, spheres, threads, seed=1):
                 k += 1
     O.bodies.append(utils.aabbWalls([Vector3(0, 0, 0), Vector3(pitch * side, pitch * side, pitch * (nz + 2))],
                                     thickness=pitch, material=mat))
-    g = (0, 0, -9.81)
+    # Strong gravity packs the column within the settling time; the timing does not depend on it.
+    g = (0, 0, -200.)
     if spheres:
         O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Box_Aabb()]),
                      W.InteractionLoop([W.Ig2_Sphere_Sphere_ScGeom(), W.Ig2_Box_Sphere_ScGeom()],
@@ -89,7 +90,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument('--n', type=int, nargs='+', default=[1000, 4000, 16000])
     ap.add_argument('--steps', type=int, default=200)
-    ap.add_argument('--settle', type=float, default=0.06, help='simulated settling time [s]')
+    ap.add_argument('--settle', type=float, default=0.08, help='simulated settling time [s]')
     ap.add_argument('--out', default='build/bench')
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
