@@ -132,6 +132,7 @@ void PolyEllipsoidEngine::stateFromText(const std::string& text) {
     pairs_ = std::move(pairs);
     counters_.steps = steps;
     inBroad_.clear();  // the next step sets up the broad phase afresh
+    pairsValid_ = false;
 }
 
 } // namespace pe

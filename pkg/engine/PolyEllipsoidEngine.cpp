@@ -188,7 +188,8 @@ void PolyEllipsoidEngine::collectPairs() {
     next_.clear();
     const auto& kind = bodies_.kind;
     // Particles near a wall (box within the Verlet margin of the plane, on an interacting side).
-    std::vector<EngineContact> wallPairs;
+    std::vector<EngineContact>& wallPairs = wallPairs_;
+    wallPairs.clear();
     const Real margin = broad_.params().verletDist;
     for (int w : walls_) {
         const int ax = bodies_.wallAxis[w], sense = bodies_.wallSense[w];
@@ -206,6 +207,13 @@ void PolyEllipsoidEngine::collectPairs() {
     }
     std::sort(wallPairs.begin(), wallPairs.end(),
               [](const EngineContact& a, const EngineContact& b) { return a.key() < b.key(); });
+    // Between broad-phase rebuilds the candidates are the same list; if the particles near walls are
+    // too, the pair records are already right and merging them again would only copy them.
+    wallKeys_.clear();
+    for (const EngineContact& c : wallPairs) wallKeys_.push_back(c.key());
+    if (!broad_.rebuiltLastStep() && pairsValid_ && wallKeys_ == lastWallKeys_) return;
+    std::swap(wallKeys_, lastWallKeys_);
+    pairsValid_ = true;
     // Merge broad-phase candidates (sorted by (id1, id2), i.e. by key) with the wall pairs.
     std::size_t iw = 0;
     auto pushWallsBefore = [&](long long key) {
@@ -413,6 +421,7 @@ void PolyEllipsoidEngine::step(Real dt) {
         bp.verletDist = std::isfinite(size) ? params_.verletFraction * size : 0;
         broad_ = BroadPhase(bp);
         broad_.setPeriodic(hasCell_ ? &cell_ : nullptr);
+        pairsValid_ = false;
     }
     for (int s = 0; s < n; ++s) {
         const BodyState& st = bodies_.state[s];

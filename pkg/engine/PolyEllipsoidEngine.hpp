@@ -110,7 +110,9 @@ class PolyEllipsoidEngine {
     std::vector<Pose> pose_;        // per slot (poly-ellipsoids only)
     std::vector<Aabb> boxes_;       // per slot, tight
     std::vector<char> inBroad_;     // per slot: takes part in the broad phase
-    std::vector<EngineContact> pairs_, next_;
+    std::vector<EngineContact> pairs_, next_, wallPairs_;
+    std::vector<long long> wallKeys_, lastWallKeys_;
+    bool pairsValid_ = false;  // pairs_ matches the broad phase's current list and the wall pairs
     std::vector<Vector3r> force_, torque_;
     std::vector<int> loaded_;
     std::vector<int> walls_, particles_;
