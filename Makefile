@@ -35,5 +35,9 @@ bench-contact: build
 bench-engine: build
 	@$(PY) scripts/bench/bench_engine.py --out $(BUILD)/bench
 
+# Longer checks than make test allows (~1 min): the settled sphere-limit deposition against YADE.
+stress: build
+	@$(PY) scripts/checks/sphereDeposition.py
+
 clean:
 	rm -rf $(BUILD) py/polyellipsoid/_polyellipsoid.so
