@@ -41,6 +41,7 @@ readParamsFromTable(
     density=2650.,           # solid density [kg/m^3]
     dMin=3e-3, dMax=6e-3,    # gradation: equivalent diameters from dMin to dMax [m], log-uniform by mass
     shapeSpread=0.2,         # log-normal spread of the pebble semi-axes [-]
+    spheres=0,               # 1: volume-equivalent spheres (six equal semi-axes) instead of pebbles
     solidFraction0=0.3,      # solid fraction of the initial loose packing [-]
     damping=0.3,             # NewtonIntegrator damping [-]
     dtFactor=0.5,            # O.dt = dtFactor * polyellipsoid.criticalTimeStep() [-]
@@ -85,7 +86,10 @@ wallMat = wrapper.FrictMat(young=P.young, poisson=0.3, frictionAngle=0., density
 O.materials.append(grains)
 O.materials.append(wallMat)
 
-library = pack.ShapeLibrary.pebbles(300, spread=P.shapeSpread, seed=P.seed)
+if int(P.spheres):
+    library = [pe.PolyEllipsoid((1.,) * 6)]   # same sizes (equivalent diameters), no shape
+else:
+    library = pack.ShapeLibrary.pebbles(300, spread=P.shapeSpread, seed=P.seed)
 sizes = pack.sizesFromGradation([P.dMin, P.dMax], [0, 100], n=int(P.nParticles), density=P.density, seed=P.seed)
 solidVolume = sum(math.pi / 6 * d ** 3 for d in sizes)
 L = (solidVolume / P.solidFraction0) ** (1. / 3)
