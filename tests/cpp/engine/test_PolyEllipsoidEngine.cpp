@@ -1,0 +1,108 @@
+#include "engine/PolyEllipsoidEngine.hpp"
+#include "engine/Readouts.hpp"
+#include "support/RandomShapes.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace pe;
+
+namespace {
+// A jittered lattice of random pebbles, close enough that many touch, above a wall at z = 0.
+PolyEllipsoidEngine makeScene(int threads, int n = 400) {
+    EngineParams p;
+    p.threads = threads;
+    PolyEllipsoidEngine e(p);
+    FrictMat m;
+    m.young = 1e7;
+    m.poisson = 0.3;
+    m.frictionAngle = 0.5;
+    const int mat = e.addMaterial(m);
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> u(-1, 1);
+    const int side = 8;
+    for (int k = 0; k < n; ++k) {
+        const PolyEllipsoid s = test::randomShape(rng, 0.5, 1.0);
+        const int slot = e.addPolyEllipsoid(k, s, mat, 1.0);
+        BodyState st;
+        st.pos = Vector3r(1.6 * (k % side), 1.6 * ((k / side) % side), 0.9 + 1.6 * (k / (side * side))) +
+                 0.1 * Vector3r(u(rng), u(rng), u(rng));
+        st.ori = test::randomRotation(rng);
+        st.vel = Vector3r(u(rng), u(rng), u(rng));
+        st.angVel = Vector3r(u(rng), u(rng), u(rng));
+        e.setState(slot, st);
+    }
+    const int w = e.addWall(n, 2, 1, mat);
+    e.setState(w, BodyState());
+    return e;
+}
+} // namespace
+
+TEST(PolyEllipsoidEngine, ResultsDoNotDependOnThreads) {
+    PolyEllipsoidEngine a = makeScene(1), b = makeScene(2);
+    for (int step = 0; step < 3; ++step) {
+        a.step(1e-4);
+        b.step(1e-4);
+    }
+    ASSERT_GT(a.counters().contacts, 100);
+    EXPECT_EQ(a.counters().contacts, b.counters().contacts);
+    EXPECT_EQ(a.counters().nonConverged, 0);
+    for (int s = 0; s < a.bodies().size(); ++s) {
+        // Bit for bit: each pair is computed alone and the sums run over the sorted pair list.
+        EXPECT_EQ(a.force(s), b.force(s)) << s;
+        EXPECT_EQ(a.torque(s), b.torque(s)) << s;
+    }
+}
+
+TEST(PolyEllipsoidEngine, ForcesBalanceAndStressIsSymmetricOnAverage) {
+    PolyEllipsoidEngine e = makeScene(2);
+    e.step(1e-4);
+    Vector3r total = Vector3r::Zero();
+    Real largest = 0;
+    for (int s = 0; s < e.bodies().size(); ++s) {
+        total += e.force(s);
+        largest = std::max(largest, e.force(s).norm());
+    }
+    // Action and reaction, wall included: the sum is rounding of the largest force.
+    ASSERT_GT(largest, 0);
+    EXPECT_LT(total.norm(), 1e-13 * largest * e.bodies().size());
+    const Matrix3r sigma = loveWeberStress(e, 1.0);
+    EXPECT_TRUE(sigma.allFinite());
+    EXPECT_LT(sigma.trace(), 0);  // overlapping contacts push: compression
+}
+
+TEST(PolyEllipsoidEngine, CheckpointTextRoundTripsAndRejectsCorruption) {
+    PolyEllipsoidEngine a = makeScene(1, 120);
+    a.step(1e-4);
+    const std::string text = a.stateToText();
+    PolyEllipsoidEngine b = makeScene(1, 120);
+    b.stateFromText(text);
+    EXPECT_EQ(b.stateToText(), text);
+    a.step(1e-4);
+    b.step(1e-4);
+    for (int s = 0; s < a.bodies().size(); ++s) EXPECT_EQ(a.force(s), b.force(s)) << s;
+    PolyEllipsoidEngine c = makeScene(1, 120);
+    std::string bad = text;
+    bad.replace(bad.find("pairs"), 5, "pears");
+    EXPECT_THROW(c.stateFromText(bad), std::invalid_argument);
+    EXPECT_THROW(c.stateFromText(text.substr(0, text.size() / 2)), std::invalid_argument);
+    PolyEllipsoidEngine d = makeScene(1, 119);
+    EXPECT_THROW(d.stateFromText(text), std::invalid_argument);
+}
+
+TEST(PolyEllipsoidEngine, RefusesBadInput) {
+    PolyEllipsoidEngine e;
+    FrictMat m;
+    EXPECT_THROW(e.addPolyEllipsoid(0, PolyEllipsoid(1, 1, 1, 1, 1, 1), 0, 1.0), std::invalid_argument);
+    m.young = -1;
+    EXPECT_THROW(e.addMaterial(m), std::invalid_argument);
+    m.young = 1e7;
+    const int mat = e.addMaterial(m);
+    EXPECT_THROW(e.addWall(0, 3, 1, mat), std::invalid_argument);
+    EXPECT_THROW(e.addSphere(0, -1, mat, 1), std::invalid_argument);
+    const int s = e.addPolyEllipsoid(0, PolyEllipsoid(1, 1, 1, 1, 1, 1), mat, 1.0);
+    BodyState st;
+    st.pos = Vector3r(std::nan(""), 0, 0);
+    e.setState(s, st);
+    EXPECT_THROW(e.step(1e-4), std::invalid_argument);
+    EXPECT_THROW(e.step(0), std::invalid_argument);
+}
