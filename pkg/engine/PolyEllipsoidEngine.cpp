@@ -135,13 +135,16 @@ Pose PolyEllipsoidEngine::poseOf(int s) const {
 void PolyEllipsoidEngine::computePoses() {
     const int n = bodies_.size();
     pose_.resize(n);
-    for (int s : particles_) pose_[s] = poseOf(s);
+    const int np = int(particles_.size());
+#pragma omp parallel for schedule(static) num_threads(threads_) if (threads_ > 1 && np >= 2048)
+    for (int i = 0; i < np; ++i) pose_[particles_[i]] = poseOf(particles_[i]);
 }
 
 void PolyEllipsoidEngine::computeBoxes() {
     const int n = bodies_.size();
     boxes_.resize(n);
     facetGlobal_.resize(n);
+#pragma omp parallel for schedule(static) num_threads(threads_) if (threads_ > 1 && n >= 2048)
     for (int s = 0; s < n; ++s) {
         const BodyState& st = bodies_.state[s];
         Aabb& b = boxes_[s];
@@ -428,11 +431,12 @@ void PolyEllipsoidEngine::step(Real dt) {
         if (!(st.pos.allFinite() && st.vel.allFinite() && st.angVel.allFinite() && st.ori.coeffs().allFinite()))
             throw std::invalid_argument("body " + std::to_string(bodies_.yadeId[s]) + ": state is not finite (NaN or inf)");
     }
+    threads_ = params_.threads > 0 ? params_.threads : omp_get_max_threads();
     computePoses();
     computeBoxes();
     collectPairs();
     const int m = int(pairs_.size());
-    const int threads = params_.threads > 0 ? params_.threads : omp_get_max_threads();
+    const int threads = threads_;
     // Below a few hundred pairs a parallel region costs more than it saves (and far more on a
     // loaded machine, where waking threads waits for the scheduler).
 #pragma omp parallel for schedule(dynamic, 32) num_threads(threads) if (threads > 1 && m >= 512)

@@ -119,6 +119,7 @@ class PolyEllipsoidEngine {
     std::vector<Facet> facetGlobal_;  // per slot: a facet's triangle in global coordinates
     bool hasFacets_ = false;
     EngineCounters counters_;
+    int threads_ = 1;  // this step's OpenMP threads
     Law2_ScGeom_FrictPhys_CundallStrack lawSpheres_, lawShapes_;
 };
 
