@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <vector>
 
 namespace bp = boost::python;
 
@@ -27,6 +28,8 @@ struct Timing {
 struct PyEngine {
     PolyEllipsoidEngine engine;
     Timing timing;
+    std::vector<bp::object> idObjects;  // Python ints of the bodies' YADE ids, per slot
+    bp::object vector;                  // the YADE Vector3 that carries forces to O.forces
     explicit PyEngine(const EngineParams& p) : engine(p) {}
 };
 
@@ -70,6 +73,44 @@ bp::list ids(const PyEngine& e) {
     return l;
 }
 
+// O.forces.addF/addT for every body that got a force. The calls themselves are the floor of the
+// exchange, so nothing else is made per call: the id objects are made once, and one YADE Vector3
+// (held by Python, written through a reference to its Eigen storage) carries every force and
+// torque, in one argument tuple reused for all calls (YADE's addF copies the vector).
+void writeForces(PyEngine& e, const bp::object& forces) {
+    const PolyEllipsoidEngine& eng = e.engine;
+    const auto& yid = eng.bodies().yadeId;
+    if (e.idObjects.size() != yid.size()) {
+        e.idObjects.clear();
+        for (int id : yid) e.idObjects.emplace_back(id);
+        e.vector = bp::object(Vector3r::Zero().eval());
+    }
+    Vector3r& v = bp::extract<Vector3r&>(e.vector)();
+    const bp::object addF = forces.attr("addF"), addT = forces.attr("addT");
+    PyObject* args = PyTuple_New(2);
+    if (!args) bp::throw_error_already_set();
+    Py_INCREF(Py_None);
+    PyTuple_SET_ITEM(args, 0, Py_None);
+    Py_INCREF(e.vector.ptr());
+    PyTuple_SET_ITEM(args, 1, e.vector.ptr());
+    bp::handle<> hold(args);
+    auto call = [&](const bp::object& fn, int slot, const Vector3r& x) {
+        v = x;
+        PyObject* id = e.idObjects[slot].ptr();
+        Py_INCREF(id);
+        PyObject* old = PyTuple_GET_ITEM(args, 0);
+        PyTuple_SET_ITEM(args, 0, id);
+        Py_DECREF(old);
+        PyObject* r = PyObject_Call(fn.ptr(), args, nullptr);
+        if (!r) bp::throw_error_already_set();
+        Py_DECREF(r);
+    };
+    for (int s : eng.loadedSlots()) {
+        call(addF, s, eng.force(s));
+        call(addT, s, eng.torque(s));
+    }
+}
+
 // states: the flat list Subdomain.getStateValuesFromIds returns for ids(): per body pos(3), vel(3),
 // angVel(3), ori(4, as x y z w). forces: O.forces. cell: O.cell.hSize, velGrad, prevHSize, or None.
 void step(PyEngine& e, const bp::object& states, Real dt, bp::object forces, const bp::object& hSize,
@@ -102,12 +143,7 @@ void step(PyEngine& e, const bp::object& states, Real dt, bp::object forces, con
     const auto t1 = Clock::now();
     eng.step(dt);
     const auto t2 = Clock::now();
-    bp::object addF = forces.attr("addF"), addT = forces.attr("addT");
-    const auto& yid = eng.bodies().yadeId;
-    for (int s : eng.loadedSlots()) {
-        addF(yid[s], eng.force(s));
-        addT(yid[s], eng.torque(s));
-    }
+    writeForces(e, forces);
     const auto t3 = Clock::now();
     e.timing.bridge += seconds(t0, t1) + seconds(t2, t3);
     e.timing.compute += seconds(t1, t2);
