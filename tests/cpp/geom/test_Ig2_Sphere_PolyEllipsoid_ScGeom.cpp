@@ -1,4 +1,5 @@
 #include "geom/Ig2_Sphere_PolyEllipsoid_ScGeom.hpp"
+#include "support/Poses.hpp"
 #include "support/RandomShapes.hpp"
 
 #include <cmath>
@@ -9,12 +10,9 @@ using namespace pe;
 
 namespace {
 
-Pose pose(const Vector3r& c, const Eigen::Quaterniond& q) { return {c, q, c + q * Vector3r(0.01, -0.02, 0.03)}; }
+using test::pose;
 
-PolyEllipsoid scaled(const PolyEllipsoid& s, Real f) {
-    const auto& a = s.semiAxes();
-    return PolyEllipsoid(f * a[0], f * a[1], f * a[2], f * a[3], f * a[4], f * a[5]);
-}
+using test::scaled;
 
 // Overlap along n from its definition, with the particle's support function written out.
 Real overlap(const Sphere& sp, const PolyEllipsoid& s, const Pose& p, const Vector3r& n) {

@@ -1,4 +1,5 @@
 #include "geom/Ig2_Wall_PolyEllipsoid_ScGeom.hpp"
+#include "support/Poses.hpp"
 #include "support/RandomShapes.hpp"
 
 #include <cmath>
@@ -8,7 +9,7 @@ using namespace pe;
 
 namespace {
 
-Pose pose(const Vector3r& c, const Eigen::Quaterniond& q) { return {c, q, c + q * Vector3r(0.01, -0.02, 0.03)}; }
+using test::pose;
 
 // YADE's Ig2_Wall_Sphere_ScGeom, transcribed from its definition: contact point = centre projected
 // onto the plane, depth = r - |dist|, normal = sense (or the centre's side for sense 0).
