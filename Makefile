@@ -35,9 +35,11 @@ bench-contact: build
 bench-engine: build
 	@$(PY) scripts/bench/bench_engine.py --out $(BUILD)/bench
 
-# Longer checks than make test allows (~1 min): the settled sphere-limit deposition against YADE.
+# Longer checks than make test allows (~2 min): the settled sphere-limit deposition against YADE,
+# and needles, discs and half-domes deposited together, then hit by a needle at 10 m/s.
 stress: build
 	@$(PY) scripts/checks/sphereDeposition.py
+	@$(PY) scripts/checks/extremeShapes.py
 
 clean:
 	rm -rf $(BUILD) py/polyellipsoid/_polyellipsoid.so
