@@ -6,20 +6,18 @@
 
 namespace pe {
 
-namespace {
-[[noreturn]] void fail(const char* name, const char* what, Real v, const char* rule) {
+void throwInvalid(const char* name, const char* what, Real v, const char* rule) {
     std::ostringstream s;
     s.precision(17);
     s << name << "." << what << " = " << v << " " << rule;
     throw std::invalid_argument(s.str());
 }
-} // namespace
 
 void checkFrictMat(const FrictMat& m, const char* name) {
-    if (!std::isfinite(m.young) || !(m.young > 0)) fail(name, "young", m.young, "must be finite and > 0 [Pa]");
-    if (!std::isfinite(m.poisson) || m.poisson < 0) fail(name, "poisson", m.poisson, "must be finite and >= 0");
+    if (!std::isfinite(m.young) || !(m.young > 0)) throwInvalid(name, "young", m.young, "must be finite and > 0 [Pa]");
+    if (!std::isfinite(m.poisson) || m.poisson < 0) throwInvalid(name, "poisson", m.poisson, "must be finite and >= 0");
     if (!std::isfinite(m.frictionAngle) || m.frictionAngle < 0 || m.frictionAngle >= M_PI / 2)
-        fail(name, "frictionAngle", m.frictionAngle, "must be in [0, pi/2) [rad]");
+        throwInvalid(name, "frictionAngle", m.frictionAngle, "must be in [0, pi/2) [rad]");
 }
 
 } // namespace pe

@@ -14,4 +14,7 @@ struct FrictMat {
 // finite and >= 0, or frictionAngle not in [0, pi/2).
 void checkFrictMat(const FrictMat& m, const char* name);
 
+// Throws std::invalid_argument "name.what = v rule" (v printed exactly): the refusal of every law input.
+[[noreturn]] void throwInvalid(const char* name, const char* what, Real v, const char* rule);
+
 } // namespace pe
