@@ -46,14 +46,7 @@ bool Law2_ScGeom_FrictPhys_CundallStrack::go(const ScGeom& geom, FrictPhys& phys
 
     Vector3r force = -phys.normalForce - shearForce;  // on body 1
     if (damped && !slipped) force += phys.cs * vt;
-    out.force2 = -force;
-    if (sphericalBodies) {
-        out.torque1 = (phys.radius1 - 0.5 * un) * geom.normal.cross(force);
-        out.torque2 = (phys.radius2 - 0.5 * un) * geom.normal.cross(force);
-    } else {
-        out.torque1 = geom.branch1.cross(force);
-        out.torque2 = -geom.branch2.cross(force);
-    }
+    applyForceAtContactPoint(geom, force, phys.radius1, phys.radius2, un, sphericalBodies, out);
     if (rolling) {
         if (un >= 0)
             applyRollingResistance(*rolling, rot, isNew, geom.normal, b1, b2, dt, phys.normalForce.norm(), out);

@@ -63,14 +63,7 @@ bool Law2_ScGeom_MindlinPhys_Mindlin::go(const ScGeom& geom, MindlinPhys& phys, 
     }
 
     const Vector3r force = -phys.normalForce - phys.shearForce;  // on body 1
-    out.force2 = -force;
-    if (sphericalBodies) {
-        out.torque1 = (phys.radius1 - 0.5 * uN) * geom.normal.cross(force);
-        out.torque2 = (phys.radius2 - 0.5 * uN) * geom.normal.cross(force);
-    } else {
-        out.torque1 = geom.branch1.cross(force);
-        out.torque2 = -geom.branch2.cross(force);
-    }
+    applyForceAtContactPoint(geom, force, phys.radius1, phys.radius2, uN, sphericalBodies, out);
     if (rolling) applyRollingResistance(*rolling, rot, isNew, geom.normal, b1, b2, dt, phys.normalForce.norm(), out);
     return true;
 }
