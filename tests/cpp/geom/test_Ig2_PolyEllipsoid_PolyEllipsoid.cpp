@@ -1,5 +1,6 @@
 // Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom against an independent long-double brute-force reference
 // (geom/ContactReference.hpp), the definition of penetration depth, invariances, and the sphere formula.
+#include "support/PePeCases.hpp"
 #include "geom/ContactReference.hpp"
 #include "geom/ContactScenarios.hpp"
 #include "geom/Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom.hpp"
@@ -16,15 +17,8 @@ using Ig2 = Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom;
 using scenario::Config;
 using scenario::ShapeClass;
 
-bool solve(const Config& c, const Vector3r* warm, ScGeom& out, const Ig2Params& prm = {}) {
-    return Ig2::go(c.s1, c.p1, c.s2, c.p2, warm, prm, out);
-}
-
-Config shifted(Config c, const Vector3r& by) {
-    c.p2.centre += by;
-    c.p2.centroid += by;
-    return c;
-}
+using test::shifted;
+using test::solve;
 
 TEST(Ig2PePe, SphereSphereIsYadeFormula) {
     std::mt19937_64 rng(11);

@@ -1,6 +1,7 @@
 // Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom: the definition of penetration depth, invariances (swap, scale,
 // rigid motion), curvature radii, and a 2e5-configuration stress run with exact sides (the benchmark
 // runs the full 1e6).
+#include "support/PePeCases.hpp"
 #include "geom/ContactReference.hpp"
 #include "geom/ContactScenarios.hpp"
 #include "geom/Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom.hpp"
@@ -17,15 +18,8 @@ using Ig2 = Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom;
 using scenario::Config;
 using scenario::ShapeClass;
 
-bool solve(const Config& c, const Vector3r* warm, ScGeom& out, const Ig2Params& prm = {}) {
-    return Ig2::go(c.s1, c.p1, c.s2, c.p2, warm, prm, out);
-}
-
-Config shifted(Config c, const Vector3r& by) {
-    c.p2.centre += by;
-    c.p2.centroid += by;
-    return c;
-}
+using test::shifted;
+using test::solve;
 
 // Moving body 2 out along the normal by depth + eps separates the pair, by depth - eps it does not
 // (judged by the reference and by the solver itself): the depth is the least separating translation.
