@@ -25,12 +25,14 @@ os.environ.setdefault('OMP_NUM_THREADS', '1')
 HERE = os.path.dirname(os.path.abspath(sys._getframe().f_code.co_filename))
 sys.path.insert(0, os.path.join(HERE, '..', 'py'))
 import polyellipsoid as pe  # noqa: E402  (imports YADE)
-from polyellipsoid import pack, triaxial, vtk  # noqa: E402
+from polyellipsoid import pack, triaxial, triaxrun, vtk  # noqa: E402
 from yade import wrapper, utils  # noqa: E402
 from yade.minieigenHP import Vector3  # noqa: E402
 
-readParamsFromTable = utils.readParamsFromTable
-readParamsFromTable(
+# name=value arguments override the defaults (and a table line), e.g.
+#   /usr/bin/python3 scripts/triaxialWalls.py nParticles=150 outDir="'run1'"
+P = triaxrun.params(
+    'triaxialWalls',
     nParticles=300,          # number of pebbles [-]
     sigma3=100e3,            # confining stress [Pa]
     strainRate=5.0,          # axial strain rate in shear [1/s]
@@ -54,30 +56,21 @@ readParamsFromTable(
     threads=1,               # OpenMP threads of the engines [-]
     recordEvery=200,         # steps between CSV lines [-]
     progressSeconds=10.,     # wall-clock seconds between progress lines [s]
-    unknownOk=True,
 )
-from yade.params import table as P  # noqa: E402
-
-# name=value arguments override the defaults (and a table line), e.g.
-#   /usr/bin/python3 scripts/triaxialWalls.py nParticles=150 outDir="'run1'"
-for _arg in sys.argv[1:]:
-    _name, _eq, _value = _arg.partition('=')
-    if not _eq or not hasattr(P, _name):
-        sys.exit('triaxialWalls: unknown argument %r (expected name=value with a parameter name)' % _arg)
-    import ast
-    try:
-        setattr(P, _name, ast.literal_eval(_value))
-    except (ValueError, SyntaxError):
-        setattr(P, _name, _value)
 
 O = wrapper.Omega()
 t0 = time.time()
 
 out = P.outDir
-csvPath = os.path.join(out, 'loading.csv')
-if os.path.exists(csvPath) and not int(P.overwrite):
-    sys.exit('triaxialWalls: %s already holds a run (loading.csv); set overwrite=1 or choose another outDir' % out)
-os.makedirs(out, exist_ok=True)
+COLUMNS = ['time', 'iter', 'stage', 'axialStrain', 'volumetricStrain', 'sigma1', 'sigma3', 'p', 'q', 'qOverP',
+           'porosity', 'coordination', 'unbalanced', 'sigmaX', 'sigmaY', 'sigmaZ']
+try:
+    rec = triaxrun.Recorder(out, COLUMNS, P.overwrite, scriptName='triaxialWalls')
+except triaxrun.OutDirInUse as err:
+    sys.exit(str(err))
+csvPath = rec.path
+prog = triaxrun.Progress('triaxialWalls', P.progressSeconds, start=t0)
+prog.stage('consolidation')
 
 # --- sample -------------------------------------------------------------------------------------
 grains = wrapper.FrictMat(young=P.young, poisson=0.3, frictionAngle=math.radians(P.compactionFriction),
@@ -119,13 +112,7 @@ O.dt = P.dtFactor * pe.criticalTimeStep()
 # at max_vel towards its goal. Tying max_vel to the stress error makes that a proportional control:
 # the walls slow down as the stresses near sigma3 instead of oscillating at full speed.
 S0 = {'kWall': P.young * 0.25 * (P.dMin + P.dMax)}  # [N/m] one contact, until measured
-S = {'stage': 'consolidation', 'shearStart': None, 'done': False, 'nextProgress': time.time(),
-     'ok': 0}
-COLUMNS = ['time', 'iter', 'stage', 'axialStrain', 'volumetricStrain', 'sigma1', 'sigma3', 'p', 'q', 'qOverP',
-           'porosity', 'coordination', 'unbalanced', 'sigmaX', 'sigmaY', 'sigmaZ']
-csv = open(csvPath, 'w')
-csv.write(','.join(COLUMNS) + '\n')
-csv.flush()
+S = {'stage': 'consolidation', 'done': False, 'ok': 0}
 
 
 def wallStresses():
@@ -193,9 +180,8 @@ def controller():
     if O.iter >= P.maxSteps and not S['done']:
         print('triaxialWalls: maxSteps = %d reached in stage %s' % (P.maxSteps, S['stage']))
         finish()
-    if time.time() >= S['nextProgress']:
+    if prog.due():
         progress()
-        S['nextProgress'] = time.time() + P.progressSeconds
 
 
 def peEngine_contacts():
@@ -212,7 +198,7 @@ def startShear():
     triax.goal1 = triax.goal3 = -P.sigma3
     triax.goal2 = -P.strainRate
     S['stage'] = 'shear'
-    S['shearStart'] = (O.iter, time.time())
+    prog.stage('shear')
     print('triaxialWalls: consolidated at step %d, stresses %s Pa, porosity %.4f; shearing'
           % (O.iter, ' '.join('%.0f' % x for x in S['consolidated']['stresses']), triax.porosity))
 
@@ -228,24 +214,16 @@ def recorder():
     p, q, eta = triaxial.invariants(s1, s3)
     row = [O.time, O.iter, S['stage'], ea, ev, s1, s3, p, q, eta, triax.porosity,
            triaxial.coordinationNumber(c, grainIds), triaxial.unbalancedForce(c), s[0], s[1], s[2]]
-    csv.write(','.join(x if isinstance(x, str) else '%.10g' % x for x in row) + '\n')
-    csv.flush()
+    rec.row(row)
 
 
 def progress():
-    el = time.time() - t0
+    s = wallStresses()
     if S['stage'] == 'consolidation':
-        s = wallStresses()
-        frac = max(0., min(1., min(s) / P.sigma3))
-        left = 'unknown'
+        frac, estimate = min(s) / P.sigma3, False
     else:
-        frac = max(0., min(1., strains()[0] / P.axialStrain))
-        it0, tt0 = S['shearStart']
-        rate = (time.time() - tt0) / max(frac, 1e-9)
-        left = '%.0f s' % max(0., rate * (1 - frac)) if frac > 0.01 else 'unknown'
-    print('triaxialWalls: stage %s %5.1f %%, step %d, elapsed %.0f s, time left %s; wall stresses %s kPa'
-          % (S['stage'], 100 * frac, O.iter, el, left, ' '.join('%.1f' % (x / 1e3) for x in wallStresses())))
-    sys.stdout.flush()
+        frac, estimate = strains()[0] / P.axialStrain, True
+    prog.report(frac, O.iter, 'wall stresses %s kPa' % ' '.join('%.1f' % (x / 1e3) for x in s), estimate)
 
 
 def finish():
@@ -264,61 +242,24 @@ while not S['done']:
     controller()
     if O.iter % int(P.recordEvery) == 0:
         recorder()
-csv.close()
+rec.close()
 
 # --- results ------------------------------------------------------------------------------------
-import csv as csvmod  # noqa: E402
-rows = list(csvmod.DictReader(open(csvPath)))
-shear = [r for r in rows if r['stage'] == 'shear']
-ea = [float(r['axialStrain']) for r in shear]
-ev = [float(r['volumetricStrain']) for r in shear]
-q = [float(r['q']) for r in shear]
-eta = [float(r['qOverP']) for r in shear]
-import matplotlib  # noqa: E402
-matplotlib.use('Agg')
-import matplotlib.pyplot as plt  # noqa: E402
-fig, ax = plt.subplots(2, 1, figsize=(6, 7), sharex=True)
-ax[0].plot([100 * x for x in ea], [x / 1e3 for x in q])
-ax[0].set_ylabel('q [kPa]')
-ax[0].set_title('poly-ellipsoid triaxial, %d pebbles, sigma3 = %g kPa' % (len(grainIds), P.sigma3 / 1e3))
-ax[1].plot([100 * x for x in ea], [100 * x for x in ev])
-ax[1].set_ylabel('volumetric strain [%] (compression +)')
-ax[1].set_xlabel('axial strain [%]')
-for a in ax:
-    a.grid(True)
-fig.tight_layout()
-fig.savefig(os.path.join(out, 'loading.png'), dpi=100)
+triaxrun.plotLoading(csvPath, os.path.join(out, 'loading.png'),
+                     'poly-ellipsoid triaxial, %d pebbles, sigma3 = %g kPa' % (len(grainIds), P.sigma3 / 1e3))
 vtk.writeSurfaces(os.path.join(out, 'particles.vtk'))
 
 runTime = time.time() - t0
-lines = ['triaxialWalls summary', 'particles %d, sigma3 %g Pa, strain rate %g 1/s, friction %g deg (compaction %g deg)'
-         % (len(grainIds), P.sigma3, P.strainRate, P.friction, P.compactionFriction),
-         'steps %d, dt %.4g s, run time %.1f s' % (O.iter, O.dt, runTime),
-         'inertial number in shear I = strainRate d50 sqrt(density / sigma3) = %.2g'
-         % (P.strainRate * sorted(sizes)[len(sizes) // 2] * math.sqrt(P.density / P.sigma3))]
+head = ['triaxialWalls summary', 'particles %d, sigma3 %g Pa, strain rate %g 1/s, friction %g deg (compaction %g deg)'
+        % (len(grainIds), P.sigma3, P.strainRate, P.friction, P.compactionFriction),
+        'steps %d, dt %.4g s, run time %.1f s' % (O.iter, O.dt, runTime),
+        'inertial number in shear I = strainRate d50 sqrt(density / sigma3) = %.2g'
+        % (P.strainRate * sorted(sizes)[len(sizes) // 2] * math.sqrt(P.density / P.sigma3))]
 if 'consolidated' in S:
     c = S['consolidated']
-    lines.append('consolidated at step %d: wall stresses %s Pa, porosity %.4f, unbalanced %.4f'
-                 % (c['iter'], ' '.join('%.1f' % x for x in c['stresses']), c['porosity'], c['unbalanced']))
-if shear:
-    k = max(range(len(eta)), key=lambda i: eta[i])
-    phiPeak = triaxial.frictionAngles(eta[k])[0]
-    # dilatancy: steepest dilation over a 1 % axial strain window
-    psi = float('nan')
-    for i in range(len(ea)):
-        j = next((j for j in range(i, len(ea)) if ea[j] - ea[i] >= 0.01), None)
-        if j is None:
-            break
-        v = triaxial.frictionAngles(0, ev[j] - ev[i], ea[j] - ea[i])[1]
-        if math.isnan(psi) or v > psi:
-            psi = v
-    lines += ['peak q/p %.4f at axial strain %.4f (q %.1f Pa)' % (eta[k], ea[k], q[k]),
-              'peak friction angle %.2f deg' % phiPeak,
-              'max dilatancy angle %.2f deg (1 %% axial strain window)' % psi,
-              'final axial strain %.4f, volumetric strain %.4f, q/p %.4f' % (ea[-1], ev[-1], eta[-1])]
+    head.append('consolidated at step %d: wall stresses %s Pa, porosity %.4f, unbalanced %.4f'
+                % (c['iter'], ' '.join('%.1f' % x for x in c['stresses']), c['porosity'], c['unbalanced']))
 bounds = [(O.bodies[wallIds[2 * k]].state.pos[k], O.bodies[wallIds[2 * k + 1]].state.pos[k]) for k in range(3)]
-lines.append('box ' + ' '.join('%.10g %.10g' % b for b in bounds) + ' (x, y, z inner faces [m])')
-lines.append('counters %s' % pe.counters())
-text = '\n'.join(lines)
-print(text)
-open(os.path.join(out, 'summary.txt'), 'w').write(text + '\n')
+tail = ['box ' + ' '.join('%.10g %.10g' % b for b in bounds) + ' (x, y, z inner faces [m])',
+        'counters %s' % pe.counters()]
+print(triaxrun.summary(csvPath, head, tail, path=os.path.join(out, 'summary.txt')))

@@ -1,4 +1,5 @@
-"""VTK output readable by ParaView: particle surfaces as legacy-format polydata.
+"""VTK output readable by ParaView: particle surfaces and the contact network as legacy-format
+polydata.
 
 Files are written to a temporary name and renamed, so a reader (or an interrupted run) never sees a
 half-written file.
@@ -35,36 +36,106 @@ def writeShapes(path, placed, resolution=6):
     return _writePolyData(path, pts, polys, {'particle': owner})
 
 
-def writeSurfaces(path, resolution=6):
-    """Write the surface of every poly-ellipsoid body in O.bodies; cell data 'id' is the body id.
-    Returns the path.
+def writeSurfaces(path, resolution=6, shapeIds=None):
+    """Write the surface of every poly-ellipsoid body in O.bodies. Cell data (per triangle, of the
+    particle it belongs to): 'id' the body id, 'velocity' its centroid velocity [m/s] and, given
+    ``shapeIds`` ({body id: shape id}, e.g. numbers in a ShapeLibrary), 'shapeId' (-1 for a body
+    not in it). Returns the path.
 
     >>> writeSurfaces('/tmp/particles.vtk')
     '/tmp/particles.vtk'
     """
     bodies = wrapper.Omega().bodies
-    pts, polys, ids = [], [], []
+    pts, polys, ids, vel, sid = [], [], [], [], []
     from .engine import sceneShapes
     for bid, shape in sorted(sceneShapes().items()):
-        pos, ori = shapePose(bodies[bid], shape)
+        b = bodies[bid]
+        pos, ori = shapePose(b, shape)
         verts, tris = shape.mesh(resolution)
         base = len(pts)
         pts.extend(pos + ori * v for v in verts)
         polys.extend((base + a, base + b, base + c) for a, b, c in tris)
         ids.extend([bid] * len(tris))
-    return _writePolyData(path, pts, polys, {'id': ids})
+        vel.extend([b.state.vel] * len(tris))
+        if shapeIds is not None:
+            sid.extend([int(shapeIds.get(bid, -1))] * len(tris))
+    cellData = {'id': ids, 'velocity': vel}
+    if shapeIds is not None:
+        cellData['shapeId'] = sid
+    return _writePolyData(path, pts, polys, cellData)
 
 
-def _writePolyData(path, pts, polys, cellData):
-    out = ['# vtk DataFile Version 3.0', 'poly-ellipsoid surfaces', 'ASCII', 'DATASET POLYDATA',
+def _isParticle(b):
+    # a GridNode is a Sphere to YADE but a membrane node here: a boundary
+    sh = b.shape
+    return isinstance(sh, wrapper.Sphere) and not isinstance(sh, wrapper.GridNode)
+
+
+def writeContacts(path, label='polyEllipsoidEngine', boundaries=False):
+    """Write the contact network of the engine ``label``: one line per force-carrying contact
+    between two particles (poly-ellipsoids or YADE spheres), from the centroid of the first to the
+    centroid of the second (in a periodic cell, of its image that touches the first: a line may
+    stick out of the cell). With ``boundaries``, also the contacts with walls, boxes, facets and
+    grid nodes, drawn from the particle's centroid to the contact point. Cell data: 'normalForce'
+    and 'shearForce' magnitudes [N], 'id1', 'id2' the body ids, 'boundary' (1 for a boundary
+    contact). Returns the path.
+
+    >>> writeContacts('/tmp/contacts.vtk')
+    '/tmp/contacts.vtk'
+    """
+    from .engine import handle, sceneShapes
+    bodies = wrapper.Omega().bodies
+    c = handle(label).core.contacts()
+    pe = sceneShapes()
+
+    def particle(i):
+        return i in pe or _isParticle(bodies[i])
+    pts, lines = [], []
+    data = {'normalForce': [], 'shearForce': [], 'id1': [], 'id2': [], 'boundary': []}
+    for i1, i2, cp, fn, fs, d in zip(c['id1'], c['id2'], c['contactPoint'], c['normalForce'],
+                                     c['shearForce'], c['centroidVector']):
+        if fn.norm() <= 0:
+            continue
+        p1, p2 = particle(i1), particle(i2)
+        if p1 and p2:
+            a = bodies[i1].state.pos
+            b = a + d
+        elif boundaries and (p1 or p2):
+            a, b = bodies[i1 if p1 else i2].state.pos, cp
+        else:
+            continue
+        lines.append((len(pts), len(pts) + 1))
+        pts.extend((a, b))
+        data['normalForce'].append(fn.norm())
+        data['shearForce'].append(fs.norm())
+        data['id1'].append(i1)
+        data['id2'].append(i2)
+        data['boundary'].append(0 if p1 and p2 else 1)
+    return _writePolyData(path, pts, lines, data, title='poly-ellipsoid contact network', kind='LINES')
+
+
+def _cellArray(name, values):
+    if values and not isinstance(values[0], (int, float)):
+        out = ['VECTORS %s double' % name]
+        out.extend('%.17g %.17g %.17g' % (v[0], v[1], v[2]) for v in values)
+        return out
+    if all(isinstance(v, int) for v in values):
+        out = ['SCALARS %s int 1' % name, 'LOOKUP_TABLE default']
+        out.extend(str(v) for v in values)
+        return out
+    out = ['SCALARS %s double 1' % name, 'LOOKUP_TABLE default']
+    out.extend('%.17g' % v for v in values)
+    return out
+
+
+def _writePolyData(path, pts, cells, cellData, title='poly-ellipsoid surfaces', kind='POLYGONS'):
+    out = ['# vtk DataFile Version 3.0', title, 'ASCII', 'DATASET POLYDATA',
            'POINTS %d double' % len(pts)]
     out.extend('%.17g %.17g %.17g' % (p[0], p[1], p[2]) for p in pts)
-    out.append('POLYGONS %d %d' % (len(polys), 4 * len(polys)))
-    out.extend('3 %d %d %d' % t for t in polys)
-    out.append('CELL_DATA %d' % len(polys))
+    out.append('%s %d %d' % (kind, len(cells), sum(len(t) + 1 for t in cells)))
+    out.extend(' '.join(str(x) for x in (len(t),) + tuple(t)) for t in cells)
+    out.append('CELL_DATA %d' % len(cells))
     for name, values in cellData.items():
-        out.append('SCALARS %s int 1' % name)
-        out.append('LOOKUP_TABLE default')
-        out.extend(str(v) for v in values)
+        out.extend(_cellArray(name, values))
     _atomicWrite(path, '\n'.join(out) + '\n')
     return path

@@ -1,0 +1,309 @@
+"""What every triaxial script needs around its loading: parameters, the output folder, the loading
+path (a CSV, also fed to yade.plot), a progress line, the loading plot and the summary.
+
+Used by scripts/triaxialWalls.py, scripts/triaxialPeriodic.py and scripts/triaxialMembrane.py.
+The CSV holds one line per record, compression positive (stresses [Pa], strains [-]); a column
+named ``stage`` holds the stage name ('consolidation', 'shear', 'cyclic', ...).
+
+Example::
+
+    from polyellipsoid import triaxrun
+    P = triaxrun.params('myTriax', sigma3=100e3, outDir='myTriax-out', overwrite=0)
+    rec = triaxrun.Recorder(P.outDir, ['iter', 'stage', 'axialStrain', 'volumetricStrain', 'q', 'qOverP'],
+                            P.overwrite, scriptName='myTriax')
+    rec.row({'iter': 0, 'stage': 'shear', 'axialStrain': 0., 'volumetricStrain': 0., 'q': 0., 'qOverP': 0.})
+    rec.close()
+    triaxrun.plotLoading(rec.path, 'loading.png', 'my test')
+    print(triaxrun.summary(rec.path, ['myTriax summary']))
+"""
+import ast
+import csv
+import math
+import os
+import sys
+import time
+
+from ._yade import wrapper  # noqa: F401  (loads YADE before yade.utils / yade.plot)
+from . import triaxial
+
+__all__ = ['params', 'OutDirInUse', 'guardOutDir', 'Recorder', 'Progress', 'readRows', 'plotLoading',
+           'summary', 'dilatancyAngle']
+
+
+def params(scriptName, argv=None, **defaults):
+    """The script's parameters: ``defaults`` (name=value), replaced by a yade-batch table line
+    (utils.readParamsFromTable, YADE_BATCH) and then by ``name=value`` arguments in ``argv``
+    (default sys.argv[1:]; a value is a Python literal, else taken as a string). Returns
+    yade.params.table (attributes by name).
+
+    An argument that is not ``name=value`` with a known name ends the script (SystemExit) with a
+    message that names it and the script.
+
+    >>> P = params('triaxialWalls', argv=['sigma3=50e3'], sigma3=100e3, outDir='out')
+    >>> P.sigma3
+    50000.0
+    """
+    from yade import utils
+    utils.readParamsFromTable(unknownOk=True, **defaults)
+    from yade.params import table as P
+    for arg in (sys.argv[1:] if argv is None else argv):
+        name, eq, value = arg.partition('=')
+        if not eq or not hasattr(P, name):
+            sys.exit('%s: unknown argument %r (expected name=value with a parameter name)' % (scriptName, arg))
+        try:
+            setattr(P, name, ast.literal_eval(value))
+        except (ValueError, SyntaxError):
+            setattr(P, name, value)
+    return P
+
+
+class OutDirInUse(FileExistsError):
+    """The output folder already holds a run (its loading.csv) and overwrite was not asked for."""
+
+
+def guardOutDir(outDir, overwrite, scriptName, fileName='loading.csv'):
+    """Refuse (OutDirInUse) a folder that already holds ``fileName`` unless ``overwrite`` is true;
+    otherwise create the folder. Returns the path of ``fileName`` in it.
+
+    >>> csvPath = guardOutDir('/tmp/run1', 0, 'triaxialWalls')
+    """
+    path = os.path.join(str(outDir), fileName)
+    if os.path.exists(path) and not int(overwrite):
+        raise OutDirInUse('%s: %s already holds a run (%s); set overwrite=1 or choose another outDir'
+                          % (scriptName, outDir, fileName))
+    os.makedirs(str(outDir), exist_ok=True)
+    return path
+
+
+class Recorder:
+    """The loading path: a CSV in ``outDir`` (a header, then one line per ``row``, flushed, so an
+    interrupted run leaves a file that parses) and the same values added to yade.plot.data.
+
+    yade.plot takes numbers only: a text column (``stage``) goes there as the index of the value in
+    ``self.codes[column]`` (0 for the first value met, 1 for the next new one, ...).
+
+    :param outDir: folder of the run; refused (OutDirInUse) if it holds ``fileName`` and not
+        ``overwrite``.
+    :param columns: column names, in order.
+    :param overwrite: true to replace an earlier run in outDir.
+    :param scriptName: names the script in messages.
+    :param plot: also feed yade.plot.addData.
+
+    >>> rec = Recorder('/tmp/run1', ['iter', 'stage', 'q'], overwrite=1)
+    >>> rec.row([0, 'shear', 1.5e3]); rec.row({'iter': 10, 'stage': 'shear', 'q': 2e3}); rec.close()
+    """
+
+    def __init__(self, outDir, columns, overwrite=0, scriptName='triaxrun', fileName='loading.csv', plot=True):
+        self.columns = [str(c) for c in columns]
+        if not self.columns or len(set(self.columns)) != len(self.columns):
+            raise ValueError('columns = %r must be distinct names, at least one' % (columns,))
+        self.outDir = str(outDir)
+        self.path = guardOutDir(outDir, overwrite, scriptName, fileName)
+        self.scriptName = scriptName
+        self.plot = bool(plot)
+        self.codes = {}
+        self.rows = 0
+        self._file = open(self.path, 'w')
+        self._file.write(','.join(self.columns) + '\n')
+        self._file.flush()
+
+    def row(self, values):
+        """Write one record: a dict with exactly the columns as keys, or a list in column order.
+        Numbers are written with 10 significant digits, text as it is (no commas).
+
+        >>> rec.row({'iter': 10, 'stage': 'shear', 'q': 2e3})
+        """
+        if isinstance(values, dict):
+            missing = [c for c in self.columns if c not in values]
+            extra = [k for k in values if k not in self.columns]
+            if missing or extra:
+                raise ValueError('row: missing columns %r, unknown columns %r' % (missing, extra))
+            values = [values[c] for c in self.columns]
+        else:
+            values = list(values)
+            if len(values) != len(self.columns):
+                raise ValueError('row: %d values for %d columns %r' % (len(values), len(self.columns), self.columns))
+        if self._file is None:
+            raise ValueError('row: the recorder of %s is closed' % self.path)
+        text = []
+        for c, v in zip(self.columns, values):
+            if isinstance(v, str):
+                if ',' in v or '\n' in v:
+                    raise ValueError('row: column %s = %r holds a comma or a newline' % (c, v))
+                text.append(v)
+            else:
+                text.append('%.10g' % v)
+        self._file.write(','.join(text) + '\n')
+        self._file.flush()
+        self.rows += 1
+        if self.plot:
+            from yade import plot
+            d = {}
+            for c, v in zip(self.columns, values):
+                if isinstance(v, str):
+                    codes = self.codes.setdefault(c, {})
+                    v = codes.setdefault(v, len(codes))
+                d[c] = float(v)
+            plot.addData(**d)
+
+    def close(self):
+        """Close the CSV (further rows are refused).
+
+        >>> rec.close()
+        """
+        if self._file is not None:
+            self._file.close()
+            self._file = None
+
+
+class Progress:
+    """A progress line every ``seconds`` of wall time: stage, percent done, step, elapsed time and
+    the time left in the stage (from the rate since the stage began, once past 1 %).
+
+    >>> prog = Progress('triaxialWalls', 10.)
+    >>> prog.stage('shear')
+    >>> if prog.due(): prog.report(0.25, 1200, 'wall stresses 100.0 100.0 100.0 kPa')
+    """
+
+    def __init__(self, scriptName, seconds=10., start=None):
+        if not (seconds >= 0 and math.isfinite(seconds)):
+            raise ValueError('seconds = %r must be finite and >= 0' % (seconds,))
+        self.scriptName = scriptName
+        self.seconds = float(seconds)
+        self.t0 = time.time() if start is None else start
+        self.stageName, self.stageStart = None, self.t0
+        self.next = time.time()
+
+    def stage(self, name):
+        """Mark the start of stage ``name`` (the time-left estimate counts from here).
+
+        >>> prog.stage('consolidation')
+        """
+        self.stageName, self.stageStart = name, time.time()
+
+    def due(self):
+        """True when a progress line is due (and schedules the next one).
+
+        >>> prog.due()
+        True
+        """
+        now = time.time()
+        if now < self.next:
+            return False
+        self.next = now + self.seconds
+        return True
+
+    def line(self, fraction, step, details='', estimate=True):
+        """The progress text: ``fraction`` [-] of the stage done, ``step`` the iteration, ``details``
+        appended after a semicolon; without ``estimate`` the time left is 'unknown'.
+
+        >>> prog.line(0.5, 100, 'p 100 kPa')
+        """
+        now = time.time()
+        frac = max(0., min(1., fraction))
+        left = 'unknown'
+        if estimate and frac > 0.01:
+            left = '%.0f s' % max(0., (now - self.stageStart) / frac * (1 - frac))
+        text = '%s: stage %s %5.1f %%, step %d, elapsed %.0f s, time left %s' % (
+            self.scriptName, self.stageName, 100 * frac, step, now - self.t0, left)
+        return text + ('; ' + details if details else '')
+
+    def report(self, fraction, step, details='', estimate=True):
+        """Print ``line(...)`` and flush stdout.
+
+        >>> prog.report(0.5, 100)
+        """
+        print(self.line(fraction, step, details, estimate))
+        sys.stdout.flush()
+
+
+def readRows(csvPath):
+    """The records of a loading CSV as a list of dicts (text as read).
+
+    >>> rows = readRows('triaxialWalls-out/loading.csv')
+    """
+    with open(csvPath) as f:
+        return list(csv.DictReader(f))
+
+
+def _series(rows, stage, names):
+    sel = [r for r in rows if r['stage'] == stage]
+    return [[float(r[n]) for r in sel] for n in names]
+
+
+def plotLoading(csvPath, pngPath, title, stages=('shear', 'cyclic')):
+    """Plot q [kPa] and the volumetric strain [%] against the axial strain [%] of the named stages
+    of a loading CSV (columns stage, axialStrain, volumetricStrain, q) to a PNG; the stages absent
+    from the CSV are skipped, so with a 'cyclic' stage its loops show beside the shear. Returns
+    pngPath.
+
+    >>> plotLoading('out/loading.csv', 'out/loading.png', 'triaxial, 300 pebbles')
+    'out/loading.png'
+    """
+    rows = readRows(csvPath)
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(2, 1, figsize=(6, 7), sharex=True)
+    present = [s for s in stages if any(r['stage'] == s for r in rows)]
+    for s in present:
+        ea, ev, q = _series(rows, s, ('axialStrain', 'volumetricStrain', 'q'))
+        ax[0].plot([100 * x for x in ea], [x / 1e3 for x in q], label=s)
+        ax[1].plot([100 * x for x in ea], [100 * x for x in ev], label=s)
+    ax[0].set_ylabel('q [kPa]')
+    ax[0].set_title(title)
+    ax[1].set_ylabel('volumetric strain [%] (compression +)')
+    ax[1].set_xlabel('axial strain [%]')
+    if len(present) > 1:
+        ax[0].legend()
+    for a in ax:
+        a.grid(True)
+    fig.tight_layout()
+    fig.savefig(pngPath, dpi=100)
+    plt.close(fig)
+    return pngPath
+
+
+def dilatancyAngle(ea, ev, window=0.01):
+    """Largest dilatancy angle [deg] over any axial strain window of ``window`` [-]: for each record
+    i, the first later record j with ea[j] - ea[i] >= window gives sin(psi) = -dEv / (2 dEa - dEv)
+    (compression positive). nan if no window fits.
+
+    >>> round(dilatancyAngle([0, .01, .02], [0, -.01, -.01]), 3)
+    19.471
+    """
+    psi = float('nan')
+    for i in range(len(ea)):
+        j = next((j for j in range(i, len(ea)) if ea[j] - ea[i] >= window), None)
+        if j is None:
+            break
+        v = triaxial.frictionAngles(0, ev[j] - ev[i], ea[j] - ea[i])[1]
+        if math.isnan(psi) or v > psi:
+            psi = v
+    return psi
+
+
+def summary(csvPath, head=(), tail=(), stage='shear', path=None):
+    """The summary of a run: the ``head`` lines, then from the records of ``stage`` the peak q/p (its
+    axial strain and q), the peak friction angle, the largest dilatancy angle over a 1 % axial
+    strain window and the final values, then the ``tail`` lines. Written to ``path`` if given.
+    Returns the text (lines joined by newlines; no stage records: head and tail only).
+
+    >>> text = summary('out/loading.csv', ['my run', 'run time 12 s'], path='out/summary.txt')
+    """
+    rows = readRows(csvPath)
+    lines = list(head)
+    ea, ev, q, eta = _series(rows, stage, ('axialStrain', 'volumetricStrain', 'q', 'qOverP'))
+    if ea:
+        k = max(range(len(eta)), key=lambda i: eta[i])
+        phiPeak = triaxial.frictionAngles(eta[k])[0]
+        lines += ['peak q/p %.4f at axial strain %.4f (q %.1f Pa)' % (eta[k], ea[k], q[k]),
+                  'peak friction angle %.2f deg' % phiPeak,
+                  'max dilatancy angle %.2f deg (1 %% axial strain window)' % dilatancyAngle(ea, ev),
+                  'final axial strain %.4f, volumetric strain %.4f, q/p %.4f' % (ea[-1], ev[-1], eta[-1])]
+    lines += list(tail)
+    text = '\n'.join(lines)
+    if path is not None:
+        with open(path, 'w') as f:
+            f.write(text + '\n')
+    return text

@@ -1,0 +1,170 @@
+"""polyellipsoid.triaxrun (parameters, output folder guard, loading CSV, summary, plot) and
+polyellipsoid.vtk's contact network, without a triaxial run."""
+import csv
+import math
+import os
+
+import pytest
+
+from polyellipsoid import triaxrun, triaxial
+
+COLUMNS = ['iter', 'stage', 'axialStrain', 'volumetricStrain', 'q', 'qOverP']
+
+
+def _synthetic(path):
+    """A loading CSV with known answers: consolidation rows with a larger q/p (which the summary
+    must ignore), then shear with a q/p peak of 1.5 at 4 % and dilation dEv = -0.5 dEa after 2 %."""
+    rec = triaxrun.Recorder(path, COLUMNS, overwrite=0, scriptName='synthetic', plot=False)
+    for k in range(5):
+        rec.row([k, 'consolidation', 0., 0., 0., 3.0])
+    n = 101
+    for k in range(n):
+        ea = 0.001 * k
+        ev = 0.002 * min(ea, 0.02) / 0.02 - 0.5 * max(0., ea - 0.02)
+        eta = 1.5 - 10 * abs(ea - 0.04)
+        rec.row({'iter': 100 + k, 'stage': 'shear', 'axialStrain': ea, 'volumetricStrain': ev,
+                 'q': 1e5 * eta, 'qOverP': eta})
+    rec.close()
+    return rec.path
+
+
+def test_used_folder_is_refused_unless_overwrite(tmp_path):
+    out = tmp_path / 'run'
+    rec = triaxrun.Recorder(out, COLUMNS, overwrite=0, plot=False)
+    rec.row([0, 'shear', 0, 0, 0, 0])
+    rec.close()
+    before = (out / 'loading.csv').read_text()
+    with pytest.raises(triaxrun.OutDirInUse, match='overwrite=1'):
+        triaxrun.Recorder(out, COLUMNS, overwrite=0, scriptName='myScript', plot=False)
+    assert (out / 'loading.csv').read_text() == before
+    rec = triaxrun.Recorder(out, COLUMNS, overwrite=1, plot=False)
+    rec.close()
+    assert (out / 'loading.csv').read_text() == ','.join(COLUMNS) + '\n'
+
+
+def test_csv_parses_after_every_row_and_feeds_yade_plot(tmp_path):
+    from yade import plot
+    plot.resetData()
+    rec = triaxrun.Recorder(tmp_path, COLUMNS, overwrite=0)
+    stages = ['consolidation'] * 3 + ['shear'] * 4
+    for k, st in enumerate(stages):
+        rec.row([k, st, 0.01 * k, -0.001 * k, 1e3 * k, 0.1 * k])
+        # read while the recorder is still open: every row is on disk
+        with open(rec.path) as f:
+            rows = list(csv.DictReader(f))
+        assert len(rows) == k + 1 and list(rows[0].keys()) == COLUMNS
+        assert rows[-1]['stage'] == st and float(rows[-1]['q']) == 1e3 * k
+    rec.close()
+    assert plot.data['q'] == [1e3 * k for k in range(len(stages))]
+    assert plot.data['stage'] == [rec.codes['stage'][s] for s in stages]
+    assert rec.codes['stage'] == {'consolidation': 0, 'shear': 1}
+
+
+def test_bad_rows_are_refused(tmp_path):
+    rec = triaxrun.Recorder(tmp_path, COLUMNS, plot=False)
+    with pytest.raises(ValueError, match='6 columns'):
+        rec.row([1, 2])
+    with pytest.raises(ValueError, match="missing columns \\['q'"):
+        rec.row({'iter': 0, 'stage': 's', 'axialStrain': 0, 'volumetricStrain': 0, 'qOverP': 0})
+    with pytest.raises(ValueError, match='comma'):
+        rec.row([0, 'a,b', 0, 0, 0, 0])
+    rec.close()
+    with pytest.raises(ValueError, match='closed'):
+        rec.row([0, 's', 0, 0, 0, 0])
+    with pytest.raises(ValueError, match='distinct'):
+        triaxrun.Recorder(tmp_path / 'x', ['a', 'a'])
+
+
+def test_summary_on_a_synthetic_path(tmp_path):
+    path = _synthetic(tmp_path)
+    text = triaxrun.summary(path, ['head line'], ['tail line'], path=str(tmp_path / 'summary.txt'))
+    lines = text.splitlines()
+    assert lines[0] == 'head line' and lines[-1] == 'tail line'
+    assert (tmp_path / 'summary.txt').read_text() == text + '\n'
+    assert 'peak q/p 1.5000 at axial strain 0.0400 (q 150000.0 Pa)' in lines
+    phi = math.degrees(math.asin(3 * 1.5 / (6 + 1.5)))
+    assert 'peak friction angle %.2f deg' % phi in lines
+    # steady dilation dEv = -0.5 dEa: sin(psi) = 0.5 / 2.5
+    assert 'max dilatancy angle %.2f deg (1 %% axial strain window)' % math.degrees(math.asin(0.2)) in lines
+    assert 'final axial strain 0.1000, volumetric strain %.4f, q/p %.4f' % (0.002 - 0.04, 1.5 - 0.6) in lines
+
+
+def test_dilatancy_angle_window():
+    ea = [0.001 * k for k in range(30)]
+    assert triaxrun.dilatancyAngle(ea, [0.] * 30) == pytest.approx(0., abs=1e-12)
+    assert math.isnan(triaxrun.dilatancyAngle(ea[:5], [0.] * 5))   # no 1 % window fits
+    psi = triaxrun.dilatancyAngle(ea, [-x for x in ea])
+    assert psi == pytest.approx(triaxial.frictionAngles(0, -0.01, 0.01)[1], rel=1e-9)
+
+
+def test_plot_with_cyclic_stage(tmp_path):
+    path = _synthetic(tmp_path)
+    with open(path, 'a') as f:
+        for k in range(20):
+            ea = 0.1 - 0.001 * (k % 10)
+            f.write('%d,cyclic,%g,0,%g,1\n' % (300 + k, ea, 5e4 * (k % 10)))
+    png = triaxrun.plotLoading(path, str(tmp_path / 'loading.png'), 'synthetic')
+    assert os.path.getsize(png) > 1000
+
+
+def test_params_defaults_argv_and_unknown_argument():
+    P = triaxrun.params('myScript', argv=['sigma3=50e3', "outDir='x y'", 'name=plain'],
+                        sigma3=100e3, outDir='out', name='n', seed=3)
+    assert (P.sigma3, P.outDir, P.name, P.seed) == (50e3, 'x y', 'plain', 3)
+    with pytest.raises(SystemExit, match="myScript: unknown argument 'nosuch=1'"):
+        triaxrun.params('myScript', argv=['nosuch=1'], sigma3=100e3)
+    with pytest.raises(SystemExit, match="unknown argument 'sigma3'"):
+        triaxrun.params('myScript', argv=['sigma3'], sigma3=100e3)
+
+
+def test_progress_line():
+    p = triaxrun.Progress('myScript', 10., start=0.)
+    p.stage('shear')
+    assert p.due() and not p.due()
+    p.stageStart -= 10.   # 10 s into the stage at 25 %: 30 s left
+    line = p.line(0.25, 1200, 'details')
+    assert line.startswith('myScript: stage shear  25.0 %, step 1200, elapsed ')
+    assert 'time left 30 s; details' in line
+    assert 'time left unknown' in p.line(0.25, 1200, estimate=False)
+
+
+def test_write_contacts_two_particles_through_the_periodic_boundary(tmp_path):
+    import polyellipsoid as pe
+    from polyellipsoid import vtk
+    from yade import wrapper
+    from yade.minieigenHP import Vector3
+    O = wrapper.Omega()
+    O.reset()
+    m = wrapper.FrictMat(young=1e7, poisson=.3, frictionAngle=.4, density=2600)
+    O.materials.append(m)
+    O.periodic = True
+    L = 0.1
+    O.cell.setBox(L, L, L)
+    s = pe.PolyEllipsoid((1e-3,) * 6)
+    a = O.bodies.append(pe.body(s, m, pos=Vector3(0.0005, 0.05, 0.05)))
+    b = O.bodies.append(pe.body(s, m, pos=Vector3(L - 0.0014, 0.05, 0.05)))   # 0.1 mm overlap
+    c = O.bodies.append(pe.body(s, m, pos=Vector3(0.05, 0.05, 0.05)))   # alone
+    O.engines = [wrapper.ForceResetter(), pe.Engine(), wrapper.NewtonIntegrator(damping=0)]
+    O.dt = 1e-7
+    O.step()
+    O.bodies[c].state.vel = Vector3(1, 2, 3)
+    path = vtk.writeContacts(str(tmp_path / 'contacts.vtk'))
+    lines = open(path).read().splitlines()
+    k = lines.index('POINTS 2 double')
+    p = [[float(x) for x in ln.split()] for ln in lines[k + 1:k + 3]]
+    # one line, across the boundary: length 1.9 mm, not the 98 mm inside the cell
+    assert math.dist(p[0], p[1]) == pytest.approx(1.9e-3, rel=1e-9)
+    assert lines[k + 3] == 'LINES 1 3'
+    fn = float(lines[lines.index('SCALARS normalForce double 1') + 2])
+    assert fn == pytest.approx(pe.engine.handle().core.contacts()['normalForce'][0].norm(), rel=1e-12)
+    assert fn > 0
+    surf = open(vtk.writeSurfaces(str(tmp_path / 'p.vtk'), shapeIds={a: 7})).read().splitlines()
+    assert 'VECTORS velocity double' in surf and 'SCALARS shapeId int 1' in surf
+    i = surf.index('SCALARS shapeId int 1')
+    ids = surf[surf.index('SCALARS id int 1') + 2:]
+    sid = surf[i + 2:]
+    assert sid[0] == '7' and ids[0] == str(a) and sid[-1] == '-1'
+    j = surf.index('VECTORS velocity double')
+    assert [float(x) for x in surf[i - 1].split()] == pytest.approx([1, 2, 3])  # last cell: body c
+    assert j < i
+    O.reset()
