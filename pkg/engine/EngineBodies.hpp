@@ -12,7 +12,9 @@
 
 namespace pe {
 
-enum class BodyKind : std::uint8_t { PolyEllipsoid, Sphere, Box, Facet, Wall };
+// Node: a membrane's GridNode that is a vertex of some PFacet; it touches nothing itself (its PFacets
+// do) but receives their forces.
+enum class BodyKind : std::uint8_t { PolyEllipsoid, Sphere, Box, Facet, Wall, Node };
 
 // One body's YADE state: State.pos (the centroid), State.ori (for a poly-ellipsoid its principal
 // frame), State.vel, State.angVel, all global.
@@ -46,12 +48,14 @@ struct EngineBodies {
     std::vector<int> wallAxis;      // Wall: 0, 1, 2
     std::vector<int> wallSense;     // Wall: -1, 0, +1
     std::vector<std::array<Vector3r, 3>> facetVertices;  // Facet: in the body's frame [length]
+    std::vector<std::array<int, 3>> facetNodes;          // PFacet: slots of its three nodes; else -1
     std::vector<Real> mass;         // [mass] (0 for fixed boundaries: only damping reads it)
     std::vector<BodyState> state;
     // Shape library (shared by bodies of equal semi-axes) and materials.
     std::vector<ShapeEntry> shapes;
     std::vector<FrictMat> materials;
 
+    bool isPFacet(int s) const { return facetNodes[s][0] >= 0; }
     int size() const { return int(kind.size()); }
     int add(int id, BodyKind k, int mat) {
         yadeId.push_back(id);
@@ -63,6 +67,7 @@ struct EngineBodies {
         wallAxis.push_back(-1);
         wallSense.push_back(0);
         facetVertices.push_back({Vector3r::Zero(), Vector3r::Zero(), Vector3r::Zero()});
+        facetNodes.push_back({-1, -1, -1});
         mass.push_back(0);
         state.emplace_back();
         return size() - 1;

@@ -1,6 +1,7 @@
 #include "engine/PolyEllipsoidEngine.hpp"
 
 #include "bound/Bo1_PolyEllipsoid_Aabb.hpp"
+#include "engine/Membrane.hpp"
 #include "geom/Ig2_Box_PolyEllipsoid_ScGeom.hpp"
 #include "geom/Ig2_Facet_PolyEllipsoid_ScGeom.hpp"
 #include "geom/Ig2_Sphere_PolyEllipsoid_ScGeom.hpp"
@@ -19,6 +20,7 @@ namespace pe {
 
 namespace {
 bool isBoundary(BodyKind k) { return k != BodyKind::PolyEllipsoid; }
+bool inBroadPhase(BodyKind k) { return k != BodyKind::Wall && k != BodyKind::Node; }
 } // namespace
 
 PolyEllipsoidEngine::PolyEllipsoidEngine(const EngineParams& p) : params_(p) {
@@ -102,6 +104,48 @@ int PolyEllipsoidEngine::addWall(int id, int axis, int sense, int material) {
     return s;
 }
 
+int PolyEllipsoidEngine::addNode(int id, Real mass) {
+    if (!(std::isfinite(mass) && mass >= 0))
+        throw std::invalid_argument("node " + std::to_string(id) + ": mass = " + std::to_string(mass) + " must be >= 0");
+    const int s = bodies_.add(id, BodyKind::Node, -1);
+    bodies_.mass[s] = mass;
+    return s;
+}
+
+int PolyEllipsoidEngine::addPFacet(int id, const std::array<int, 3>& nodes, Real radius, int material) {
+    checkMaterialIndex(material, bodies_);
+    if (!(std::isfinite(radius) && radius >= 0))
+        throw std::invalid_argument("pfacet " + std::to_string(id) + ": radius = " + std::to_string(radius) + " must be >= 0");
+    for (int k = 0; k < 3; ++k) {
+        const int n = nodes[k];
+        if (n < 0 || n >= bodies_.size() || bodies_.kind[n] != BodyKind::Node)
+            throw std::invalid_argument("pfacet " + std::to_string(id) + ": node slot " + std::to_string(n) +
+                                        " is not a node added with addNode");
+        for (int j = 0; j < k; ++j)
+            if (nodes[j] == n)
+                throw std::invalid_argument("pfacet " + std::to_string(id) + ": node slot " + std::to_string(n) + " appears twice");
+    }
+    const int s = bodies_.add(id, BodyKind::Facet, material);
+    bodies_.facetNodes[s] = nodes;
+    bodies_.radius[s] = radius;
+    return s;
+}
+
+void PolyEllipsoidEngine::setMembranePressure(const std::vector<int>& slots, Real pressure, const Vector3r& axisPoint,
+                                              const Vector3r& axisDir) {
+    if (!std::isfinite(pressure)) throw std::invalid_argument("membrane pressure = " + std::to_string(pressure) + " must be finite");
+    if (!(axisPoint.allFinite() && axisDir.allFinite() && axisDir.norm() > 0))
+        throw std::invalid_argument("membrane pressure: the axis point and a non-zero direction must be finite");
+    for (int s : slots)
+        if (s < 0 || s >= bodies_.size() || !bodies_.isPFacet(s))
+            throw std::invalid_argument("membrane pressure: slot " + std::to_string(s) + " is not a PFacet");
+    pressureFacets_ = slots;
+    pressureSense_.assign(slots.size(), 0);
+    pressure_ = pressure;
+    pressureAxisPoint_ = axisPoint;
+    pressureAxisDir_ = axisDir.normalized();
+}
+
 void PolyEllipsoidEngine::setCell(const Matrix3r* hSize, const Matrix3r& velGrad, const Matrix3r* prevHSize) {
     const bool had = hasCell_;
     hasCell_ = hSize != nullptr;
@@ -167,8 +211,11 @@ void PolyEllipsoidEngine::computeBoxes() {
             b.max = -b.min;
             Facet& f = facetGlobal_[s];
             f.radius = bodies_.radius[s];
+            const std::array<int, 3>& nodes = bodies_.facetNodes[s];
             for (int k = 0; k < 3; ++k) {
-                const Vector3r x = st.pos + st.ori * bodies_.facetVertices[s][k];
+                // A PFacet's triangle is where its nodes are now.
+                const Vector3r x = nodes[0] >= 0 ? bodies_.state[nodes[k]].pos
+                                                 : Vector3r(st.pos + st.ori * bodies_.facetVertices[s][k]);
                 f.v[k] = x;
                 b.min = b.min.cwiseMin(x);
                 b.max = b.max.cwiseMax(x);
@@ -178,6 +225,7 @@ void PolyEllipsoidEngine::computeBoxes() {
             break;
         }
         case BodyKind::Wall:
+        case BodyKind::Node:
             // Not in the broad phase; a finite stand-in keeps the box array valid.
             b.min = b.max = st.pos;
             break;
@@ -293,6 +341,7 @@ bool PolyEllipsoidEngine::geometry(EngineContact& c) const {
     case BodyKind::Facet:
         touching = Ig2_Facet_PolyEllipsoid_ScGeom::go(facetGlobal_[c.b1], st1.pos, s2, p2, c.geom, &c.feature);
         break;
+    case BodyKind::Node: break;  // never paired: not in the broad phase
     }
     // Functors report touching at depth 0 too; a contact needs overlap, as YADE's Law2 (un < 0 erases).
     return touching && c.geom.converged && c.geom.penetrationDepth >= 0;
@@ -327,6 +376,7 @@ void PolyEllipsoidEngine::evaluate(EngineContact& c, Real dt) const {
         case BodyKind::Wall: rr = refRadiiWallSphere(r2); break;
         case BodyKind::Box: rr = refRadiiBoxSphere(r2); break;
         case BodyKind::Facet: rr = refRadiiFacetSphere(r2); break;
+        case BodyKind::Node: break;
         }
         c.phys = Ip2_FrictMat_FrictMat_FrictPhys::go(bodies_.materials[bodies_.material[c.b1]],
                                                      bodies_.materials[bodies_.material[c.b2]], rr.radius1, rr.radius2);
@@ -334,8 +384,8 @@ void PolyEllipsoidEngine::evaluate(EngineContact& c, Real dt) const {
             setDampingRatios(c.phys, bodies_.mass[c.b1], bodies_.mass[c.b2], params_.normalDampingRatio,
                              params_.shearDampingRatio);
     }
-    const BodyState &st1 = bodies_.state[c.b1], &st2 = bodies_.state[c.b2];
-    const BodyVelocity v1{st1.vel, st1.angVel}, v2{st2.vel, st2.angVel};
+    const BodyState& st2 = bodies_.state[c.b2];
+    const BodyVelocity v1 = velocityOf(c.b1, c.geom.contactPoint), v2{st2.vel, st2.angVel};
     const Vector3r shiftVel = hasCell_ ? Vector3r(velGrad_ * prevHSize_ * c.cellDist.cast<Real>()) : Vector3r::Zero();
     // YADE's sphere kinematics (avoidGranularRatcheting) where YADE uses them: spheres against spheres
     // and walls; true material velocities for boxes, facets and any non-spherical particle.
@@ -344,6 +394,17 @@ void PolyEllipsoidEngine::evaluate(EngineContact& c, Real dt) const {
     const Law2_ScGeom_FrictPhys_CundallStrack& law = c.sphereLike ? lawSpheres_ : lawShapes_;
     c.real = law.go(c.geom, c.phys, v1, v2, shiftVel, dt, isNew, kin, c.forces);
     if (!c.real) c.forces = ContactForces();
+}
+
+BodyVelocity PolyEllipsoidEngine::velocityOf(int s, const Vector3r& point) const {
+    const BodyState& st = bodies_.state[s];
+    if (!bodies_.isPFacet(s)) return BodyVelocity{st.vel, st.angVel};
+    // A PFacet moves with its nodes: at a point, the velocity interpolated from theirs.
+    const std::array<int, 3>& n = bodies_.facetNodes[s];
+    const Facet& f = facetGlobal_[s];
+    const Vector3r w = triangleWeights(point, {f.v[0], f.v[1], f.v[2]});
+    return BodyVelocity{w[0] * bodies_.state[n[0]].vel + w[1] * bodies_.state[n[1]].vel + w[2] * bodies_.state[n[2]].vel,
+                        Vector3r::Zero()};
 }
 
 void PolyEllipsoidEngine::selectOnMeshes() {
@@ -392,16 +453,49 @@ void PolyEllipsoidEngine::accumulate() {
         if (!c.real) continue;
         ++contacts;
         if (c.created) ++counters_.newContacts;
-        force_[c.b1] -= c.forces.force2;
+        if (bodies_.isPFacet(c.b1)) {
+            addOnNodes(c.b1, c.geom.contactPoint, -c.forces.force2, hit);
+        } else {
+            force_[c.b1] -= c.forces.force2;
+            torque_[c.b1] += c.forces.torque1;
+            hit[c.b1] = 1;
+        }
         force_[c.b2] += c.forces.force2;
-        torque_[c.b1] += c.forces.torque1;
         torque_[c.b2] += c.forces.torque2;
-        hit[c.b1] = hit[c.b2] = 1;
+        hit[c.b2] = 1;
     }
     counters_.contacts = contacts;
+    if (!pressureFacets_.empty()) applyPressure(hit);
     loaded_.clear();
     for (int s = 0; s < n; ++s)
         if (hit[s]) loaded_.push_back(s);
+}
+
+void PolyEllipsoidEngine::addOnNodes(int s, const Vector3r& point, const Vector3r& force, std::vector<char>& hit) {
+    const Facet& f = facetGlobal_[s];
+    const NodeLoads l = splitOnNodes({f.v[0], f.v[1], f.v[2]}, point, force);
+    for (int k = 0; k < 3; ++k) {
+        const int n = bodies_.facetNodes[s][k];
+        force_[n] += l.force[k];
+        torque_[n] += l.torque[k];
+        hit[n] = 1;
+    }
+}
+
+void PolyEllipsoidEngine::applyPressure(std::vector<char>& hit) {
+    for (std::size_t i = 0; i < pressureFacets_.size(); ++i) {
+        const int s = pressureFacets_[i];
+        const Facet& f = facetGlobal_[s];
+        const std::array<Vector3r, 3> v{f.v[0], f.v[1], f.v[2]};
+        if (pressureSense_[i] == 0) pressureSense_[i] = outwardSense(v, pressureAxisPoint_, pressureAxisDir_);
+        // Inward: against the outward area vector; a third on each node (the pressure is uniform).
+        const Vector3r f3 = (-pressure_ * pressureSense_[i] / 3.0) * areaVector(v);
+        for (int k = 0; k < 3; ++k) {
+            const int n = bodies_.facetNodes[s][k];
+            force_[n] += f3;
+            hit[n] = 1;
+        }
+    }
 }
 
 void PolyEllipsoidEngine::step(Real dt) {
@@ -414,10 +508,8 @@ void PolyEllipsoidEngine::step(Real dt) {
         for (int s = 0; s < n; ++s) {
             if (bodies_.kind[s] == BodyKind::PolyEllipsoid) particles_.push_back(s);
             if (bodies_.kind[s] == BodyKind::Facet) hasFacets_ = true;
-            if (bodies_.kind[s] == BodyKind::Wall) {
-                walls_.push_back(s);
-                inBroad_[s] = 0;
-            }
+            if (bodies_.kind[s] == BodyKind::Wall) walls_.push_back(s);
+            inBroad_[s] = inBroadPhase(bodies_.kind[s]);
         }
         const Real size = smallestSize();
         BroadPhase::Params bp;

@@ -56,6 +56,16 @@ class PolyEllipsoidEngine {
     // Vertices in the facet body's frame (YADE Facet.vertices), radius > 0 for a PFacet [length].
     int addFacet(int id, const std::array<Vector3r, 3>& vertices, Real radius, int material);
     int addWall(int id, int axis, int sense, int material);
+    // A membrane: GridNodes (state only; mass [mass]), then PFacets spanned by three node slots, their
+    // triangle swept by radius [length]. A PFacet's forces go to its nodes (engine/Membrane.hpp).
+    int addNode(int id, Real mass);
+    int addPFacet(int id, const std::array<int, 3>& nodeSlots, Real radius, int material);
+    // A pressure [force/length^2] on the given PFacet slots, along each one's inward normal: inward
+    // meaning towards the axis through axisPoint along axisDir when the next step starts, and from then
+    // on the side of the facet's own current normal. Replaces any earlier pressure; an empty list
+    // removes it.
+    void setMembranePressure(const std::vector<int>& pfacetSlots, Real pressure, const Vector3r& axisPoint,
+                             const Vector3r& axisDir);
 
     // States: pos = YADE State.pos (a poly-ellipsoid's centroid), ori = State.ori (its principal
     // frame), vel, angVel.
@@ -99,6 +109,9 @@ class PolyEllipsoidEngine {
     bool geometry(EngineContact& c) const;
     void selectOnMeshes();
     void accumulate();
+    void addOnNodes(int pfacet, const Vector3r& point, const Vector3r& force, std::vector<char>& hit);
+    void applyPressure(std::vector<char>& hit);
+    BodyVelocity velocityOf(int slot, const Vector3r& point) const;
 
     EngineParams params_;
     EngineBodies bodies_;
@@ -118,6 +131,11 @@ class PolyEllipsoidEngine {
     std::vector<int> walls_, particles_;
     std::vector<Facet> facetGlobal_;  // per slot: a facet's triangle in global coordinates
     bool hasFacets_ = false;
+    // Membrane pressure: facets, their outward sense (0 until the first step fixes it), the axis.
+    std::vector<int> pressureFacets_;
+    std::vector<int> pressureSense_;
+    Real pressure_ = 0;
+    Vector3r pressureAxisPoint_ = Vector3r::Zero(), pressureAxisDir_ = Vector3r::UnitZ();
     EngineCounters counters_;
     int threads_ = 1;  // this step's OpenMP threads
     Law2_ScGeom_FrictPhys_CundallStrack lawSpheres_, lawShapes_;

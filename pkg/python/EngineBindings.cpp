@@ -66,6 +66,18 @@ int addFacet(PyEngine& e, int id, const Vector3r& a, const Vector3r& b, const Ve
     return e.engine.addFacet(id, {a, b, c}, r, mat);
 }
 int addWall(PyEngine& e, int id, int axis, int sense, int mat) { return e.engine.addWall(id, axis, sense, mat); }
+int addNode(PyEngine& e, int id, Real mass) { return e.engine.addNode(id, mass); }
+int addPFacet(PyEngine& e, int id, int n1, int n2, int n3, Real r, int mat) {
+    return e.engine.addPFacet(id, {n1, n2, n3}, r, mat);
+}
+void setMembranePressure(PyEngine& e, const bp::object& slots, Real pressure, const Vector3r& axisPoint,
+                         const Vector3r& axisDir) {
+    std::vector<int> s;
+    const int n = int(bp::len(slots));
+    s.reserve(n);
+    for (int i = 0; i < n; ++i) s.push_back(bp::extract<int>(slots[i])());
+    e.engine.setMembranePressure(s, pressure, axisPoint, axisDir);
+}
 
 bp::list ids(const PyEngine& e) {
     bp::list l;
@@ -236,6 +248,14 @@ void exportEngine() {
         .def("addFacet", &addFacet,
              (bp::arg("id"), bp::arg("v0"), bp::arg("v1"), bp::arg("v2"), bp::arg("radius"), bp::arg("material")))
         .def("addWall", &addWall, (bp::arg("id"), bp::arg("axis"), bp::arg("sense"), bp::arg("material")))
+        .def("addNode", &addNode, (bp::arg("id"), bp::arg("mass")),
+             "A GridNode that spans PFacets (it touches nothing itself); returns its slot.")
+        .def("addPFacet", &addPFacet,
+             (bp::arg("id"), bp::arg("node1"), bp::arg("node2"), bp::arg("node3"), bp::arg("radius"), bp::arg("material")),
+             "A PFacet spanned by three node slots (from addNode); returns its slot.")
+        .def("setMembranePressure", &setMembranePressure,
+             (bp::arg("slots"), bp::arg("pressure"), bp::arg("axisPoint"), bp::arg("axisDirection")),
+             "Pressure [Pa] on these PFacet slots along their inward normals (inward: towards the axis).")
         .def("ids", &ids, "YADE ids of the bodies, in slot order.")
         .def("step", &step, (bp::arg("states"), bp::arg("dt"), bp::arg("forces"), bp::arg("hSize"), bp::arg("velGrad"), bp::arg("prevHSize")))
         .def("counters", &counters)
