@@ -1,0 +1,210 @@
+"""Stress and strain control of a periodic cell of poly-ellipsoids: YADE's PeriTriaxController for
+contacts that live in the polyellipsoid engine (PeriTriaxController reads only O.interactions).
+
+The cell is deformed through O.cell.velGrad (diagonal: an orthogonal cell stays orthogonal), which
+NewtonIntegrator integrates into O.cell.hSize and, with YADE's default Cell.homoDeform, into the
+particles' affine motion. Each axis i is either
+
+- strain controlled (bit i of ``stressMask`` clear): the cell's log strain ln(h_ii / h0_ii) goes to
+  ``goal[i]`` at the rate ``maxStrainRate[i]``, or
+- stress controlled (bit i set): from the stress error and the packing's stiffness on that axis,
+  the strain increment that would cancel the error, damped by ``growDamping`` and capped at
+  ``maxStrainRate[i] * dt``.
+
+Stresses come from the engine's Love-Weber tensor (polyellipsoid.stress over O.cell.volume); signs
+are YADE's: tension positive, so a confining stress is a negative goal, and compression a negative
+strain. The stiffness on axis i is K_i = (1/V) sum over contacts of k_n (l_i n_i)^2 [Pa], l the
+branch vector and n the contact normal, k_n = |F_n| / depth (the linear contact law), the stress
+change of an affine strain increment: d sigma_ii = K_i d eps_ii.
+
+Call ``step()`` between O.step() calls (as scripts/triaxialPeriodic.py does): then the engine's
+contacts and stress are those of the step just done.
+
+Example::
+
+    ctrl = PeriodicStressController(goal=(-100e3,) * 3, stressMask=7, maxStrainRate=(1.,) * 3)
+    while not ctrl.converged(relTol=0.005, maxUnbalanced=0.02):
+        O.step(); ctrl.step()
+"""
+import math
+
+from ._yade import Vector3, Matrix3, wrapper
+from . import engine as _engine
+
+__all__ = ['PeriodicStressController', 'cellStiffness', 'cellStrain']
+
+
+def _vector(v, name):
+    try:
+        v = [float(x) for x in v]
+    except TypeError:
+        v = [float(v)] * 3
+    if len(v) != 3 or not all(math.isfinite(x) for x in v):
+        raise ValueError('%s = %r must be three finite numbers' % (name, v))
+    return v
+
+
+def cellStiffness(label='polyEllipsoidEngine', shearRatio=None):
+    """The packing's stiffness against an affine strain of the cell along x, y, z [Pa]:
+    K_i = (1/V) sum over the force-carrying contacts of l_i^2 (k_n n_i^2 + k_s (1 - n_i^2)), the
+    normal and the tangential springs of each contact stretched by the affine displacement
+    l_i d eps_ii e_i. k_n = |F_n| / depth (the linear contact law); k_s = shearRatio k_n, by default
+    the bodies' FrictMat.poisson (YADE's k_s / k_n; for two materials their harmonic mean).
+
+    Without the k_s term K is some 40 % low for an isotropic packing at poisson = 0.3, enough to make
+    a stiffness-based gain overshoot.
+
+    >>> K = cellStiffness()
+    """
+    O = wrapper.Omega()
+    c = _engine.handle(label).core.contacts()
+    poisson = {}
+
+    def ratio(a, b):
+        if shearRatio is not None:
+            return shearRatio
+        for i in (a, b):
+            if i not in poisson:
+                poisson[i] = O.bodies[i].material.poisson
+        pa, pb = poisson[a], poisson[b]
+        return pa if pa == pb else (2 * pa * pb / (pa + pb) if pa + pb > 0 else 0.)
+    K = [0., 0., 0.]
+    for a, b, fn, d, n, l in zip(c['id1'], c['id2'], c['normalForce'], c['penetrationDepth'], c['normal'],
+                                 c['centroidVector']):
+        if d > 0:
+            kn = fn.norm() / d
+            ks = ratio(a, b) * kn
+            for i in range(3):
+                K[i] += l[i] ** 2 * (kn * n[i] ** 2 + ks * (1 - n[i] ** 2))
+    V = O.cell.volume
+    return [x / V for x in K]
+
+
+def cellStrain(h0):
+    """Log strains ln(h_ii / h0_ii) of the cell along x, y, z [-] against the reference hSize ``h0``
+    (a Matrix3), extension positive.
+
+    >>> e = cellStrain(Matrix3(O.cell.hSize))
+    """
+    h = wrapper.Omega().cell.hSize
+    return [math.log(h[i, i] / h0[i, i]) for i in range(3)]
+
+
+class PeriodicStressController:
+    """Drives O.cell.velGrad towards per-axis stress or strain goals (PeriTriaxController's
+    semantics with dynCell=False: the stiffness-based gain; there is no cell mass).
+
+    :param goal: three goals: stresses [Pa] (tension positive: confining is negative) on the axes
+        whose bit in ``stressMask`` is set, log strains [-] (relative to the cell at construction or
+        ``setReference``) on the others.
+    :param stressMask: bit i set: goal[i] is a stress (1 | 4 = 5: x and z stress, y strain).
+    :param maxStrainRate: largest |velGrad_ii| on each axis [1/s]; a strain-controlled axis moves
+        at exactly this rate until its goal is reached.
+    :param growDamping: fraction of the stiffness-based strain increment not applied per step
+        (0 = full correction, 1 = none) [-].
+    :param stiffnessEvery: steps between updates of the stiffness (it reads every contact) [-].
+    :param label: the polyellipsoid engine whose contacts and stress are used.
+
+    >>> ctrl = PeriodicStressController((-1e5, -0.1, -1e5), stressMask=5, maxStrainRate=(1., 5., 1.))
+    >>> O.step(); ctrl.step()
+    """
+
+    def __init__(self, goal, stressMask=7, maxStrainRate=(1., 1., 1.), growDamping=0.25, stiffnessEvery=5,
+                 label='polyEllipsoidEngine'):
+        O = wrapper.Omega()
+        if not O.periodic:
+            raise ValueError('PeriodicStressController: the scene is not periodic (set O.periodic = True)')
+        self.goal = _vector(goal, 'goal')
+        if not (isinstance(stressMask, int) and 0 <= stressMask <= 7):
+            raise ValueError('stressMask = %r must be an integer from 0 to 7' % (stressMask,))
+        self.stressMask = stressMask
+        self.maxStrainRate = _vector(maxStrainRate, 'maxStrainRate')
+        if not all(r > 0 for r in self.maxStrainRate):
+            raise ValueError('maxStrainRate = %r must be > 0 on every axis' % (maxStrainRate,))
+        if not (0 <= growDamping < 1):
+            raise ValueError('growDamping = %r must be in [0, 1)' % (growDamping,))
+        self.growDamping = float(growDamping)
+        if not (isinstance(stiffnessEvery, int) and stiffnessEvery >= 1):
+            raise ValueError('stiffnessEvery = %r must be an integer >= 1' % (stiffnessEvery,))
+        self.stiffnessEvery = stiffnessEvery
+        self.label = label
+        self.stiff = [0., 0., 0.]
+        self.stress = [0., 0., 0.]
+        self.strain = [0., 0., 0.]
+        self.calls = 0
+        self.setReference()
+
+    def setReference(self):
+        """Strains count from the cell as it is now.
+
+        >>> ctrl.setReference()
+        """
+        self.h0 = Matrix3(wrapper.Omega().cell.hSize)
+
+    def isStress(self, i):
+        """True if axis i (0, 1, 2) is stress controlled."""
+        return bool(self.stressMask >> i & 1)
+
+    def step(self):
+        """Read the stress and strain, set O.cell.velGrad for the next step. Returns the diagonal
+        stress [Pa] (tension positive).
+
+        >>> ctrl.step()
+        """
+        O = wrapper.Omega()
+        s = _engine.stress(label=self.label)
+        self.stress = [s[i, i] for i in range(3)]
+        self.strain = cellStrain(self.h0)
+        if self.calls % self.stiffnessEvery == 0:
+            self.stiff = cellStiffness(self.label)
+        self.calls += 1
+        dt = O.dt
+        # The stress read now was computed before NewtonIntegrator moved the cell with the velGrad
+        # set at the last call: the next stress will also carry that step. Without this prediction
+        # the control acts on a two-step-old error and, at a gain near 1, oscillates.
+        applied = O.cell.velGrad
+        rate = [0., 0., 0.]
+        for i in range(3):
+            rmax = self.maxStrainRate[i]
+            if self.isStress(i):
+                err = self.goal[i] - (self.stress[i] + self.stiff[i] * applied[i, i] * dt)
+                if self.stiff[i] > 0:
+                    r = (1 - self.growDamping) * err / (self.stiff[i] * dt)
+                else:
+                    # no contact carries load along i yet: close the cell at full rate
+                    r = math.copysign(rmax, err) if err != 0 else 0.
+            else:
+                r = (self.goal[i] - self.strain[i]) / dt
+            rate[i] = max(-rmax, min(rmax, r))
+        O.cell.velGrad = Matrix3(rate[0], 0, 0, 0, rate[1], 0, 0, 0, rate[2])
+        return self.stress
+
+    def stressErrors(self):
+        """Relative stress errors |sigma_i - goal_i| / |goal_i| [-] of the stress-controlled axes (as
+        of the last ``step``; a zero goal counts the error against 1 Pa), nan for strain-controlled ones.
+
+        >>> max(ctrl.stressErrors())
+        """
+        return [abs(self.stress[i] - self.goal[i]) / max(abs(self.goal[i]), 1.) if self.isStress(i)
+                else float('nan') for i in range(3)]
+
+    def converged(self, relTol, maxUnbalanced=None):
+        """True when every stress-controlled axis is within ``relTol`` [-] of its goal and (if given)
+        the engine's unbalanced force is below ``maxUnbalanced`` [-].
+
+        >>> ctrl.converged(0.005, 0.02)
+        """
+        if any(self.isStress(i) and not e <= relTol for i, e in enumerate(self.stressErrors())):
+            return False
+        if maxUnbalanced is not None:
+            ub = _engine.unbalancedForce(Vector3(0, 0, 0), label=self.label)
+            if not ub < maxUnbalanced:
+                return False
+        return True
+
+    def stop(self):
+        """Stop deforming the cell (velGrad = 0).
+
+        >>> ctrl.stop()
+        """
+        wrapper.Omega().cell.velGrad = Matrix3.Zero
