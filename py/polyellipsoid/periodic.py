@@ -33,6 +33,8 @@ from . import engine as _engine
 
 __all__ = ['PeriodicStressController', 'cellStiffness', 'cellStrain']
 
+_PAIRS = ((0, 1), (0, 2), (1, 2))
+
 
 def _vector(v, name):
     try:
@@ -45,16 +47,20 @@ def _vector(v, name):
 
 
 def cellStiffness(label='polyEllipsoidEngine', shearRatio=None):
-    """The packing's stiffness against an affine strain of the cell along x, y, z [Pa]:
-    K_i = (1/V) sum over the force-carrying contacts of l_i^2 (k_n n_i^2 + k_s (1 - n_i^2)), the
-    normal and the tangential springs of each contact stretched by the affine displacement
-    l_i d eps_ii e_i. k_n = |F_n| / depth (the linear contact law); k_s = shearRatio k_n, by default
-    the bodies' FrictMat.poisson (YADE's k_s / k_n; for two materials their harmonic mean).
+    """The packing's stiffness against an affine deformation of the cell [Pa], a 3 x 3 list K:
 
-    Without the k_s term K is some 40 % low for an isotropic packing at poisson = 0.3, enough to make
-    a stiffness-based gain overshoot.
+    - K[i][i], the change of sigma_ii per strain eps_ii (velGrad_ii dt):
+      (1/V) sum l_i^2 (k_n n_i^2 + k_s (1 - n_i^2)), the normal and tangential springs of each
+      contact stretched by the affine displacement l_i eps_ii e_i;
+    - K[i][j] = K[j][i] (i < j), the change of the symmetric sigma_ij per shear velGrad_ij dt
+      (x_i moving with x_j): (1/2V) sum (l_j^2 (k_n n_i^2 + k_s (1 - n_i^2)) + (k_n - k_s) n_i n_j l_i l_j),
 
-    >>> K = cellStiffness()
+    over the force-carrying contacts, l the branch vector, n the normal, k_n = |F_n| / depth (the
+    linear contact law) and k_s = shearRatio k_n, by default the bodies' FrictMat.poisson (YADE's
+    k_s / k_n; for two materials their harmonic mean). Without the k_s term K[i][i] is some 40 %
+    low for an isotropic packing at poisson = 0.3, enough to make a stiffness-based gain overshoot.
+
+    >>> K = cellStiffness(); K[1][1]
     """
     O = wrapper.Omega()
     c = _engine.handle(label).core.contacts()
@@ -68,16 +74,21 @@ def cellStiffness(label='polyEllipsoidEngine', shearRatio=None):
                 poisson[i] = O.bodies[i].material.poisson
         pa, pb = poisson[a], poisson[b]
         return pa if pa == pb else (2 * pa * pb / (pa + pb) if pa + pb > 0 else 0.)
-    K = [0., 0., 0.]
+    K = [[0.] * 3 for _ in range(3)]
+    pairs = ((0, 1), (0, 2), (1, 2))
     for a, b, fn, d, n, l in zip(c['id1'], c['id2'], c['normalForce'], c['penetrationDepth'], c['normal'],
                                  c['centroidVector']):
         if d > 0:
             kn = fn.norm() / d
             ks = ratio(a, b) * kn
             for i in range(3):
-                K[i] += l[i] ** 2 * (kn * n[i] ** 2 + ks * (1 - n[i] ** 2))
+                K[i][i] += l[i] ** 2 * (kn * n[i] ** 2 + ks * (1 - n[i] ** 2))
+            for i, j in pairs:
+                K[i][j] += 0.5 * (l[j] ** 2 * (kn * n[i] ** 2 + ks * (1 - n[i] ** 2)) + (kn - ks) * n[i] * n[j] * l[i] * l[j])
     V = O.cell.volume
-    return [x / V for x in K]
+    for i, j in pairs:
+        K[j][i] = K[i][j]
+    return [[x / V for x in row] for row in K]
 
 
 def cellStrain(h0):
@@ -103,6 +114,10 @@ class PeriodicStressController:
     :param growDamping: fraction of the stiffness-based strain increment not applied per step
         (0 = full correction, 1 = none) [-].
     :param stiffnessEvery: steps between updates of the stiffness (it reads every contact) [-].
+    :param shearControl: also drive the off-diagonal stresses to zero, shearing the cell through
+        the upper off-diagonal velGrad_ij (i < j; an upper-triangular hSize stays so), each capped
+        at min(maxStrainRate[i], maxStrainRate[j]). Without it (PeriTriaxController's way) the
+        cell stays as it is and the packing may keep shear stresses of a few % of p.
     :param label: the polyellipsoid engine whose contacts and stress are used.
 
     >>> ctrl = PeriodicStressController((-1e5, -0.1, -1e5), stressMask=5, maxStrainRate=(1., 5., 1.))
@@ -110,7 +125,7 @@ class PeriodicStressController:
     """
 
     def __init__(self, goal, stressMask=7, maxStrainRate=(1., 1., 1.), growDamping=0.25, stiffnessEvery=5,
-                 label='polyEllipsoidEngine'):
+                 shearControl=False, label='polyEllipsoidEngine'):
         O = wrapper.Omega()
         if not O.periodic:
             raise ValueError('PeriodicStressController: the scene is not periodic (set O.periodic = True)')
@@ -127,9 +142,12 @@ class PeriodicStressController:
         if not (isinstance(stiffnessEvery, int) and stiffnessEvery >= 1):
             raise ValueError('stiffnessEvery = %r must be an integer >= 1' % (stiffnessEvery,))
         self.stiffnessEvery = stiffnessEvery
+        self.shearControl = bool(shearControl)
         self.label = label
+        self.stiffness = [[0.] * 3 for _ in range(3)]
         self.stiff = [0., 0., 0.]
         self.stress = [0., 0., 0.]
+        self.shearStress = [0., 0., 0.]   # symmetric sigma_xy, sigma_xz, sigma_yz [Pa]
         self.strain = [0., 0., 0.]
         self.calls = 0
         self.setReference()
@@ -154,9 +172,11 @@ class PeriodicStressController:
         O = wrapper.Omega()
         s = _engine.stress(label=self.label)
         self.stress = [s[i, i] for i in range(3)]
+        self.shearStress = [0.5 * (s[i, j] + s[j, i]) for i, j in _PAIRS]
         self.strain = cellStrain(self.h0)
         if self.calls % self.stiffnessEvery == 0:
-            self.stiff = cellStiffness(self.label)
+            self.stiffness = cellStiffness(self.label)
+            self.stiff = [self.stiffness[i][i] for i in range(3)]
         self.calls += 1
         dt = O.dt
         # The stress read now was computed before NewtonIntegrator moved the cell with the velGrad
@@ -176,8 +196,25 @@ class PeriodicStressController:
             else:
                 r = (self.goal[i] - self.strain[i]) / dt
             rate[i] = max(-rmax, min(rmax, r))
-        O.cell.velGrad = Matrix3(rate[0], 0, 0, 0, rate[1], 0, 0, 0, rate[2])
+        vg = Matrix3(rate[0], 0, 0, 0, rate[1], 0, 0, 0, rate[2])
+        if self.shearControl:
+            for k, (i, j) in enumerate(_PAIRS):
+                K = self.stiffness[i][j]
+                rmax = min(self.maxStrainRate[i], self.maxStrainRate[j])
+                if K > 0:
+                    err = -(self.shearStress[k] + K * applied[i, j] * dt)
+                    vg[i, j] = max(-rmax, min(rmax, (1 - self.growDamping) * err / (K * dt)))
+        O.cell.velGrad = vg
         return self.stress
+
+    def shearErrors(self):
+        """|sigma_ij| / p [-] of the symmetric off-diagonal stresses xy, xz, yz (as of the last
+        ``step``), p the mean of the diagonal magnitudes.
+
+        >>> max(ctrl.shearErrors()) < 0.01
+        """
+        p = sum(abs(x) for x in self.stress) / 3
+        return [abs(x) / p if p > 0 else float('nan') for x in self.shearStress]
 
     def stressErrors(self):
         """Relative stress errors |sigma_i - goal_i| / |goal_i| [-] of the stress-controlled axes (as
@@ -189,12 +226,15 @@ class PeriodicStressController:
                 else float('nan') for i in range(3)]
 
     def converged(self, relTol, maxUnbalanced=None):
-        """True when every stress-controlled axis is within ``relTol`` [-] of its goal and (if given)
-        the engine's unbalanced force is below ``maxUnbalanced`` [-].
+        """True when every stress-controlled axis is within ``relTol`` [-] of its goal (with
+        shearControl, also every off-diagonal stress within relTol p of zero) and (if given) the
+        engine's unbalanced force is below ``maxUnbalanced`` [-].
 
         >>> ctrl.converged(0.005, 0.02)
         """
         if any(self.isStress(i) and not e <= relTol for i, e in enumerate(self.stressErrors())):
+            return False
+        if self.shearControl and not all(e <= relTol for e in self.shearErrors()):
             return False
         if maxUnbalanced is not None:
             ub = _engine.unbalancedForce(Vector3(0, 0, 0), label=self.label)

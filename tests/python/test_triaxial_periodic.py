@@ -1,0 +1,121 @@
+"""scripts/triaxialPeriodic.py end to end on a small sample, and polyellipsoid.periodic's
+controller: consolidation reaches sigma3 on all three axes of polyellipsoid.stress(), the axial
+axis follows the requested strain rate, the lateral axes keep sigma3, the CSV and the VTK parse."""
+import csv
+import math
+import os
+import subprocess
+import sys
+
+import pytest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SCRIPT = os.path.join(HERE, '..', '..', 'scripts', 'triaxialPeriodic.py')
+COLUMNS = ['time', 'iter', 'stage', 'axialStrain', 'volumetricStrain', 'sigma1', 'sigma3', 'p', 'q', 'qOverP',
+           'porosity', 'coordination', 'unbalanced', 'sigmaX', 'sigmaY', 'sigmaZ']
+SIGMA3 = 80e3
+RATE = 10.
+TOL = 0.005
+
+
+def _args(outDir):
+    return ['nParticles=100', 'dMax=4.5e-3', 'sigma3=%r' % SIGMA3, 'strainRate=%r' % RATE, 'axialStrain=0.02',
+            'seed=3', 'consolidationTol=%r' % TOL, 'maxSteps=60000', 'recordEvery=100', 'outDir=%r' % str(outDir)]
+
+
+@pytest.fixture(scope='module')
+def small_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp('peri') / 'out'
+    env = dict(os.environ, OMP_NUM_THREADS='1')
+    env.pop('YADE_BATCH', None)
+    r = subprocess.run([sys.executable, SCRIPT] + _args(out), env=env, capture_output=True, text=True, timeout=200)
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    with open(out / 'loading.csv') as f:
+        rows = list(csv.DictReader(f))
+    return out, rows, r
+
+
+def test_csv_parses_with_both_stages(small_run):
+    out, rows, r = small_run
+    assert rows and list(rows[0].keys()) == COLUMNS
+    for row in rows:
+        for c in COLUMNS:
+            if c != 'stage':
+                assert math.isfinite(float(row[c])), (c, row)
+    stages = [row['stage'] for row in rows]
+    assert 'consolidation' in stages and stages[-1] == 'shear'
+    assert 'maxSteps' not in r.stdout
+    shear = [row for row in rows if row['stage'] == 'shear']
+    assert float(shear[-1]['axialStrain']) >= 0.02
+    assert float(shear[-1]['sigma1']) > 1.2 * SIGMA3   # the sample carries deviatoric load
+    for name in ('loading.png', 'particles.vtk', 'contacts.vtk', 'summary.txt'):
+        assert (out / name).stat().st_size > 0
+
+
+def test_consolidation_reaches_sigma3_on_all_three_axes(small_run):
+    _, rows, _ = small_run
+    last = [row for row in rows if row['stage'] == 'consolidation'][-1]
+    for c in ('sigmaX', 'sigmaY', 'sigmaZ'):
+        assert abs(float(last[c]) / SIGMA3 - 1) < TOL, (c, last[c])
+    assert float(last['unbalanced']) < 0.02
+
+
+def test_axial_axis_follows_the_strain_rate_and_lateral_axes_keep_sigma3(small_run):
+    _, rows, _ = small_run
+    shear = [row for row in rows if row['stage'] == 'shear']
+    assert len(shear) >= 5
+    t = [float(row['time']) for row in shear]
+    lnh = [math.log(1 - float(row['axialStrain'])) for row in shear]
+    assert 0 < -lnh[0] < -lnh[1]
+    for k in range(1, len(shear)):
+        rate = -(lnh[k] - lnh[0]) / (t[k] - t[0])
+        # one step is h -> h (1 - RATE dt): ln(1 - RATE dt) / dt departs from RATE by RATE^2 dt / 2
+        assert rate == pytest.approx(RATE, rel=1e-4), (k, rate)
+    for row in shear[len(shear) // 2:]:
+        for c in ('sigmaX', 'sigmaZ'):
+            assert abs(float(row[c]) / SIGMA3 - 1) < 0.05, (row['iter'], c, row[c])
+
+
+def test_contact_network_parses(small_run):
+    out, _, _ = small_run
+    lines = (out / 'contacts.vtk').read_text().splitlines()
+    k = next(i for i, ln in enumerate(lines) if ln.startswith('POINTS'))
+    n = int(lines[k].split()[1])
+    pts = [[float(x) for x in ln.split()] for ln in lines[k + 1:k + 1 + n]]
+    assert lines[k + 1 + n] == 'LINES %d %d' % (n // 2, 3 * (n // 2)) and n >= 100
+    # a line joins the centroids of touching pebbles, through the cell faces to the touching image:
+    # shorter than half the cell (the broad phase's limit on a pebble's box), where a line to the
+    # wrong image would be about a cell width long
+    cell = next(ln for ln in (out / 'summary.txt').read_text().splitlines() if ln.startswith('cell '))
+    h = [float(x) for x in cell.split()[1:10]]
+    width = min(h[0], h[4], h[8])
+    for a, b in zip(pts[0::2], pts[1::2]):
+        assert 0 < math.dist(a, b) < 0.5 * width
+
+
+def test_used_out_dir_is_refused(small_run):
+    out, _, _ = small_run
+    before = (out / 'loading.csv').read_text()
+    r = subprocess.run([sys.executable, SCRIPT] + _args(out), capture_output=True, text=True, timeout=60)
+    assert r.returncode != 0 and 'overwrite' in (r.stdout + r.stderr)
+    assert (out / 'loading.csv').read_text() == before
+
+
+def test_controller_refuses_bad_input_and_non_periodic_scene():
+    from polyellipsoid import periodic
+    from yade import wrapper
+    O = wrapper.Omega()
+    O.reset()
+    with pytest.raises(ValueError, match='not periodic'):
+        periodic.PeriodicStressController((-1e5,) * 3)
+    O.periodic = True
+    O.cell.setBox(1, 1, 1)
+    with pytest.raises(ValueError, match='stressMask = 8'):
+        periodic.PeriodicStressController((-1e5,) * 3, stressMask=8)
+    with pytest.raises(ValueError, match='maxStrainRate'):
+        periodic.PeriodicStressController((-1e5,) * 3, maxStrainRate=(1, 0, 1))
+    with pytest.raises(ValueError, match='goal'):
+        periodic.PeriodicStressController((-1e5, float('nan'), 0))
+    with pytest.raises(ValueError, match='growDamping'):
+        periodic.PeriodicStressController((-1e5,) * 3, growDamping=1)
+    O.reset()
