@@ -41,7 +41,9 @@ def test_csv_parses_with_both_stages(small_run):
     for row in rows:
         for c in COLUMNS:
             if c != 'stage':
-                assert math.isfinite(float(row[c])), (c, row)
+                v = float(row[c])
+                # before the first contact q/p and the unbalanced force are undefined (nan)
+                assert math.isfinite(v) or (c in ('qOverP', 'unbalanced') and float(row['p']) == 0), (c, row)
     stages = [row['stage'] for row in rows]
     assert 'consolidation' in stages and stages[-1] == 'shear'
     assert 'maxSteps' not in r.stdout
