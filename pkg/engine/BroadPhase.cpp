@@ -80,7 +80,7 @@ bool BroadPhase::needsRebuild(const std::vector<Aabb>& boxes, const std::vector<
     const bool all = active.empty();
     if (!cell_) {
         for (std::size_t i = 0; i < n; ++i) {
-            const char a = all || active[i] != 0;
+            const char a = all ? 1 : std::min<char>(active[i], 2);
             if (a != activeAtBuild_[i]) return true;
             if (a && !inside(boxes[i].min, boxes[i].max, stored_[i])) return true;
         }
@@ -92,7 +92,7 @@ bool BroadPhase::needsRebuild(const std::vector<Aabb>& boxes, const std::vector<
     // Bound on |dH * shift| for shift in {-1, 0, 1}^3: how far the cell's change moved images.
     const Vector3r delta = dH.cwiseAbs().rowwise().sum();
     for (std::size_t i = 0; i < n; ++i) {
-        const char a = all || active[i] != 0;
+        const char a = all ? 1 : std::min<char>(active[i], 2);
         if (a != activeAtBuild_[i]) return true;
         if (!a) continue;
         const Vector3r shift = h * period_[i].cast<Real>();
@@ -167,7 +167,7 @@ void BroadPhase::rebuild(const std::vector<Aabb>& boxes, const std::vector<char>
             period_[i] = p;
         }
         stored_[i] = s;
-        activeAtBuild_[i] = 1;
+        activeAtBuild_[i] = active.empty() ? 1 : std::min<char>(active[i], 2);
         activeList_.push_back(i);
         sumExtent += (s.max - s.min).maxCoeff();
         lo = lo.cwiseMin(s.min);
@@ -308,6 +308,7 @@ void BroadPhase::findGridPairs() {
                 // body starts: test the pair only there. (In a cell both entries are the same wrapped
                 // cell, so B's image is shifted by A.g - B.g cells, and the same rule holds.)
                 if ((A.first | B.first) != 7 || A.body == B.body) continue;
+                if (activeAtBuild_[A.body] == 2 && activeAtBuild_[B.body] == 2) continue;  // both passive
                 Eigen::Vector3i shift = Eigen::Vector3i::Zero();
                 Vector3r d = Vector3r::Zero();
                 if (periodic) {
@@ -330,6 +331,7 @@ void BroadPhase::findLargeBodyPairs() {
     for (int L : largeList_) {
         for (int j : activeList_) {
             if (j == L || (isLarge_[j] && j < L)) continue; // a pair of large bodies is tested once
+            if (activeAtBuild_[L] == 2 && activeAtBuild_[j] == 2) continue;
             if (!overlap(stored_[L], stored_[j], Vector3r::Zero())) continue;
             if (L < j)
                 found_.push_back({L, j, Eigen::Vector3i::Zero()});

@@ -91,8 +91,8 @@ class BroadPhase {
     const PeriodicCell* periodic() const { return cell_; }
 
     // One step. tightBoxes[i]: the current tight box of body slot i, in global coordinates, not
-    // wrapped into the cell [length]. active[i] != 0: slot i takes part; an empty vector means all
-    // do; otherwise its size must equal tightBoxes.size(). Returns the candidate pairs sorted by
+    // wrapped into the cell [length]. active[i] != 0: slot i takes part (2: as a passive body, never
+    // paired with another passive one, e.g. two facets of a mesh); an empty vector means all do; otherwise its size must equal tightBoxes.size(). Returns the candidate pairs sorted by
     // (id1, id2), rebuilt if the Verlet margin is used up (or slots, mask or cell mode changed), the
     // previous list otherwise. The reference stays valid until the next update.
     const std::vector<CandidatePair>& update(const std::vector<Aabb>& tightBoxes,
@@ -134,7 +134,7 @@ class BroadPhase {
     // State of the last rebuild.
     bool periodicAtBuild_ = false;
     std::size_t slotsAtBuild_ = 0;
-    std::vector<char> activeAtBuild_;     // per slot, 0 or 1
+    std::vector<char> activeAtBuild_;     // per slot, 0, 1 or 2 (passive)
     std::vector<Aabb> stored_;            // per slot: inflated box, shifted by -hSize p [length]
     std::vector<Eigen::Vector3i> period_; // per slot: p (zero in open space)
     Matrix3r hBuild_ = Matrix3r::Identity(), hBuildInv_ = Matrix3r::Identity();

@@ -509,7 +509,8 @@ void PolyEllipsoidEngine::step(Real dt) {
             if (bodies_.kind[s] == BodyKind::PolyEllipsoid) particles_.push_back(s);
             if (bodies_.kind[s] == BodyKind::Facet) hasFacets_ = true;
             if (bodies_.kind[s] == BodyKind::Wall) walls_.push_back(s);
-            inBroad_[s] = inBroadPhase(bodies_.kind[s]);
+            // Boundaries are passive: their mutual pairs are YADE's business, not even listed.
+            inBroad_[s] = !inBroadPhase(bodies_.kind[s]) ? 0 : isBoundary(bodies_.kind[s]) ? 2 : 1;
         }
         const Real size = smallestSize();
         BroadPhase::Params bp;

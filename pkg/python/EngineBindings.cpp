@@ -30,6 +30,19 @@ struct PyEngine {
     Timing timing;
     std::vector<bp::object> idObjects;  // Python ints of the bodies' YADE ids, per slot
     bp::object vector;                  // the YADE Vector3 that carries forces to O.forces
+    // Slots whose YADE state the engine reads (a PFacet's comes from its nodes), in slot order.
+    std::vector<int> stateSlots;
+    int stateSlotsFor = -1;             // number of bodies stateSlots was made for
+    const std::vector<int>& readSlots() {
+        const EngineBodies& b = engine.bodies();
+        if (stateSlotsFor != b.size()) {
+            stateSlots.clear();
+            for (int s = 0; s < b.size(); ++s)
+                if (!b.isPFacet(s)) stateSlots.push_back(s);
+            stateSlotsFor = b.size();
+        }
+        return stateSlots;
+    }
     explicit PyEngine(const EngineParams& p) : engine(p) {}
 };
 
@@ -84,6 +97,11 @@ bp::list ids(const PyEngine& e) {
     for (int id : e.engine.bodies().yadeId) l.append(id);
     return l;
 }
+bp::list stateIds(PyEngine& e) {
+    bp::list l;
+    for (int s : e.readSlots()) l.append(e.engine.bodies().yadeId[s]);
+    return l;
+}
 
 // O.forces.addF/addT for every body that got a force. The calls themselves are the floor of the
 // exchange, so nothing else is made per call: the id objects are made once, and one YADE Vector3
@@ -123,19 +141,22 @@ void writeForces(PyEngine& e, const bp::object& forces) {
     }
 }
 
-// states: the flat list Subdomain.getStateValuesFromIds returns for ids(): per body pos(3), vel(3),
+// states: the flat list Subdomain.getStateValuesFromIds returns for stateIds(): per body pos(3), vel(3),
 // angVel(3), ori(4, as x y z w). forces: O.forces. cell: O.cell.hSize, velGrad, prevHSize, or None.
 void step(PyEngine& e, const bp::object& states, Real dt, bp::object forces, const bp::object& hSize,
           const bp::object& velGrad, const bp::object& prevHSize) {
     const auto t0 = Clock::now();
     PolyEllipsoidEngine& eng = e.engine;
-    const int n = eng.bodies().size();
+    const std::vector<int>& slots = e.readSlots();
+    const int n = int(slots.size());
     PyObject* list = states.ptr();
     if (!PyList_Check(list) || PyList_GET_SIZE(list) != 13 * n)
-        throw std::invalid_argument("states must be a list of 13 numbers per body (" + std::to_string(13 * n) + ")");
-    for (int s = 0; s < n; ++s) {
+        throw std::invalid_argument("states must be a list of 13 numbers per body of stateIds() (" +
+                                    std::to_string(13 * n) + ")");
+    for (int i = 0; i < n; ++i) {
+        const int s = slots[i];
         double v[13];
-        for (int k = 0; k < 13; ++k) v[k] = PyFloat_AsDouble(PyList_GET_ITEM(list, 13 * s + k));
+        for (int k = 0; k < 13; ++k) v[k] = PyFloat_AsDouble(PyList_GET_ITEM(list, 13 * i + k));
         if (PyErr_Occurred()) bp::throw_error_already_set();
         BodyState st;
         st.pos = Vector3r(v[0], v[1], v[2]);
@@ -257,6 +278,7 @@ void exportEngine() {
              (bp::arg("slots"), bp::arg("pressure"), bp::arg("axisPoint"), bp::arg("axisDirection")),
              "Pressure [Pa] on these PFacet slots along their inward normals (inward: towards the axis).")
         .def("ids", &ids, "YADE ids of the bodies, in slot order.")
+        .def("stateIds", &stateIds, "YADE ids of the bodies whose states step() takes, in that order.")
         .def("step", &step, (bp::arg("states"), bp::arg("dt"), bp::arg("forces"), bp::arg("hSize"), bp::arg("velGrad"), bp::arg("prevHSize")))
         .def("counters", &counters)
         .def("contacts", &contacts)

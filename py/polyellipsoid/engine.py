@@ -97,13 +97,20 @@ class _Handle:
         shapes = {i: s for i, s in self.loadedShapes.items() if i < len(O.bodies) and O.bodies[i] is not None}
         shapes.update(registry.inScene(O.bodies))
         self.shapes = shapes
+        # GridNodes that span PFacets are membrane nodes: they touch nothing themselves (their
+        # PFacets do, as in YADE, where such nodes have mask 0 and no bound) and take the PFacets' forces.
+        pfacets = [b for b in O.bodies if b is not None and isinstance(b.shape, wrapper.PFacet)]
+        membraneNodes = {n.id for b in pfacets for n in (b.shape.node1, b.shape.node2, b.shape.node3)}
+        slotOf = {}
         for b in O.bodies:
             if b is None:
                 continue
             what = 'body %d' % b.id
             s = shapes.get(b.id)
             sh = b.shape
-            if s is not None:
+            if b.id in membraneNodes:
+                slotOf[b.id] = core.addNode(b.id, b.state.mass)
+            elif s is not None:
                 core.addPolyEllipsoid(b.id, s, _material(core, mats, b.material, what), b.state.mass)
             elif isinstance(sh, wrapper.Sphere):
                 if b.isClump or b.isClumpMember or not isinstance(b.material, wrapper.FrictMat):
@@ -116,8 +123,15 @@ class _Handle:
                 core.addFacet(b.id, v[0], v[1], v[2], 0., _material(core, mats, b.material, what))
             elif isinstance(sh, wrapper.Wall):
                 core.addWall(b.id, sh.axis, sh.sense, _material(core, mats, b.material, what))
+        for b in pfacets:
+            sh = b.shape
+            slotOf[b.id] = core.addPFacet(b.id, slotOf[sh.node1.id], slotOf[sh.node2.id], slotOf[sh.node3.id],
+                                          sh.radius, _material(core, mats, b.material, 'pfacet %d' % b.id))
+        self.slotOf = slotOf
         self.core = core
+        self._applyMembrane()
         self.ids = core.ids()
+        self.stateIds = core.stateIds()
         self.nBodies = len(O.bodies)
         O.tags[_TAG + '.' + self.label + '.params'] = json.dumps(self.params)
         # Marks the scene this handle serves: a reset scene lacks it, and a loaded one comes back at
@@ -125,12 +139,28 @@ class _Handle:
         self.token = '%016x' % random.getrandbits(64)
         O.tags[_TAG + '.' + self.label + '.token'] = self.token
 
+    def _applyMembrane(self):
+        """Hands the membrane pressure of O.tags (set by setMembranePressure) to the bound core."""
+        O = wrapper.Omega()
+        key = _TAG + '.' + self.label + '.membrane'
+        if key not in O.tags.keys():
+            return
+        try:
+            m = json.loads(O.tags[key])
+            ids, p, point, direction = m['ids'], float(m['pressure']), m['axisPoint'], m['axisDirection']
+        except (ValueError, KeyError, TypeError):
+            raise ValueError('engine %r: the membrane pressure in O.tags is corrupt' % self.label)
+        missing = [i for i in ids if i not in self.slotOf]
+        if missing:
+            raise ValueError('membrane pressure: bodies %s are not PFacets of the scene' % missing[:5])
+        self.core.setMembranePressure([self.slotOf[i] for i in ids], p, Vector3(*point), Vector3(*direction))
+
     def step(self):
         O = wrapper.Omega()
         if self.core is None or len(O.bodies) != self.nBodies:
             self.bind()
         t0 = time.perf_counter()
-        states = self.sub.getStateValuesFromIds(self.ids)
+        states = self.sub.getStateValuesFromIds(self.stateIds)
         self.nextIter = O.iter + 1
         if O.periodic:
             c = O.cell
@@ -233,6 +263,43 @@ def save(path):
         O.tags[_TAG + '.' + label + '.shapes'] = json.dumps(
             {str(i): list(s.semiAxes) for i, s in sorted(h.shapes.items())})
     O.save(path)
+
+
+def setMembranePressure(pfacetIds, pressure, axisPoint=(0, 0, 0), axisDirection=(0, 0, 1),
+                        label='polyEllipsoidEngine'):
+    """A confining pressure on a PFacet membrane, applied every step by the engine in compiled code:
+    on each PFacet, pressure times its current area along its inward normal, a third on each of its
+    GridNodes. Inward is fixed at the next step as the side facing the axis through ``axisPoint``
+    along ``axisDirection``; from then on each facet's own normal is followed as the membrane
+    deforms. Calling it again replaces the pressure (and the facets); it is stored in the scene
+    (O.tags), so checkpoints saved with polyellipsoid.save keep it.
+
+    :param pfacetIds: O.bodies ids of PFacets.
+    :param pressure: [Pa], positive pushes inward.
+    :param axisPoint: a point on the membrane's axis [m].
+    :param axisDirection: the axis direction (any length) [-].
+
+    >>> setMembranePressure(membrane.pfacets, 100e3, axisPoint=(0, 0, 0), axisDirection=(0, 0, 1))
+    """
+    O = wrapper.Omega()
+    ids = [int(i) for i in pfacetIds]
+    p = float(pressure)
+    if not math.isfinite(p):
+        raise ValueError('setMembranePressure: pressure = %r must be finite' % (pressure,))
+    point = [float(x) for x in axisPoint]
+    direction = [float(x) for x in axisDirection]
+    if len(point) != 3 or len(direction) != 3 or not all(map(math.isfinite, point + direction)) \
+            or math.sqrt(sum(x * x for x in direction)) == 0:
+        raise ValueError('setMembranePressure: axisPoint = %r and axisDirection = %r must be finite 3-vectors, '
+                         'the direction non-zero' % (axisPoint, axisDirection))
+    for i in ids:
+        if not 0 <= i < len(O.bodies) or O.bodies[i] is None or not isinstance(O.bodies[i].shape, wrapper.PFacet):
+            raise ValueError('setMembranePressure: body %d is not a PFacet of O.bodies' % i)
+    O.tags[_TAG + '.' + label + '.membrane'] = json.dumps(
+        dict(ids=ids, pressure=p, axisPoint=point, axisDirection=direction))
+    h = _engines.get(label)
+    if h is not None and h.core is not None and not _stale(h):
+        h._applyMembrane()
 
 
 def sceneShapes():

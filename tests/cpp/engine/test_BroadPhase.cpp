@@ -225,6 +225,29 @@ TEST(BroadPhase, InactiveBodiesTakeNoPart) {
     EXPECT_EQ(keys(bp.pairs()), bruteForce(boxes, active, 0.1, nullptr));
 }
 
+TEST(BroadPhase, PassiveBodiesAreNeverPairedWithEachOther) {
+    std::mt19937_64 rng(5);
+    const int n = 2000;
+    const auto boxes = randomBoxesInCube(rng, n, std::cbrt(2.0 * n), 1, 20);
+    std::vector<char> active(n);
+    std::discrete_distribution<int> kind({1, 3, 2});  // off, active, passive
+    for (auto& a : active)
+        a = char(kind(rng));
+    std::vector<char> on(n);
+    for (int i = 0; i < n; ++i)
+        on[i] = active[i] != 0;
+    std::vector<Key> expected;
+    for (const Key& k : bruteForce(boxes, on, 0.1, nullptr))
+        if (!(active[std::get<0>(k)] == 2 && active[std::get<1>(k)] == 2)) expected.push_back(k);
+    BroadPhase bp(BroadPhase::Params{0.1});
+    const auto got = keys(bp.update(boxes, active));
+    ASSERT_LT(expected.size(), bruteForce(boxes, on, 0.1, nullptr).size());  // some were passive pairs
+    EXPECT_EQ(got, expected);
+    active[3] = active[3] == 2 ? 1 : 2;
+    bp.update(boxes, active);
+    EXPECT_TRUE(bp.rebuiltLastStep()) << "turning a body passive or active must rebuild";
+}
+
 TEST(BroadPhase, OrthogonalCellMatchesBruteForceWithCellDist) {
     std::mt19937_64 rng(5);
     const int n = 1500;

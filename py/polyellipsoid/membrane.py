@@ -1,0 +1,247 @@
+"""A flexible cylindrical membrane of YADE PFacets (yade.gridpfacet) around a sample, with what a
+triaxial test reads off it.
+
+The membrane is a triangulated cylinder: rings of GridNodes (each ring turned half a segment from
+the one below, so the triangles are nearly equilateral), GridConnections along every triangle edge
+(its own elasticity: YADE's cohesive node-to-node law) and a PFacet on every triangle. Particles touch
+the PFacets through the poly-ellipsoid engine, which hands their forces to the nodes and applies the
+confining pressure (polyellipsoid.setMembranePressure) in compiled code. The axis is vertical (z).
+
+The nodes' mutual links need YADE's InteractionLoop with GridNode functors in O.engines before
+the membrane is made (gridConnection makes the links at once), e.g.::
+
+    O.engines = [ForceResetter(),
+                 InteractionLoop([Ig2_GridNode_GridNode_GridNodeGeom6D()],
+                                 [Ip2_CohFrictMat_CohFrictMat_CohFrictPhys(setCohesionNow=True)],
+                                 [Law2_ScGeom6D_CohFrictPhys_CohesionMoment()]),
+                 pe.Engine(), NewtonIntegrator(damping=.3)]
+    m = membrane.cylindricalMembrane((0, 0, 0), 0.012, 0.05, nCirc=24, thickness=3e-4,
+                                     sheetStiffness=400, nodeMass=1e-4, facetMaterial=memMat)
+"""
+import math
+
+from ._yade import wrapper, Vector3
+
+__all__ = ['Membrane', 'cylindricalMembrane', 'nodeMaterial', 'MEMBRANE_FUNCTORS']
+
+
+def MEMBRANE_FUNCTORS():
+    """The InteractionLoop functor lists a membrane's node links need: (ig2s, ip2s, law2s).
+
+    >>> ig, ip, law = MEMBRANE_FUNCTORS(); O.engines = [ForceResetter(), InteractionLoop(ig, ip, law), ...]
+    """
+    return ([wrapper.Ig2_GridNode_GridNode_GridNodeGeom6D()],
+            [wrapper.Ip2_CohFrictMat_CohFrictMat_CohFrictPhys(setCohesionNow=True, setCohesionOnNewContacts=False)],
+            [wrapper.Law2_ScGeom6D_CohFrictPhys_CohesionMoment()])
+
+
+def nodeMaterial(young, label='membraneNodes'):
+    """The CohFrictMat of a membrane's nodes: links that never break, no moments [young: Pa].
+
+    >>> mat = nodeMaterial(1e7)
+    """
+    if not (math.isfinite(young) and young > 0):
+        raise ValueError('nodeMaterial: young = %r must be > 0' % (young,))
+    return wrapper.CohFrictMat(young=young, poisson=0.3, density=1., frictionAngle=0., normalCohesion=1e300,
+                               shearCohesion=1e300, momentRotationLaw=False, isCohesive=True, label=label)
+
+
+class Membrane:
+    """The bodies of a membrane and its geometry now.
+
+    Attributes: ``nodes`` (O.bodies ids, ring by ring, bottom first), ``rings`` (lists of node ids),
+    ``connections``, ``pfacets`` (ids), ``triangles`` (node-id triples of the PFacets),
+    ``thickness`` [m] (twice the PFacet radius), ``centre`` (x, y of the axis) [m].
+    """
+
+    def __init__(self, rings, connections, pfacets, triangles, thickness, centre):
+        self.rings = rings
+        self.nodes = [i for r in rings for i in r]
+        self.connections = connections
+        self.pfacets = pfacets
+        self.triangles = triangles
+        self.thickness = thickness
+        self.centre = centre
+
+    def _radial(self, p):
+        return p[0] - self.centre[0], p[1] - self.centre[1]
+
+    def nodeRadii(self):
+        """Distance of each node from the axis [m], in ``nodes`` order."""
+        O = wrapper.Omega()
+        out = []
+        for i in self.nodes:
+            x, y = self._radial(O.bodies[i].state.pos)
+            out.append(math.hypot(x, y))
+        return out
+
+    def innerRadius(self):
+        """Mean radius of the membrane's inner surface (nodes' mean radius less half the thickness) [m].
+
+        >>> R = m.innerRadius()
+        """
+        r = self.nodeRadii()
+        return sum(r) / len(r) - 0.5 * self.thickness
+
+    def lateralArea(self):
+        """Area of the inner surface [m^2]: the node surface scaled by the inner radius over the
+        node radius (exact for a cylinder)."""
+        O = wrapper.Omega()
+        a = 0.
+        for t in self.triangles:
+            p = [O.bodies[i].state.pos for i in t]
+            a += 0.5 * (p[1] - p[0]).cross(p[2] - p[0]).norm()
+        rn = self.innerRadius() + 0.5 * self.thickness
+        return a * (rn - 0.5 * self.thickness) / rn
+
+    def volume(self):
+        """Volume inside the membrane's inner surface between its end rings [m^3].
+
+        By the divergence theorem with the field (x, y, 0)/2 (divergence 1, tangent to the end caps),
+        the node surface encloses sum over triangles of area vector . (x, y, 0)/2 at the centroid
+        (exact for flat triangles); the inner surface lies half a thickness further in.
+
+        >>> V = m.volume()
+        """
+        O = wrapper.Omega()
+        v = 0.
+        for t in self.triangles:
+            p = [O.bodies[i].state.pos for i in t]
+            a = 0.5 * (p[1] - p[0]).cross(p[2] - p[0])
+            cx, cy = self._radial((p[0] + p[1] + p[2]) / 3.)
+            v += 0.5 * (a[0] * cx + a[1] * cy)
+        return abs(v) - 0.5 * self.thickness * self.lateralArea()
+
+    def height(self):
+        """Distance between the mean heights of the top and bottom rings [m]."""
+        O = wrapper.Omega()
+        z = [sum(O.bodies[i].state.pos[2] for i in r) / len(r) for r in (self.rings[0], self.rings[-1])]
+        return z[1] - z[0]
+
+    def contactStress(self, contacts):
+        """Mean radial stress the particles exert on the membrane [Pa], compression positive: the
+        outward radial components of the PFacet contact forces over the lateral area.
+        ``contacts`` is polyellipsoid.contacts() (or the engine core's contacts()).
+
+        >>> s = m.contactStress(pe.contacts())
+        """
+        facets = set(self.pfacets)
+        total = 0.
+        for a, f, x in zip(contacts['id1'], contacts['force'], contacts['contactPoint']):
+            if int(a) not in facets:
+                continue
+            rx, ry = self._radial(x)
+            r = math.hypot(rx, ry)
+            if r > 0:
+                total -= (f[0] * rx + f[1] * ry) / r  # force on the particle points inward
+        return total / self.lateralArea()
+
+    def outside(self, particleIds, zBottom, zTop):
+        """(radially, axially): how many of the particles have their centroid beyond the membrane's
+        largest node radius, or below zBottom / above zTop [m] (the platens).
+
+        >>> escaped, passed = m.outside(grainIds, 0., H)
+        """
+        O = wrapper.Omega()
+        rMax = max(self.nodeRadii())
+        radially = axially = 0
+        for i in particleIds:
+            p = O.bodies[i].state.pos
+            x, y = self._radial(p)
+            if math.hypot(x, y) > rMax:
+                radially += 1
+            if not zBottom <= p[2] <= zTop:
+                axially += 1
+        return radially, axially
+
+
+def cylindricalMembrane(base, radius, height, nCirc, thickness, sheetStiffness, nodeMass, facetMaterial,
+                        color=(0.6, 0.6, 0.8)):
+    """Make a membrane and add it to O.bodies.
+
+    :param base: centre of the bottom ring (Vector3 or 3 numbers) [m]; the axis is +z.
+    :param radius: radius of the inner surface (where the particles touch) [m].
+    :param height: height between the bottom and top rings [m]; rounded to whole rows of triangles.
+    :param nCirc: nodes per ring (>= 6).
+    :param thickness: membrane thickness [m]: twice the PFacet (and node) radius.
+    :param sheetStiffness: in-plane stiffness of the sheet, Young's modulus times thickness [N/m]
+        (latex 0.3 mm thick: about 400 N/m); sets the links' Young's modulus.
+    :param nodeMass: mass of each node [kg] (the sheet's mass is set here, not from a density, so
+        that the membrane does not limit the time step: give at least a small particle's mass).
+    :param facetMaterial: the FrictMat the particles meet on the PFacets.
+    :returns: a Membrane.
+
+    >>> m = cylindricalMembrane((0, 0, 0), 0.012, 0.05, 24, 3e-4, 400., 1e-4, memMat)
+    """
+    from yade import gridpfacet
+    O = wrapper.Omega()
+    for name, v in (('radius', radius), ('height', height), ('thickness', thickness),
+                    ('sheetStiffness', sheetStiffness), ('nodeMass', nodeMass)):
+        if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+            raise ValueError('cylindricalMembrane: %s = %r must be > 0' % (name, v))
+    if int(nCirc) != nCirc or nCirc < 6:
+        raise ValueError('cylindricalMembrane: nCirc = %r must be an integer >= 6' % (nCirc,))
+    if not isinstance(facetMaterial, wrapper.FrictMat):
+        raise ValueError('cylindricalMembrane: facetMaterial must be a FrictMat, not %s' % type(facetMaterial).__name__)
+    nCirc = int(nCirc)
+    base = Vector3(*base)
+    r = 0.5 * thickness
+    R = radius + r  # node centres
+    side = 2 * R * math.sin(math.pi / nCirc)
+    nRows = max(1, int(round(height / (side * math.sqrt(3) / 2))))
+    dz = height / nRows
+    # A link of an equilateral triangular net of bars of stiffness k has a sheet of stiffness
+    # (Young's modulus times thickness) 2 k / sqrt(3); the bar's k is E pi r^2 / L.
+    k = math.sqrt(3) / 2 * sheetStiffness
+    young = k * side / (math.pi * r * r)
+    if facetMaterial.id < 0:
+        O.materials.append(facetMaterial)
+    nodeMat = nodeMaterial(young)
+    O.materials.append(nodeMat)
+    rings = []
+    for j in range(nRows + 1):
+        ring = []
+        for i in range(nCirc):
+            a = 2 * math.pi * (i + 0.5 * j) / nCirc
+            p = base + Vector3(R * math.cos(a), R * math.sin(a), j * dz)
+            ring.append(O.bodies.append(gridpfacet.gridNode(p, r, wire=False, fixed=False, material=nodeMat,
+                                                            color=color)))
+        rings.append(ring)
+    connections, pfacets, triangles = [], [], []
+    links = set()
+
+    def link(a, b):
+        key = (min(a, b), max(a, b))
+        if key not in links:
+            links.add(key)
+            connections.append(O.bodies.append(gridpfacet.gridConnection(a, b, r, color=color, material=facetMaterial)))
+
+    for ring in rings:
+        for i in range(nCirc):
+            link(ring[i], ring[(i + 1) % nCirc])
+    for j in range(nRows):
+        lo, hi = rings[j], rings[j + 1]
+        for i in range(nCirc):
+            # hi[i] sits between lo[i] and lo[i+1]
+            link(lo[i], hi[i])
+            link(lo[(i + 1) % nCirc], hi[i])
+    # A PFacet needs the links of its three edges; both triangles wind outward.
+    for j in range(nRows):
+        lo, hi = rings[j], rings[j + 1]
+        for i in range(nCirc):
+            for t in ((lo[i], lo[(i + 1) % nCirc], hi[i]), (lo[(i + 1) % nCirc], hi[(i + 1) % nCirc], hi[i])):
+                triangles.append(t)
+                pfacets.append(O.bodies.append(gridpfacet.pfacet(t[0], t[1], t[2], wire=True, color=color,
+                                                                 material=facetMaterial)))
+    for i in (n for ring in rings for n in ring):
+        b = O.bodies[i]
+        b.state.mass = nodeMass
+        inertia = 0.4 * nodeMass * r * r
+        b.state.inertia = Vector3(inertia, inertia, inertia)
+        # Node rotations carry nothing here (no moment law; the PFacets' contacts use the nodes'
+        # positions and velocities only).
+        b.state.blockedDOFs = 'XYZ'
+    # GridConnections only stand for the links: the PFacets are the surface the particles meet.
+    for i in connections:
+        O.bodies[i].mask = 0
+    return Membrane(rings, connections, pfacets, triangles, thickness, (base[0], base[1]))
