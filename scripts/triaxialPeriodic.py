@@ -50,6 +50,7 @@ P = triaxrun.params(
     dtFactor=0.5,            # O.dt = dtFactor * polyellipsoid.criticalTimeStep() [-]
     maxStrainRate=10.,       # largest strain rate of a stress-controlled cell axis [1/s]
     growDamping=0.25,        # PeriTriaxController.growDamping of the stress control [-]
+    stiffnessEvery=20,       # steps between updates of the controller's stiffness (it reads every contact) [-]
     shearControl=1,          # 1: the cell shears to keep zero shear stress (as frictionless walls); 0: stays orthogonal
     consolidationTol=0.005,  # isotropic stage ends when every cell stress is within this of sigma3 [-]
     unbalancedTol=0.02,      # ... and the unbalanced force is below this [-]
@@ -96,7 +97,8 @@ O.engines = [wrapper.ForceResetter(), peEngine, wrapper.NewtonIntegrator(damping
 O.dt = P.dtFactor * pe.criticalTimeStep()
 
 ctrl = periodic.PeriodicStressController((-P.sigma3,) * 3, stressMask=7, maxStrainRate=(P.maxStrainRate,) * 3,
-                                         growDamping=P.growDamping, shearControl=bool(P.shearControl))
+                                         growDamping=P.growDamping, stiffnessEvery=int(P.stiffnessEvery),
+                                         shearControl=bool(P.shearControl))
 S = {'stage': 'consolidation', 'done': False, 'ok': 0, 'ref': Matrix3(O.cell.hSize)}
 
 
@@ -148,7 +150,8 @@ def startShear():
     # y: log strain goal beyond the end, so the cell moves at exactly -strainRate until the stop
     ctrl = periodic.PeriodicStressController((-P.sigma3, math.log(1 - P.axialStrain) - 1, -P.sigma3), stressMask=5,
                                              maxStrainRate=(P.maxStrainRate, P.strainRate, P.maxStrainRate),
-                                             growDamping=P.growDamping, shearControl=bool(P.shearControl))
+                                             growDamping=P.growDamping, stiffnessEvery=int(P.stiffnessEvery),
+                                             shearControl=bool(P.shearControl))
     ctrl.step()   # the first shear step already moves at the strain rate
     S['stage'] = 'shear'
     prog.stage('shear')

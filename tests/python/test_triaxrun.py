@@ -168,3 +168,41 @@ def test_write_contacts_two_particles_through_the_periodic_boundary(tmp_path):
     assert [float(x) for x in surf[i - 1].split()] == pytest.approx([1, 2, 3])  # last cell: body c
     assert j < i
     O.reset()
+
+
+def test_vtk_files_read_back_with_vtk(tmp_path):
+    """The legacy files parse with VTK's own reader (ParaView's), every array with its length."""
+    vtkmod = pytest.importorskip('vtk')
+    import polyellipsoid as pe
+    from polyellipsoid import vtk
+    from yade import wrapper
+    from yade.minieigenHP import Vector3
+    O = wrapper.Omega()
+    O.reset()
+    m = wrapper.FrictMat(young=1e7, poisson=.3, frictionAngle=.4, density=2600)
+    O.materials.append(m)
+    s = pe.PolyEllipsoid((1e-3, .8e-3, .9e-3, 1e-3, .7e-3, .9e-3))
+    for k in range(3):
+        O.bodies.append(pe.body(s, m, pos=Vector3(0, 0, 1.55e-3 * k)))   # z extent -0.9 to 0.7 mm
+    from yade import utils
+    O.bodies.append(utils.wall(-0.88e-3, axis=2, sense=1, material=m))
+    O.engines = [wrapper.ForceResetter(), pe.Engine(), wrapper.NewtonIntegrator(damping=0)]
+    O.dt = 1e-7
+    O.step()
+    n = sum(1 for f in pe.engine.handle().core.contacts()['normalForce'] if f.norm() > 0)
+    for path, cells, arrays in ((vtk.writeContacts(str(tmp_path / 'c.vtk'), boundaries=True), n,
+                                 ['normalForce', 'shearForce', 'id1', 'id2', 'boundary']),
+                                (vtk.writeSurfaces(str(tmp_path / 's.vtk')), None, ['id', 'velocity'])):
+        r = vtkmod.vtkPolyDataReader()
+        r.SetFileName(path)
+        r.ReadAllScalarsOn()
+        r.ReadAllVectorsOn()
+        r.Update()
+        d = r.GetOutput()
+        if cells is not None:
+            assert d.GetNumberOfLines() == cells and cells >= 3   # two between pebbles, one with the wall
+        cd = d.GetCellData()
+        assert sorted(cd.GetArrayName(i) for i in range(cd.GetNumberOfArrays())) == sorted(arrays)
+        for i in range(cd.GetNumberOfArrays()):
+            assert cd.GetArray(i).GetNumberOfTuples() == d.GetNumberOfCells()
+    O.reset()
