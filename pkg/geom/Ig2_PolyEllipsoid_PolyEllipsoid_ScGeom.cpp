@@ -35,6 +35,24 @@ bool sphereSphere(Real r1, Real r2, const Pose& p1, const Pose& p2, const Vector
     return true;
 }
 
+// Eigen's Quaternion::toRotationMatrix, on scalars (q unit).
+void rotationMatrix(const Eigen::Quaterniond& q, Matrix3r& R) {
+    const Real w = q.w(), x = q.x(), y = q.y(), z = q.z();
+    const Real tx = 2 * x, ty = 2 * y, tz = 2 * z;
+    const Real twx = tx * w, twy = ty * w, twz = tz * w;
+    const Real txx = tx * x, txy = ty * x, txz = tz * x;
+    const Real tyy = ty * y, tyz = tz * y, tzz = tz * z;
+    R(0, 0) = 1 - (tyy + tzz);
+    R(0, 1) = txy - twz;
+    R(0, 2) = txz + twy;
+    R(1, 0) = txy + twz;
+    R(1, 1) = 1 - (txx + tzz);
+    R(1, 2) = tyz - twx;
+    R(2, 0) = txz - twy;
+    R(2, 1) = tyz + twx;
+    R(2, 2) = 1 - (txx + tyy);
+}
+
 void curvatureRadii(const PolyEllipsoid& s, const Vector3r& x, Real* radii) {
     const auto c = s.curvatures(x);
     radii[0] = 1 / c.k1;
@@ -61,36 +79,16 @@ bool Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom::go(const PolyEllipsoid& s1, const P
         return false;
     }
 
-    // A separated pair usually stays separated by its last separating plane: one g, no matrices.
-    if (warmNormal) {
-        const Real wn2 = warmNormal->squaredNorm();
-        if (wn2 > 0 && std::isfinite(wn2)) {
-            const Vector3r n = *warmNormal / std::sqrt(wn2);
-            const Real nd = n.dot(dG);
-            if (nd > 0) {
-                Vector3r D1sq, D2sq;
-                int o1, o2;
-                const Vector3r u1 = p1.ori.conjugate() * n, u2 = p2.ori.conjugate() * (-n);
-                detail::octantSquared(s1.semiAxes(), u1, D1sq, o1);
-                detail::octantSquared(s2.semiAxes(), u2, D2sq, o2);
-                const Real g = std::sqrt(D1sq.dot(u1.cwiseProduct(u1))) + std::sqrt(D2sq.dot(u2.cwiseProduct(u2))) - nd;
-                if (g < 0) {
-                    out.normal = n;
-                    out.penetrationDepth = g;
-                    out.converged = true;
-                    out.iterations = 0;
-                    return false;
-                }
-            }
-        }
-    }
-
-    const Matrix3r R1 = p1.ori.toRotationMatrix();
     OverlapProblem pb;
     pb.shape1 = &s1;
     pb.shape2 = &s2;
-    pb.R = R1.transpose() * p2.ori.toRotationMatrix();
-    pb.d = R1.transpose() * dG;
+    for (int i = 0; i < 6; ++i) {
+        pb.A1[i] = s1.semiAxes()[i] * s1.semiAxes()[i];
+        pb.A2[i] = s2.semiAxes()[i] * s2.semiAxes()[i];
+    }
+    rotationMatrix(p1.ori, pb.R1);
+    rotationMatrix(p2.ori, pb.R2);
+    pb.d = dG;
     const Real scale = std::min(s1.minSemiAxis(), s2.minSemiAxis());
     const OverlapMinimiserParams mp{prm.tolerance * scale, prm.maxIterations, true};
 
@@ -99,32 +97,51 @@ bool Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom::go(const PolyEllipsoid& s1, const P
     int iterations = 0;
     bool haveWarm = false;
     if (warmNormal) {
-        const Vector3r w = R1.transpose() * *warmNormal;
-        const Real wn = w.norm();
-        if (std::isfinite(wn) && wn > 0) {
+        const Real wn2 = warmNormal->squaredNorm();
+        if (wn2 > 0 && std::isfinite(wn2)) {
             haveWarm = true;
-            best = minimiseOverlap(pb, w / wn, mp);
+            // A separated pair usually stays separated by its last plane: this first g ends it.
+            OverlapPoint start;
+            RawOverlap raw;
+            evaluateRaw(pb, *warmNormal, start, raw);
+            if (raw.gm < 0) {
+                const Real inv = 1 / std::sqrt(wn2);
+                out.normal = *warmNormal * inv;
+                out.penetrationDepth = raw.gm * inv;
+                out.converged = true;
+                out.iterations = 0;
+                return false;
+            }
+            finishOverlap(*warmNormal, wn2, raw, start);
+            best = minimiseOverlap(pb, start, mp);
             iterations += best.iterations;
+            if (best.status == OverlapStatus::Separated) {
+                out.normal = best.pt.n;
+                out.penetrationDepth = best.pt.g;
+                out.converged = true;
+                out.iterations = iterations;
+                return false;
+            }
         }
     }
     if (!haveWarm || best.status == OverlapStatus::NotConverged) {
-        // Candidate starts: centre line, then each particle's axes (in body 1's frame).
+        // Candidate starts: centre line, then each particle's axes.
         constexpr int maxCand = 13;
         Vector3r cand[maxCand];
         int nc = 0;
-        const Real dn = pb.d.norm();
-        if (dn > 0) cand[nc++] = pb.d / dn;
+        const Real dn = dG.norm();
+        if (dn > 0) cand[nc++] = dG / dn;
         for (int i = 0; i < 3; ++i) {
-            cand[nc++] = Vector3r::Unit(i);
-            cand[nc++] = -Vector3r::Unit(i);
-            cand[nc++] = pb.R.col(i);
-            cand[nc++] = -pb.R.col(i);
+            cand[nc++] = pb.R1.col(i);
+            cand[nc++] = -pb.R1.col(i);
+            cand[nc++] = pb.R2.col(i);
+            cand[nc++] = -pb.R2.col(i);
         }
         Real val[maxCand];
         for (int k = 0; k < nc; ++k) {
             val[k] = overlapValue(pb, cand[k]);
             if (val[k] < 0) {
-                out.normal = R1 * cand[k];
+                out.normal = cand[k];
                 out.penetrationDepth = val[k];
                 out.converged = true;
                 out.iterations = iterations;
@@ -162,15 +179,15 @@ bool Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom::go(const PolyEllipsoid& s1, const P
 
     out.iterations = iterations;
     out.converged = best.status != OverlapStatus::NotConverged;
-    out.normal = R1 * best.pt.n;
+    out.normal = best.pt.n;
     out.penetrationDepth = best.pt.g;
     if (best.status != OverlapStatus::Overlap) return false;
     // Midway between the touching points: for spheres exactly YADE's pos1 + (r1 - depth/2) n.
-    out.contactPoint = 0.5 * (p1.centre + p2.centre + R1 * (best.pt.s1 + best.pt.s2));
+    out.contactPoint = 0.5 * (p1.centre + p2.centre + pb.R1 * best.pt.s1 + pb.R2 * best.pt.s2);
     fillBranches(p1, p2, out);
     if (prm.wantRadii) {
         curvatureRadii(s1, best.pt.s1, out.radii1);
-        curvatureRadii(s2, best.pt.s2local, out.radii2);
+        curvatureRadii(s2, best.pt.s2, out.radii2);
     }
     return true;
 }

@@ -5,100 +5,172 @@
 // unit n is the signed distance (> 0 penetration depth, < 0 minus the gap) and its minimiser the
 // contact normal from 1 to 2; g(n) < 0 at any n proves separation.
 //
-// Everything is in body 1's shape frame, so only body 2's direction needs rotating per evaluation.
-// g extended to R^3 is positively homogeneous of degree 1: its gradient is the difference of the
-// touching points, s1(n) - s2(-n) - d, and its Hessian per particle is (D^2 - s s^T)/h (the radii of
-// curvature at the support point, Peters et al. 2009 give D per octant). Across a principal plane of
-// either particle g is C1 but its Hessian jumps (the octant changes): solvers must watch for that.
+// Directions are global; each evaluation turns n into both shape frames (two 3x3 products), which for
+// the two to four evaluations of a warm start is cheaper than forming R1^T R2 once and turning the
+// results back. g extended to R^3 is positively homogeneous of degree 1: its gradient is the
+// difference of the touching points, s1(n) - s2(-n) - d, and its Hessian per particle is
+// (D^2 - s s^T)/h (the radii of curvature at the support point, Peters et al. 2009 give D per octant).
+// Across a principal plane of either particle g is C1 but its Hessian jumps (the octant changes):
+// solvers must watch for that.
+// The arithmetic is written out on scalars: on 3-vectors Eigen's two-lane SSE packets spend more
+// instructions shuffling than computing, and this is the innermost loop of every PE-PE contact.
 #include "shape/PolyEllipsoid.hpp"
 
 #include <cmath>
 
 namespace pe {
 
-// One contact problem: both shapes, body 2's frame turned into body 1's, and the centre offset.
+// One contact problem: squared semi-axes, both rotations and the centre offset.
 struct OverlapProblem {
     const PolyEllipsoid* shape1;
     const PolyEllipsoid* shape2;
-    Matrix3r R; // body-2 shape frame -> body-1 shape frame
-    Vector3r d; // c2 - c1 in body 1's frame [length]
+    Real A1[6], A2[6]; // squared semi-axes (a+, a-, b+, b-, c+, c-) [length^2]
+    Matrix3r R1, R2;   // shape frame -> global
+    Vector3r d;        // c2 - c1, global [length]
 };
 
 // g and everything its derivatives need, at one direction.
 struct OverlapPoint {
-    Vector3r n;          // unit direction, body 1's frame
+    Vector3r n;          // unit direction, global
     Real g;              // overlap along n [length]
-    Vector3r s1;         // support point of body 1 along n, from c1, body 1's frame [length]
-    Vector3r s2;         // support point of body 2 along -n, from c2, body 1's frame [length]
-    Vector3r s2local;    // the same in body 2's frame [length]
+    Vector3r u1, u2;     // n in body 1's frame and -n in body 2's (unit)
+    Vector3r s1, s2;     // support points along u1, u2, shape frames, from the centres [length]
     Vector3r D1sq, D2sq; // squared octant semi-axes at the two support points [length^2]
     Real h1, h2;         // support functions [length]
     Real inv1, inv2;     // 1/h1, 1/h2 [1/length]
     int oct1, oct2;      // octants used (PolyEllipsoid::octant numbering)
-
-    // grad g = s1 - s2 - d: the vector from body 2's touching point to body 1's.
-    Vector3r gradient(const OverlapProblem& p) const { return s1 - s2 - p.d; }
 };
 
 namespace detail {
-inline void octantSquared(const std::array<Real, 6>& a, const Vector3r& u, Vector3r& Dsq, int& oct) {
-    // Same rule as PolyEllipsoid::octantAxes: > 0 picks the + semi-axis, anything else the - one.
-    // Indices, not branches: the signs are random from pair to pair and mispredictions cost more
-    // than the rest of an evaluation.
-    const int ix = !(u[0] > 0), iy = !(u[1] > 0), iz = !(u[2] > 0);
-    const Real x = a[ix], y = a[2 + iy], z = a[4 + iz];
-    Dsq = Vector3r(x * x, y * y, z * z);
-    oct = ix | (iy << 1) | (iz << 2);
+// Same rule as PolyEllipsoid::octantAxes: > 0 picks the + semi-axis, anything else the - one.
+// Indices, not branches: the signs are random from pair to pair and mispredictions cost more
+// than the rest of an evaluation.
+inline int octantSquared(const Real* A, Real x, Real y, Real z, Vector3r& Dsq) {
+    const int ix = !(x > 0), iy = !(y > 0), iz = !(z > 0);
+    Dsq[0] = A[ix];
+    Dsq[1] = A[2 + iy];
+    Dsq[2] = A[4 + iz];
+    return ix | (iy << 1) | (iz << 2);
+}
+// R^T v
+inline void turnBack(const Matrix3r& R, Real x, Real y, Real z, Real* out) {
+    out[0] = R(0, 0) * x + R(1, 0) * y + R(2, 0) * z;
+    out[1] = R(0, 1) * x + R(1, 1) * y + R(2, 1) * z;
+    out[2] = R(0, 2) * x + R(1, 2) * y + R(2, 2) * z;
 }
 } // namespace detail
 
-// Fills pt at unit direction n (body 1's frame).
-inline void evaluateOverlap(const OverlapProblem& p, const Vector3r& n, OverlapPoint& pt) {
-    pt.n = n;
-    detail::octantSquared(p.shape1->semiAxes(), n, pt.D1sq, pt.oct1);
-    // h = |D n| = sqrt(n^T D^2 n), s = D^2 n / h.
-    pt.h1 = std::sqrt(pt.D1sq.dot(n.cwiseProduct(n)));
-    pt.inv1 = 1 / pt.h1;
-    pt.s1 = pt.D1sq.cwiseProduct(n) * pt.inv1;
-    const Vector3r u2 = -(p.R.transpose() * n);
-    detail::octantSquared(p.shape2->semiAxes(), u2, pt.D2sq, pt.oct2);
-    pt.h2 = std::sqrt(pt.D2sq.dot(u2.cwiseProduct(u2)));
-    pt.inv2 = 1 / pt.h2;
-    pt.s2local = pt.D2sq.cwiseProduct(u2) * pt.inv2;
-    pt.s2 = p.R * pt.s2local;
-    pt.g = pt.h1 + pt.h2 - n.dot(p.d);
+// evaluateOverlap in two halves: first |m| g(m/|m|) at direction m != 0 (global), whose sign alone is
+// a separation test, from the parts that need no normalisation (h is of degree 1 and s of degree 0);
+// then the rest, with pt.n = m/|m|, given |m|^2 = mm.
+struct RawOverlap {
+    Real v[3], w[3]; // m in body 1's frame, -m in body 2's
+    Real hm1, hm2;   // |m| h1, |m| h2
+    Real gm;         // |m| g
+};
+
+inline void evaluateRaw(const OverlapProblem& p, const Vector3r& m, OverlapPoint& pt, RawOverlap& raw) {
+    Real* v = raw.v;
+    Real* w = raw.w;
+    detail::turnBack(p.R1, m[0], m[1], m[2], v);
+    detail::turnBack(p.R2, -m[0], -m[1], -m[2], w);
+    pt.oct1 = detail::octantSquared(p.A1, v[0], v[1], v[2], pt.D1sq);
+    pt.oct2 = detail::octantSquared(p.A2, w[0], w[1], w[2], pt.D2sq);
+    // h = |D u| = sqrt(u^T D^2 u), s = D^2 u / h.
+    raw.hm1 = std::sqrt(pt.D1sq[0] * v[0] * v[0] + pt.D1sq[1] * v[1] * v[1] + pt.D1sq[2] * v[2] * v[2]);
+    raw.hm2 = std::sqrt(pt.D2sq[0] * w[0] * w[0] + pt.D2sq[1] * w[1] * w[1] + pt.D2sq[2] * w[2] * w[2]);
+    raw.gm = raw.hm1 + raw.hm2 - (m[0] * p.d[0] + m[1] * p.d[1] + m[2] * p.d[2]);
 }
 
-// Only g at n, for rejection tests: no support points.
+inline void finishOverlap(const Vector3r& m, Real mm, const RawOverlap& raw, OverlapPoint& pt) {
+    const Real len = std::sqrt(mm), inl = 1 / len;
+    const Real i1 = 1 / raw.hm1, i2 = 1 / raw.hm2;
+    for (int k = 0; k < 3; ++k) {
+        pt.s1[k] = pt.D1sq[k] * raw.v[k] * i1;
+        pt.s2[k] = pt.D2sq[k] * raw.w[k] * i2;
+        pt.u1[k] = raw.v[k] * inl;
+        pt.u2[k] = raw.w[k] * inl;
+        pt.n[k] = m[k] * inl;
+    }
+    pt.h1 = raw.hm1 * inl;
+    pt.h2 = raw.hm2 * inl;
+    pt.inv1 = i1 * len;
+    pt.inv2 = i2 * len;
+    pt.g = raw.gm * inl;
+}
+
+// Fills pt at direction m != 0 (global), pt.n = m/|m|; |m|^2 may be given when known (mm > 0).
+inline void evaluateOverlap(const OverlapProblem& p, const Vector3r& m, OverlapPoint& pt, Real mm = -1) {
+    if (!(mm > 0)) mm = m.squaredNorm();
+    RawOverlap raw;
+    evaluateRaw(p, m, pt, raw);
+    finishOverlap(m, mm, raw, pt);
+}
+
+// Only g at unit n, for rejection tests: no support points.
 inline Real overlapValue(const OverlapProblem& p, const Vector3r& n) {
-    Vector3r D1sq, D2sq;
-    int o1, o2;
-    detail::octantSquared(p.shape1->semiAxes(), n, D1sq, o1);
-    const Vector3r u2 = -(p.R.transpose() * n);
-    detail::octantSquared(p.shape2->semiAxes(), u2, D2sq, o2);
-    return std::sqrt(D1sq.dot(n.cwiseProduct(n))) + std::sqrt(D2sq.dot(u2.cwiseProduct(u2))) - n.dot(p.d);
+    Real v[3], w[3];
+    Vector3r D1, D2;
+    detail::turnBack(p.R1, n[0], n[1], n[2], v);
+    detail::turnBack(p.R2, n[0], n[1], n[2], w);
+    detail::octantSquared(p.A1, v[0], v[1], v[2], D1);
+    detail::octantSquared(p.A2, -w[0], -w[1], -w[2], D2);
+    return std::sqrt(D1[0] * v[0] * v[0] + D1[1] * v[1] * v[1] + D1[2] * v[2] * v[2]) +
+           std::sqrt(D2[0] * w[0] * w[0] + D2[1] * w[1] * w[1] + D2[2] * w[2] * w[2]) - n.dot(p.d);
 }
 
-// Riemannian Hessian of g on the unit sphere in the tangent basis (t1, t2) at pt.n [length]:
-// t_k^T (H1 + H2) t_l - g delta_kl, with H_i = (D_i^2 - s_i s_i^T) / h_i rotated into body 1's frame
-// (the -g term is the sphere's curvature acting on the degree-1 function).
-inline Eigen::Matrix2d overlapHessian(const OverlapProblem& p, const OverlapPoint& pt, const Vector3r& t1,
-                                      const Vector3r& t2) {
-    const Vector3r b1 = p.R.transpose() * t1, b2 = p.R.transpose() * t2;
-    const Real a1 = pt.s1.dot(t1), a2 = pt.s1.dot(t2);
-    const Real e1 = pt.s2.dot(t1), e2 = pt.s2.dot(t2);
+// Riemannian gradient and Hessian of g on the unit sphere in an orthogonal tangent basis (t1, t2) at
+// pt.n, which this chooses with |t1|^2 = |t2|^2 = rho (not normalised: the Newton step is the same in
+// any basis, and a square root and a division less sit on the solver's critical path):
+// gt_k = t_k . (s1 - s2 - d) (global support points) and H_kl = t_k^T (H1 + H2) t_l - g rho delta_kl
+// [length], with H_i = (D_i^2 - s_i s_i^T) / h_i in shape frame i (the -g term is the sphere's
+// curvature acting on the degree-1 function). In the orthonormal basis t_k/sqrt(rho) the gradient is
+// gt/sqrt(rho) and the Hessian H/rho.
+struct TangentModel {
+    Vector3r t1, t2; // global, orthogonal to n and to each other, both of squared length rho
+    Real rho;
+    Real gt[2];
+    Real H00, H01, H11;
+};
+
+inline void tangentModel(const OverlapProblem& p, const OverlapPoint& pt, TangentModel& tm) {
+    const Real n0 = pt.n[0], n1 = pt.n[1], n2 = pt.n[2];
+    // t1 orthogonal to n, in the coordinate plane n is least normal to; t2 = n x t1.
+    Real t[3];
+    const Real rxy = n0 * n0 + n1 * n1;
+    if (rxy > 0.25) {
+        t[0] = -n1, t[1] = n0, t[2] = 0;
+        tm.rho = rxy;
+    } else {
+        t[0] = 0, t[1] = -n2, t[2] = n1;
+        tm.rho = n1 * n1 + n2 * n2;
+    }
+    tm.t1 = Vector3r(t[0], t[1], t[2]);
+    tm.t2 = Vector3r(n1 * t[2] - n2 * t[1], n2 * t[0] - n0 * t[2], n0 * t[1] - n1 * t[0]);
+    // The basis in each shape frame: b1 = R^T t1, b2 = R^T t2 = (R^T n) x b1 (rotations keep cross
+    // products), with R^T n = u1 for body 1 and -u2 for body 2.
+    Real a1[3], c1[3];
+    detail::turnBack(p.R1, t[0], t[1], t[2], a1);
+    detail::turnBack(p.R2, t[0], t[1], t[2], c1);
+    const Vector3r& u = pt.u1;
+    const Vector3r& w = pt.u2;
+    const Real a2[3] = {u[1] * a1[2] - u[2] * a1[1], u[2] * a1[0] - u[0] * a1[2], u[0] * a1[1] - u[1] * a1[0]};
+    const Real c2[3] = {c1[1] * w[2] - c1[2] * w[1], c1[2] * w[0] - c1[0] * w[2], c1[0] * w[1] - c1[1] * w[0]};
+    const Vector3r &s1 = pt.s1, &s2 = pt.s2, &D1 = pt.D1sq, &D2 = pt.D2sq;
+    const Real p1 = s1[0] * a1[0] + s1[1] * a1[1] + s1[2] * a1[2];
+    const Real p2 = s1[0] * a2[0] + s1[1] * a2[1] + s1[2] * a2[2];
+    const Real q1 = s2[0] * c1[0] + s2[1] * c1[1] + s2[2] * c1[2];
+    const Real q2 = s2[0] * c2[0] + s2[1] * c2[1] + s2[2] * c2[2];
+    // s2 is body 2's support point along -n, so t . s2(global) = s2 . (R2^T t).
+    tm.gt[0] = p1 - q1 - p.d.dot(tm.t1);
+    tm.gt[1] = p2 - q2 - p.d.dot(tm.t2);
     const Real i1 = pt.inv1, i2 = pt.inv2;
-    Eigen::Matrix2d H;
-    H(0, 0) = (pt.D1sq.dot(t1.cwiseProduct(t1)) - a1 * a1) * i1 + (pt.D2sq.dot(b1.cwiseProduct(b1)) - e1 * e1) * i2 - pt.g;
-    H(1, 1) = (pt.D1sq.dot(t2.cwiseProduct(t2)) - a2 * a2) * i1 + (pt.D2sq.dot(b2.cwiseProduct(b2)) - e2 * e2) * i2 - pt.g;
-    H(0, 1) = H(1, 0) = (pt.D1sq.dot(t1.cwiseProduct(t2)) - a1 * a2) * i1 + (pt.D2sq.dot(b1.cwiseProduct(b2)) - e1 * e2) * i2;
-    return H;
-}
-
-// A right-handed orthonormal tangent basis at unit n, continuous in n except where it switches axis.
-inline void tangentBasis(const Vector3r& n, Vector3r& t1, Vector3r& t2) {
-    t1 = n.unitOrthogonal();
-    t2 = n.cross(t1);
+    tm.H00 = (D1[0] * a1[0] * a1[0] + D1[1] * a1[1] * a1[1] + D1[2] * a1[2] * a1[2] - p1 * p1) * i1 +
+             (D2[0] * c1[0] * c1[0] + D2[1] * c1[1] * c1[1] + D2[2] * c1[2] * c1[2] - q1 * q1) * i2 - pt.g * tm.rho;
+    tm.H11 = (D1[0] * a2[0] * a2[0] + D1[1] * a2[1] * a2[1] + D1[2] * a2[2] * a2[2] - p2 * p2) * i1 +
+             (D2[0] * c2[0] * c2[0] + D2[1] * c2[1] * c2[1] + D2[2] * c2[2] * c2[2] - q2 * q2) * i2 - pt.g * tm.rho;
+    tm.H01 = (D1[0] * a1[0] * a2[0] + D1[1] * a1[1] * a2[1] + D1[2] * a1[2] * a2[2] - p1 * p2) * i1 +
+             (D2[0] * c1[0] * c2[0] + D2[1] * c1[1] * c2[1] + D2[2] * c1[2] * c2[2] - q1 * q2) * i2;
 }
 
 } // namespace pe

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace pe {
 
@@ -15,123 +16,161 @@ constexpr int maxBacktracks = 40;
 
 OverlapStatus signStatus(Real g) { return g > 0 ? OverlapStatus::Overlap : OverlapStatus::Separated; }
 
-Vector3r retract(const Vector3r& n, const Vector3r& t1, const Vector3r& t2, const Eigen::Vector2d& x) {
-    return (n + x[0] * t1 + x[1] * t2).normalized();
+// c n + z0 t1 + z1 t2 (unnormalised: evaluateOverlap normalises; |.|^2 is known for the orthogonal basis).
+void retract(const OverlapProblem& p, const OverlapPoint& at, const TangentModel& tm, Real c, Real z0, Real z1,
+             OverlapPoint& out) {
+    const Vector3r m(c * at.n[0] + z0 * tm.t1[0] + z1 * tm.t2[0], c * at.n[1] + z0 * tm.t1[1] + z1 * tm.t2[1],
+                     c * at.n[2] + z0 * tm.t1[2] + z1 * tm.t2[2]);
+    evaluateOverlap(p, m, out, c * c + tm.rho * (z0 * z0 + z1 * z1));
 }
 } // namespace
 
 OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const Vector3r& n0,
                                        const OverlapMinimiserParams& prm) {
+    OverlapPoint start;
+    evaluateOverlap(p, n0, start);
+    return minimiseOverlap(p, start, prm);
+}
+
+// Quantities in the solver's tangent basis (TangentModel: t1, t2 of squared length rho) carry a
+// trailing s: the step y in that basis is the tangent step x = sqrt(rho) y, gradient and Hessian are
+// sqrt(rho) and rho times the orthonormal ones; the tests below are on the orthonormal quantities.
+OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const OverlapPoint& start,
+                                       const OverlapMinimiserParams& prm) {
     OverlapMinimiserResult r;
     r.iterations = 0;
     r.evaluations = 1;
-    evaluateOverlap(p, n0, r.pt);
-    if (r.pt.g < 0 && prm.stopWhenSeparated) {
+    r.status = OverlapStatus::NotConverged;
+    if (start.g < 0 && prm.stopWhenSeparated) {
+        r.pt = start;
         r.status = OverlapStatus::Separated;
         return r;
     }
-    OverlapPoint trial;
+    // Two buffers swapped, not copied, as trial points are accepted.
+    OverlapPoint buf[2];
+    buf[0] = start;
+    OverlapPoint* cur = &buf[0];
+    OverlapPoint* trial = &buf[1];
+    TangentModel tm;
+    constexpr Real tiny = std::numeric_limits<Real>::min();
+    constexpr Real eps = std::numeric_limits<Real>::epsilon();
     for (int it = 0; it < prm.maxIterations; ++it) {
         r.iterations = it + 1;
-        Vector3r t1, t2;
-        tangentBasis(r.pt.n, t1, t2);
-        const Vector3r grad = r.pt.gradient(p);
-        const Eigen::Vector2d gt(grad.dot(t1), grad.dot(t2));
-        const Eigen::Matrix2d H = overlapHessian(p, r.pt, t1, t2);
-
-        // Closed-form eigenvalues of the symmetric 2x2 Hessian.
-        const Real mean = 0.5 * (H(0, 0) + H(1, 1));
-        const Real half = 0.5 * (H(0, 0) - H(1, 1));
-        const Real rad = std::sqrt(half * half + H(0, 1) * H(0, 1)); // (std::hypot is slow)
-        const Real lMax = mean + rad, lMin = mean - rad;
-        const Real lAbsMax = std::max(std::abs(lMax), std::abs(lMin));
-        const bool pd = lMin > 0;
-        Eigen::Vector2d x;
+        tangentModel(p, *cur, tm);
+        const Real rho = tm.rho;
+        const Real gs0 = tm.gt[0], gs1 = tm.gt[1];
+        const Real h00 = tm.H00, h01 = tm.H01, h11 = tm.H11;
+        const Real det = h00 * h11 - h01 * h01;
+        // A symmetric 2x2 matrix is positive definite iff its determinant and a diagonal entry are.
+        const bool pd = det > 0 && h00 > 0;
+        // Closed-form eigenvalues (for the step bound and the indefinite branch).
+        const Real mean = 0.5 * (h00 + h11);
+        const Real half = 0.5 * (h00 - h11);
+        const Real rad = std::sqrt(half * half + h01 * h01); // (std::hypot is slow)
+        const Real lMaxS = mean + rad, lMinS = mean - rad;
+        const Real lAbsMaxS = std::max(std::abs(lMaxS), std::abs(lMinS));
+        // Newton's step as adj(H) g: y = -adj/det.
+        const Real a0 = h11 * gs0 - h01 * gs1, a1 = h00 * gs1 - h01 * gs0;
+        Real y0, y1;
         if (pd) {
-            const Real det = H(0, 0) * H(1, 1) - H(0, 1) * H(1, 0);
-            x = -Eigen::Vector2d(H(1, 1) * gt[0] - H(0, 1) * gt[1], H(0, 0) * gt[1] - H(1, 0) * gt[0]) / det;
+            const Real id = 1 / det;
+            y0 = -a0 * id;
+            y1 = -a1 * id;
         } else {
             // |eigenvalue| Newton: descends along negative curvature instead of climbing to the saddle.
-            const Real floorL = 1e-3 * lAbsMax + std::numeric_limits<Real>::min();
-            Eigen::Vector2d v1 = std::abs(H(0, 0) - lMax) > std::abs(H(1, 1) - lMax)
-                                     ? Eigen::Vector2d(H(0, 1), lMax - H(0, 0))
-                                     : Eigen::Vector2d(lMax - H(1, 1), H(0, 1));
-            if (v1.squaredNorm() == 0) v1 = Eigen::Vector2d(1, 0); // H is a multiple of I
-            v1.normalize();
-            const Eigen::Vector2d v2(-v1[1], v1[0]);
-            x = -v1 * (v1.dot(gt) / std::max(std::abs(lMax), floorL)) - v2 * (v2.dot(gt) / std::max(std::abs(lMin), floorL));
+            const Real floorL = 1e-3 * lAbsMaxS + tiny;
+            Real v0, v1;
+            if (std::abs(h00 - lMaxS) > std::abs(h11 - lMaxS)) v0 = h01, v1 = lMaxS - h00;
+            else v0 = lMaxS - h11, v1 = h01;
+            Real vn2 = v0 * v0 + v1 * v1;
+            if (vn2 == 0) v0 = 1, v1 = 0, vn2 = 1; // H is a multiple of I
+            const Real vi = 1 / std::sqrt(vn2);
+            v0 *= vi, v1 *= vi;
+            // second eigenvector (-v1, v0)
+            const Real c1 = (v0 * gs0 + v1 * gs1) / std::max(std::abs(lMaxS), floorL);
+            const Real c2 = (-v1 * gs0 + v0 * gs1) / std::max(std::abs(lMinS), floorL);
+            y0 = -v0 * c1 + v1 * c2;
+            y1 = -v1 * c1 - v0 * c2;
         }
         // Squared lengths throughout: no square roots on the hot path.
-        Real xn2 = x.squaredNorm();
+        Real xn2 = rho * (y0 * y0 + y1 * y1);
         // Depth moves by at most (1/2) lambda |x|^2 in a step; sqrt(tol) more caps the normal error
         // (~ |x|^2 after a quadratic step) at the tolerance too.
-        const Real stepTol2 = std::min(2 * prm.depthTolerance / std::max(lAbsMax, std::numeric_limits<Real>::min()),
-                                       prm.depthTolerance / (r.pt.h1 + r.pt.h2));
+        const Real stepTol2 = std::min(2 * prm.depthTolerance * rho / std::max(lAbsMaxS, tiny),
+                                       prm.depthTolerance / (cur->h1 + cur->h2));
         // Where the decrease Newton predicts is below what g's rounding resolves (ill-conditioned, e.g. a
         // sharp rim in one direction), a line search on g cannot judge the step but the gradient, a
         // difference of support points, is still exact enough for Newton: take the step unjudged.
-        const Real gScale = r.pt.h1 + r.pt.h2 + std::abs(r.pt.n.dot(p.d));
-        const bool roundingFloor = -0.5 * gt.dot(x) <= 64 * std::numeric_limits<Real>::epsilon() * gScale;
+        const Real gScale = cur->h1 + cur->h2 + std::abs(cur->n.dot(p.d));
+        const bool roundingFloor = -0.5 * (gs0 * y0 + gs1 * y1) <= 64 * eps * gScale;
         if (pd && (xn2 <= stepTol2 || roundingFloor)) {
             // Final step: taken without a line search, whose test would sit at rounding level here.
-            evaluateOverlap(p, retract(r.pt.n, t1, t2, x), trial);
+            // (det n - adj g is the step scaled by det > 0: no division before the evaluation.)
+            retract(p, *cur, tm, det, -a0, -a1, *trial);
             ++r.evaluations;
-            const bool sameOctants = trial.oct1 == r.pt.oct1 && trial.oct2 == r.pt.oct2;
-            r.pt = trial;
-            if (r.pt.g < 0 && prm.stopWhenSeparated) {
+            const bool sameOctants = trial->oct1 == cur->oct1 && trial->oct2 == cur->oct2;
+            std::swap(cur, trial);
+            if (cur->g < 0 && prm.stopWhenSeparated) {
                 r.status = OverlapStatus::Separated;
-                return r;
+                break;
             }
             // Below 1e-3 of the bound the octant may flip at will: the minimum is on a principal plane.
             if (xn2 <= stepTol2 && (sameOctants || xn2 <= 1e-6 * stepTol2)) {
-                r.status = signStatus(r.pt.g);
-                return r;
+                r.status = signStatus(cur->g);
+                break;
             }
             continue;
         }
         if (!pd && xn2 <= 1e-6 * stepTol2) {
             // Stationary but not a minimum (a saddle or maximum of g): leave along negative curvature.
-            if (!(lMin < 0)) {
-                r.status = signStatus(r.pt.g);
-                return r;
+            if (!(lMinS < 0)) {
+                r.status = signStatus(cur->g);
+                break;
             }
-            Eigen::Vector2d vMin = std::abs(H(0, 0) - lMin) > std::abs(H(1, 1) - lMin)
-                                       ? Eigen::Vector2d(H(0, 1), lMin - H(0, 0))
-                                       : Eigen::Vector2d(lMin - H(1, 1), H(0, 1));
-            if (vMin.squaredNorm() == 0) vMin = Eigen::Vector2d(1, 0);
-            x = 0.1 * vMin.normalized();
-            if (gt.dot(x) > 0) x = -x;
-            xn2 = x.squaredNorm();
+            Real v0, v1;
+            if (std::abs(h00 - lMinS) > std::abs(h11 - lMinS)) v0 = h01, v1 = lMinS - h00;
+            else v0 = lMinS - h11, v1 = h01;
+            Real vn2 = v0 * v0 + v1 * v1;
+            if (vn2 == 0) v0 = 1, v1 = 0, vn2 = 1;
+            const Real k = 0.1 / std::sqrt(vn2 * rho); // a tangent step of 0.1
+            y0 = k * v0, y1 = k * v1;
+            if (gs0 * y0 + gs1 * y1 > 0) y0 = -y0, y1 = -y1;
+            xn2 = rho * (y0 * y0 + y1 * y1);
         }
-        if (xn2 > maxStep * maxStep) x *= maxStep / std::sqrt(xn2);
-        const Real slope = gt.dot(x); // < 0: x is a descent direction for both branches above
+        const bool capped = xn2 > maxStep * maxStep;
+        if (capped) {
+            const Real k = maxStep / std::sqrt(xn2);
+            y0 *= k, y1 *= k;
+        }
+        const Real slope = gs0 * y0 + gs1 * y1; // < 0: y is a descent direction for both branches above
         Real alpha = 1;
         bool accepted = false;
         for (int k = 0; k < maxBacktracks; ++k) {
-            evaluateOverlap(p, retract(r.pt.n, t1, t2, alpha * x), trial);
+            if (k == 0 && pd && !capped) retract(p, *cur, tm, det, -a0, -a1, *trial);
+            else retract(p, *cur, tm, 1, alpha * y0, alpha * y1, *trial);
             ++r.evaluations;
-            if (trial.g < 0 && prm.stopWhenSeparated) {
-                r.pt = trial;
+            if (trial->g < 0 && prm.stopWhenSeparated) {
+                std::swap(cur, trial);
                 r.status = OverlapStatus::Separated;
-                return r;
+                accepted = true;
+                break;
             }
             // (a step too short to move n is no progress, whatever g says)
-            if (trial.g <= r.pt.g + armijo * alpha * slope && trial.n != r.pt.n) {
+            if (trial->g <= cur->g + armijo * alpha * slope && trial->n != cur->n) {
                 accepted = true;
                 break;
             }
             alpha *= 0.5;
         }
+        if (r.status == OverlapStatus::Separated) break;
         if (!accepted) {
             // No decrease found: fine if the predicted one is below what g's rounding can resolve.
-            const Real scale = r.pt.h1 + r.pt.h2 + std::abs(r.pt.n.dot(p.d));
-            r.status = -slope <= 64 * std::numeric_limits<Real>::epsilon() * scale ? signStatus(r.pt.g)
-                                                                                  : OverlapStatus::NotConverged;
-            return r;
+            r.status = -slope <= 64 * eps * gScale ? signStatus(cur->g) : OverlapStatus::NotConverged;
+            break;
         }
-        r.pt = trial;
+        std::swap(cur, trial);
     }
-    r.status = OverlapStatus::NotConverged;
+    r.pt = *cur;
     return r;
 }
 

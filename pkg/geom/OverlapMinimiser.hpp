@@ -32,8 +32,10 @@ struct OverlapMinimiserResult {
     int evaluations;            // evaluations of g (line search included)
 };
 
-// Starts at unit n0 (body 1's frame).
+// Starts at unit n0 (global), or at a point already evaluated.
 OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const Vector3r& n0,
+                                       const OverlapMinimiserParams& prm);
+OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const OverlapPoint& start,
                                        const OverlapMinimiserParams& prm);
 
 } // namespace pe
