@@ -1,10 +1,11 @@
 """Drained triaxial compression of poly-ellipsoid pebbles in a periodic cell (no walls).
 
 A loose random packing of pebbles (polyellipsoid.pack) fills a periodic cell (O.periodic); the cell
-is consolidated isotropically to sigma3 (and, with shearControl, zero shear stress) at low friction (compactionFriction) by
-polyellipsoid.periodic.PeriodicStressController (PeriTriaxController's control law on the engine's
-Love-Weber stress), then the friction is set to ``friction`` and the cell is compressed along y at
-a constant (log) strain rate with sigma3 kept on x and z, until the axial strain ``axialStrain``.
+is consolidated isotropically to sigma3 (with shearControl, at zero shear stress too) at low
+friction (compactionFriction) by polyellipsoid.periodic.PeriodicStressController
+(PeriTriaxController's control law on the engine's Love-Weber stress), then the friction is set
+to ``friction`` and the cell is compressed along y at a constant (log) strain rate with sigma3 kept
+on x and z, until the axial strain ``axialStrain``.
 
 Run:  yade -n -x scripts/triaxialPeriodic.py                 (defaults)
       yade-batch scripts/triaxialPeriodic.table scripts/triaxialPeriodic.py
@@ -66,8 +67,7 @@ P = triaxrun.params(
 O = wrapper.Omega()
 t0 = time.time()
 out = P.outDir
-COLUMNS = ['time', 'iter', 'stage', 'axialStrain', 'volumetricStrain', 'sigma1', 'sigma3', 'p', 'q', 'qOverP',
-           'porosity', 'coordination', 'unbalanced', 'sigmaX', 'sigmaY', 'sigmaZ']
+COLUMNS = triaxrun.COLUMNS
 try:
     rec = triaxrun.Recorder(out, COLUMNS, P.overwrite, scriptName=NAME)
 except triaxrun.OutDirInUse as err:

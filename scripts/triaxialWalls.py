@@ -62,8 +62,7 @@ O = wrapper.Omega()
 t0 = time.time()
 
 out = P.outDir
-COLUMNS = ['time', 'iter', 'stage', 'axialStrain', 'volumetricStrain', 'sigma1', 'sigma3', 'p', 'q', 'qOverP',
-           'porosity', 'coordination', 'unbalanced', 'sigmaX', 'sigmaY', 'sigmaZ']
+COLUMNS = triaxrun.COLUMNS
 try:
     rec = triaxrun.Recorder(out, COLUMNS, P.overwrite, scriptName='triaxialWalls')
 except triaxrun.OutDirInUse as err:

@@ -84,7 +84,8 @@ def cellStiffness(label='polyEllipsoidEngine', shearRatio=None):
             for i in range(3):
                 K[i][i] += l[i] ** 2 * (kn * n[i] ** 2 + ks * (1 - n[i] ** 2))
             for i, j in pairs:
-                K[i][j] += 0.5 * (l[j] ** 2 * (kn * n[i] ** 2 + ks * (1 - n[i] ** 2)) + (kn - ks) * n[i] * n[j] * l[i] * l[j])
+                K[i][j] += 0.5 * (l[j] ** 2 * (kn * n[i] ** 2 + ks * (1 - n[i] ** 2))
+                                  + (kn - ks) * n[i] * n[j] * l[i] * l[j])
     V = O.cell.volume
     for i, j in pairs:
         K[j][i] = K[i][j]
@@ -160,7 +161,11 @@ class PeriodicStressController:
         self.h0 = Matrix3(wrapper.Omega().cell.hSize)
 
     def isStress(self, i):
-        """True if axis i (0, 1, 2) is stress controlled."""
+        """True if axis i (0, 1, 2) is stress controlled.
+
+        >>> ctrl.isStress(1)
+        False
+        """
         return bool(self.stressMask >> i & 1)
 
     def step(self):

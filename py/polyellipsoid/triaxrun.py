@@ -26,8 +26,14 @@ import time
 from ._yade import wrapper  # noqa: F401  (loads YADE before yade.utils / yade.plot)
 from . import triaxial
 
-__all__ = ['params', 'OutDirInUse', 'guardOutDir', 'Recorder', 'Progress', 'readRows', 'plotLoading',
+__all__ = ['COLUMNS', 'params', 'OutDirInUse', 'guardOutDir', 'Recorder', 'Progress', 'readRows', 'plotLoading',
            'summary', 'dilatancyAngle']
+
+# The loading-path columns of the triaxial scripts: time [s], iter, stage, axial and volumetric
+# strain [-], sigma1 (axial), sigma3 (mean lateral), p, q [Pa], q/p [-], porosity, coordination
+# number, unbalanced force [-], the three axial stresses sigmaX, sigmaY, sigmaZ [Pa] (y is axial).
+COLUMNS = ['time', 'iter', 'stage', 'axialStrain', 'volumetricStrain', 'sigma1', 'sigma3', 'p', 'q', 'qOverP',
+           'porosity', 'coordination', 'unbalanced', 'sigmaX', 'sigmaY', 'sigmaZ']
 
 
 def params(scriptName, argv=None, **defaults):

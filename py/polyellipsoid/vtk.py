@@ -6,9 +6,8 @@ half-written file.
 """
 import os
 
-from ._yade import Vector3, Quaternion, wrapper
+from ._yade import wrapper
 from .body import shapePose
-from . import registry
 
 
 def _atomicWrite(path, text):
