@@ -201,7 +201,7 @@ rec.close()
 # --- results ------------------------------------------------------------------------------------
 csvPath = rec.path
 triaxrun.plotLoading(csvPath, os.path.join(out, 'loading.png'),
-                     'poly-ellipsoid triaxial, periodic cell, %d pebbles, sigma3 = %g kPa'
+                     'periodic triaxial, %d poly-ellipsoids, sigma3 = %g kPa'
                      % (len(grainIds), P.sigma3 / 1e3))
 vtk.writeSurfaces(os.path.join(out, 'particles.vtk'))
 vtk.writeContacts(os.path.join(out, 'contacts.vtk'))
