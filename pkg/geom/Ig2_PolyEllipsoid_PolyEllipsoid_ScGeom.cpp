@@ -183,11 +183,11 @@ bool Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom::go(const PolyEllipsoid& s1, const P
     out.penetrationDepth = best.pt.g;
     if (best.status != OverlapStatus::Overlap) return false;
     // Midway between the touching points: for spheres exactly YADE's pos1 + (r1 - depth/2) n.
-    out.contactPoint = 0.5 * (p1.centre + p2.centre + pb.R1 * best.pt.s1 + pb.R2 * best.pt.s2);
+    out.contactPoint = 0.5 * (p1.centre + p2.centre + pb.R1 * best.s1 + pb.R2 * best.s2);
     fillBranches(p1, p2, out);
     if (prm.wantRadii) {
-        curvatureRadii(s1, best.pt.s1, out.radii1);
-        curvatureRadii(s2, best.pt.s2, out.radii2);
+        curvatureRadii(s1, best.s1, out.radii1);
+        curvatureRadii(s2, best.s2, out.radii2);
     }
     return true;
 }

@@ -24,7 +24,7 @@ struct Ig2Params {
     Real tolerance = 1e-12;  // on the depth, relative to the smaller particle's least semi-axis [-]
     int maxIterations = 50;  // Newton iterations per start
     bool wantRadii = false;  // fill ScGeom::radii1/radii2 (principal radii of curvature)
-    int coldStarts = 2;      // Newton runs from the best candidates of a cold start...
+    int coldStarts = 1;      // Newton runs from the best candidates of a cold start...
     int deepStarts = 6;      // ...and in all when the deepest overlap found exceeds deepOverlap:
     Real deepOverlap = 0.02; // deep overlaps (relative to the least semi-axis) have rival local minima [-]
 };

@@ -30,21 +30,31 @@ struct OverlapProblem {
 };
 
 // g and everything its derivatives need, at one direction.
+// The support points are s_i = sig_i * is_i, formed only where wanted (supportPoints): the solver uses
+// sig and is_i apart, which shortens its chain of dependent operations.
 struct OverlapPoint {
     Vector3r n;          // unit direction, global
     Real g;              // overlap along n [length]
     Vector3r u1, u2;     // n in body 1's frame and -n in body 2's (unit)
-    Vector3r s1, s2;     // support points along u1, u2, shape frames, from the centres [length]
+    Vector3r sig1, sig2; // D^2 u1, D^2 u2 with u unnormalised as evaluated [length^2 * |u|]
+    Real is1, is2;       // 1/|D u| for the same u, so that s_i = sig_i is_i [1/(length * |u|)]
     Vector3r D1sq, D2sq; // squared octant semi-axes at the two support points [length^2]
     Real h1, h2;         // support functions [length]
     Real inv1, inv2;     // 1/h1, 1/h2 [1/length]
     int oct1, oct2;      // octants used (PolyEllipsoid::octant numbering)
 };
 
+// Support points along u1 and u2, shape frames, from the centres [length].
+inline void supportPoints(const OverlapPoint& pt, Vector3r& s1, Vector3r& s2) {
+    s1 = pt.sig1 * pt.is1;
+    s2 = pt.sig2 * pt.is2;
+}
+
 namespace detail {
 // Same rule as PolyEllipsoid::octantAxes: > 0 picks the + semi-axis, anything else the - one.
 // Indices, not branches: the signs are random from pair to pair and mispredictions cost more
 // than the rest of an evaluation.
+inline int octantIndex(Real x, Real y, Real z) { return int(!(x > 0)) | (int(!(y > 0)) << 1) | (int(!(z > 0)) << 2); }
 inline int octantSquared(const Real* A, Real x, Real y, Real z, Vector3r& Dsq) {
     const int ix = !(x > 0), iy = !(y > 0), iz = !(z > 0);
     Dsq[0] = A[ix];
@@ -65,6 +75,7 @@ inline void turnBack(const Matrix3r& R, Real x, Real y, Real z, Real* out) {
 // then the rest, with pt.n = m/|m|, given |m|^2 = mm.
 struct RawOverlap {
     Real v[3], w[3]; // m in body 1's frame, -m in body 2's
+    Real q1, q2;     // |m|^2 h1^2, |m|^2 h2^2
     Real hm1, hm2;   // |m| h1, |m| h2
     Real gm;         // |m| g
 };
@@ -77,25 +88,32 @@ inline void evaluateRaw(const OverlapProblem& p, const Vector3r& m, OverlapPoint
     pt.oct1 = detail::octantSquared(p.A1, v[0], v[1], v[2], pt.D1sq);
     pt.oct2 = detail::octantSquared(p.A2, w[0], w[1], w[2], pt.D2sq);
     // h = |D u| = sqrt(u^T D^2 u), s = D^2 u / h.
-    raw.hm1 = std::sqrt(pt.D1sq[0] * v[0] * v[0] + pt.D1sq[1] * v[1] * v[1] + pt.D1sq[2] * v[2] * v[2]);
-    raw.hm2 = std::sqrt(pt.D2sq[0] * w[0] * w[0] + pt.D2sq[1] * w[1] * w[1] + pt.D2sq[2] * w[2] * w[2]);
+    for (int k = 0; k < 3; ++k) {
+        pt.sig1[k] = pt.D1sq[k] * v[k];
+        pt.sig2[k] = pt.D2sq[k] * w[k];
+    }
+    raw.q1 = pt.sig1[0] * v[0] + pt.sig1[1] * v[1] + pt.sig1[2] * v[2];
+    raw.q2 = pt.sig2[0] * w[0] + pt.sig2[1] * w[1] + pt.sig2[2] * w[2];
+    raw.hm1 = std::sqrt(raw.q1);
+    raw.hm2 = std::sqrt(raw.q2);
     raw.gm = raw.hm1 + raw.hm2 - (m[0] * p.d[0] + m[1] * p.d[1] + m[2] * p.d[2]);
 }
 
 inline void finishOverlap(const Vector3r& m, Real mm, const RawOverlap& raw, OverlapPoint& pt) {
-    const Real len = std::sqrt(mm), inl = 1 / len;
-    const Real i1 = 1 / raw.hm1, i2 = 1 / raw.hm2;
+    // 1/q beside sqrt(q), then 1/sqrt(q) = sqrt(q)/q: one multiplication after the root, not a division.
+    const Real imm = 1 / mm, iq1 = 1 / raw.q1, iq2 = 1 / raw.q2;
+    const Real len = std::sqrt(mm), inl = len * imm;
+    pt.is1 = raw.hm1 * iq1;
+    pt.is2 = raw.hm2 * iq2;
     for (int k = 0; k < 3; ++k) {
-        pt.s1[k] = pt.D1sq[k] * raw.v[k] * i1;
-        pt.s2[k] = pt.D2sq[k] * raw.w[k] * i2;
         pt.u1[k] = raw.v[k] * inl;
         pt.u2[k] = raw.w[k] * inl;
         pt.n[k] = m[k] * inl;
     }
     pt.h1 = raw.hm1 * inl;
     pt.h2 = raw.hm2 * inl;
-    pt.inv1 = i1 * len;
-    pt.inv2 = i2 * len;
+    pt.inv1 = pt.is1 * len;
+    pt.inv2 = pt.is2 * len;
     pt.g = raw.gm * inl;
 }
 
@@ -129,6 +147,9 @@ inline Real overlapValue(const OverlapProblem& p, const Vector3r& n) {
 struct TangentModel {
     Vector3r t1, t2; // global, orthogonal to n and to each other, both of squared length rho
     Real rho;
+    Real a1[3], a2[3]; // t1, t2 in body 1's frame
+    Real c1[3], c2[3]; // t1, t2 in body 2's frame
+    Real p1, p2, q1, q2; // s1 . a1, s1 . a2, s2 . c1, s2 . c2 (support points along the basis)
     Real gt[2];
     Real H00, H01, H11;
 };
@@ -147,28 +168,34 @@ inline void tangentModel(const OverlapProblem& p, const OverlapPoint& pt, Tangen
     }
     tm.t1 = Vector3r(t[0], t[1], t[2]);
     tm.t2 = Vector3r(n1 * t[2] - n2 * t[1], n2 * t[0] - n0 * t[2], n0 * t[1] - n1 * t[0]);
-    // The basis in each shape frame: b1 = R^T t1, b2 = R^T t2 = (R^T n) x b1 (rotations keep cross
+    // The basis in each shape frame: a1 = R1^T t1, a2 = R1^T t2 = (R1^T n) x a1 (rotations keep cross
     // products), with R^T n = u1 for body 1 and -u2 for body 2.
-    Real a1[3], c1[3];
+    Real* a1 = tm.a1;
+    Real* a2 = tm.a2;
+    Real* c1 = tm.c1;
+    Real* c2 = tm.c2;
     detail::turnBack(p.R1, t[0], t[1], t[2], a1);
     detail::turnBack(p.R2, t[0], t[1], t[2], c1);
     const Vector3r& u = pt.u1;
     const Vector3r& w = pt.u2;
-    const Real a2[3] = {u[1] * a1[2] - u[2] * a1[1], u[2] * a1[0] - u[0] * a1[2], u[0] * a1[1] - u[1] * a1[0]};
-    const Real c2[3] = {c1[1] * w[2] - c1[2] * w[1], c1[2] * w[0] - c1[0] * w[2], c1[0] * w[1] - c1[1] * w[0]};
-    const Vector3r &s1 = pt.s1, &s2 = pt.s2, &D1 = pt.D1sq, &D2 = pt.D2sq;
-    const Real p1 = s1[0] * a1[0] + s1[1] * a1[1] + s1[2] * a1[2];
-    const Real p2 = s1[0] * a2[0] + s1[1] * a2[1] + s1[2] * a2[2];
-    const Real q1 = s2[0] * c1[0] + s2[1] * c1[1] + s2[2] * c1[2];
-    const Real q2 = s2[0] * c2[0] + s2[1] * c2[1] + s2[2] * c2[2];
+    a2[0] = u[1] * a1[2] - u[2] * a1[1], a2[1] = u[2] * a1[0] - u[0] * a1[2], a2[2] = u[0] * a1[1] - u[1] * a1[0];
+    c2[0] = c1[1] * w[2] - c1[2] * w[1], c2[1] = c1[2] * w[0] - c1[0] * w[2], c2[2] = c1[0] * w[1] - c1[1] * w[0];
+    const Vector3r &S1 = pt.sig1, &S2 = pt.sig2, &D1 = pt.D1sq, &D2 = pt.D2sq;
+    // s . a = (sig . a) is: the dot products wait for no division.
+    const Real p1 = (S1[0] * a1[0] + S1[1] * a1[1] + S1[2] * a1[2]) * pt.is1;
+    const Real p2 = (S1[0] * a2[0] + S1[1] * a2[1] + S1[2] * a2[2]) * pt.is1;
+    const Real q1 = (S2[0] * c1[0] + S2[1] * c1[1] + S2[2] * c1[2]) * pt.is2;
+    const Real q2 = (S2[0] * c2[0] + S2[1] * c2[1] + S2[2] * c2[2]) * pt.is2;
+    tm.p1 = p1, tm.p2 = p2, tm.q1 = q1, tm.q2 = q2;
     // s2 is body 2's support point along -n, so t . s2(global) = s2 . (R2^T t).
     tm.gt[0] = p1 - q1 - p.d.dot(tm.t1);
     tm.gt[1] = p2 - q2 - p.d.dot(tm.t2);
     const Real i1 = pt.inv1, i2 = pt.inv2;
+    const Real gr = pt.g * tm.rho;
     tm.H00 = (D1[0] * a1[0] * a1[0] + D1[1] * a1[1] * a1[1] + D1[2] * a1[2] * a1[2] - p1 * p1) * i1 +
-             (D2[0] * c1[0] * c1[0] + D2[1] * c1[1] * c1[1] + D2[2] * c1[2] * c1[2] - q1 * q1) * i2 - pt.g * tm.rho;
+             (D2[0] * c1[0] * c1[0] + D2[1] * c1[1] * c1[1] + D2[2] * c1[2] * c1[2] - q1 * q1) * i2 - gr;
     tm.H11 = (D1[0] * a2[0] * a2[0] + D1[1] * a2[1] * a2[1] + D1[2] * a2[2] * a2[2] - p2 * p2) * i1 +
-             (D2[0] * c2[0] * c2[0] + D2[1] * c2[1] * c2[1] + D2[2] * c2[2] * c2[2] - q2 * q2) * i2 - pt.g * tm.rho;
+             (D2[0] * c2[0] * c2[0] + D2[1] * c2[1] * c2[1] + D2[2] * c2[2] * c2[2] - q2 * q2) * i2 - gr;
     tm.H01 = (D1[0] * a1[0] * a2[0] + D1[1] * a1[1] * a2[1] + D1[2] * a1[2] * a2[2] - p1 * p2) * i1 +
              (D2[0] * c1[0] * c2[0] + D2[1] * c1[1] * c2[1] + D2[2] * c1[2] * c2[2] - q1 * q2) * i2;
 }

@@ -23,6 +23,39 @@ void retract(const OverlapProblem& p, const OverlapPoint& at, const TangentModel
                      c * at.n[2] + z0 * tm.t1[2] + z1 * tm.t2[2]);
     evaluateOverlap(p, m, out, c * c + tm.rho * (z0 * z0 + z1 * z1));
 }
+
+// The last step, of tangent length sqrt(xn2) within the tolerance, from the model alone: g to third
+// order in the step (g + gt.x/2 for a Newton step) and the support points to second order
+// (ds = (D^2 - s s^T)/h du), with the normal exact. It saves the evaluation that would otherwise
+// end every solve, and is refused (false) when the step crosses a principal plane of either
+// particle, where the model's Hessian does not hold.
+bool finishLinearly(const OverlapPoint& at, const TangentModel& tm, Real y0, Real y1, Real xn2,
+                    OverlapMinimiserResult& r) {
+    Real du1[3], du2[3], nu1[3], nu2[3];
+    for (int k = 0; k < 3; ++k) {
+        du1[k] = y0 * tm.a1[k] + y1 * tm.a2[k];
+        du2[k] = -(y0 * tm.c1[k] + y1 * tm.c2[k]); // u2 = -R2^T n
+        nu1[k] = at.u1[k] + du1[k];
+        nu2[k] = at.u2[k] + du2[k];
+    }
+    if (detail::octantIndex(nu1[0], nu1[1], nu1[2]) != at.oct1 || detail::octantIndex(nu2[0], nu2[1], nu2[2]) != at.oct2)
+        return false;
+    Vector3r s1, s2;
+    supportPoints(at, s1, s2);
+    const Real sd1 = y0 * tm.p1 + y1 * tm.p2, sd2 = -(y0 * tm.q1 + y1 * tm.q2); // s . du
+    const Real il = 1 / std::sqrt(1 + xn2);
+    r.pt = at;
+    for (int k = 0; k < 3; ++k) {
+        r.s1[k] = s1[k] + (at.D1sq[k] * du1[k] - s1[k] * sd1) * at.inv1;
+        r.s2[k] = s2[k] + (at.D2sq[k] * du2[k] - s2[k] * sd2) * at.inv2;
+        r.pt.n[k] = (at.n[k] + y0 * tm.t1[k] + y1 * tm.t2[k]) * il;
+        r.pt.u1[k] = nu1[k] * il;
+        r.pt.u2[k] = nu2[k] * il;
+    }
+    r.pt.g = at.g + 0.5 * (tm.gt[0] * y0 + tm.gt[1] * y1);
+    r.status = signStatus(r.pt.g);
+    return true;
+}
 } // namespace
 
 OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const Vector3r& n0,
@@ -43,6 +76,7 @@ OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const OverlapPoi
     r.status = OverlapStatus::NotConverged;
     if (start.g < 0 && prm.stopWhenSeparated) {
         r.pt = start;
+        supportPoints(r.pt, r.s1, r.s2);
         r.status = OverlapStatus::Separated;
         return r;
     }
@@ -103,6 +137,10 @@ OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const OverlapPoi
         // difference of support points, is still exact enough for Newton: take the step unjudged.
         const Real gScale = cur->h1 + cur->h2 + std::abs(cur->n.dot(p.d));
         const bool roundingFloor = -0.5 * (gs0 * y0 + gs1 * y1) <= 64 * eps * gScale;
+        if (pd && xn2 <= stepTol2 && finishLinearly(*cur, tm, y0, y1, xn2, r)) {
+            if (r.pt.g < 0 && prm.stopWhenSeparated) r.status = OverlapStatus::Separated;
+            return r;
+        }
         if (pd && (xn2 <= stepTol2 || roundingFloor)) {
             // Final step: taken without a line search, whose test would sit at rounding level here.
             // (det n - adj g is the step scaled by det > 0: no division before the evaluation.)
@@ -171,6 +209,7 @@ OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const OverlapPoi
         std::swap(cur, trial);
     }
     r.pt = *cur;
+    supportPoints(r.pt, r.s1, r.s2);
     return r;
 }
 
