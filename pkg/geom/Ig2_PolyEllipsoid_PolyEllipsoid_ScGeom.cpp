@@ -79,16 +79,11 @@ bool Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom::go(const PolyEllipsoid& s1, const P
         return false;
     }
 
+    Matrix3r R1, R2;
+    rotationMatrix(p1.ori, R1);
+    rotationMatrix(p2.ori, R2);
     OverlapProblem pb;
-    pb.shape1 = &s1;
-    pb.shape2 = &s2;
-    for (int i = 0; i < 6; ++i) {
-        pb.A1[i] = s1.semiAxes()[i] * s1.semiAxes()[i];
-        pb.A2[i] = s2.semiAxes()[i] * s2.semiAxes()[i];
-    }
-    rotationMatrix(p1.ori, pb.R1);
-    rotationMatrix(p2.ori, pb.R2);
-    pb.d = dG;
+    pb.set(s1, s2, R1, R2, dG);
     const Real scale = std::min(s1.minSemiAxis(), s2.minSemiAxis());
     const OverlapMinimiserParams mp{prm.tolerance * scale, prm.maxIterations, true};
 
@@ -116,8 +111,8 @@ bool Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom::go(const PolyEllipsoid& s1, const P
             best = minimiseOverlap(pb, start, mp);
             iterations += best.iterations;
             if (best.status == OverlapStatus::Separated) {
-                out.normal = best.pt.n;
-                out.penetrationDepth = best.pt.g;
+                out.normal = best.n;
+                out.penetrationDepth = best.g;
                 out.converged = true;
                 out.iterations = iterations;
                 return false;
@@ -152,7 +147,7 @@ bool Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom::go(const PolyEllipsoid& s1, const P
         const int firstRuns = std::max(1, prm.coldStarts); // at least one, or best would be empty
         for (int run = 0; run < std::max(firstRuns, prm.deepStarts); ++run) {
             if (run >= firstRuns &&
-                !(best.status == OverlapStatus::Overlap && best.pt.g > prm.deepOverlap * scale))
+                !(best.status == OverlapStatus::Overlap && best.g > prm.deepOverlap * scale))
                 break;
             // Next best candidate not within ~0.3 rad of one already used.
             int pick = -1;
@@ -172,15 +167,15 @@ bool Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom::go(const PolyEllipsoid& s1, const P
                 break;
             }
             if (r.status == OverlapStatus::Overlap &&
-                (best.status != OverlapStatus::Overlap || r.pt.g < best.pt.g))
+                (best.status != OverlapStatus::Overlap || r.g < best.g))
                 best = r;
         }
     }
 
     out.iterations = iterations;
     out.converged = best.status != OverlapStatus::NotConverged;
-    out.normal = best.pt.n;
-    out.penetrationDepth = best.pt.g;
+    out.normal = best.n;
+    out.penetrationDepth = best.g;
     if (best.status != OverlapStatus::Overlap) return false;
     // Midway between the touching points: for spheres exactly YADE's pos1 + (r1 - depth/2) n.
     out.contactPoint = 0.5 * (p1.centre + p2.centre + pb.R1 * best.s1 + pb.R2 * best.s2);

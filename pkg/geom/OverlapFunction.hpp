@@ -5,68 +5,113 @@
 // unit n is the signed distance (> 0 penetration depth, < 0 minus the gap) and its minimiser the
 // contact normal from 1 to 2; g(n) < 0 at any n proves separation.
 //
-// Directions are global; each evaluation turns n into both shape frames (two 3x3 products), which for
-// the two to four evaluations of a warm start is cheaper than forming R1^T R2 once and turning the
-// results back. g extended to R^3 is positively homogeneous of degree 1: its gradient is the
-// difference of the touching points, s1(n) - s2(-n) - d, and its Hessian per particle is
-// (D^2 - s s^T)/h (the radii of curvature at the support point, Peters et al. 2009 give D per octant).
-// Across a principal plane of either particle g is C1 but its Hessian jumps (the octant changes):
-// solvers must watch for that.
-// The arithmetic is written out on scalars: on 3-vectors Eigen's two-lane SSE packets spend more
-// instructions shuffling than computing, and this is the innermost loop of every PE-PE contact.
+// Directions are global; each evaluation turns n into both shape frames, which for the two to four
+// evaluations of a warm start is cheaper than forming R1^T R2 once and turning the results back.
+// g extended to R^3 is positively homogeneous of degree 1: its gradient is the difference of the
+// touching points, s1(n) - s2(-n) - d, and its Hessian per particle is (D^2 - s s^T)/h (the radii of
+// curvature at the support point, Peters et al. 2009 give D per octant). Across a principal plane of
+// either particle g is C1 but its Hessian jumps (the octant changes): solvers must watch for that.
+//
+// Layout: the two particles do the same arithmetic, so they share it as the two lanes of a pair of
+// doubles (lane 0 body 1, lane 1 body 2; GCC/Clang vector extensions, SSE2 on x86-64, plain code
+// elsewhere): one instruction per operation for both. Body 2's lane carries -R2 in place of R2, so
+// that a lane's "frame direction" is u1 = R1^T n and u2 = -R2^T n alike (the directions whose support
+// points touch). This is the innermost loop of every PE-PE contact; Eigen's 3-vectors here cost more
+// instructions in shuffles than in arithmetic.
 #include "shape/PolyEllipsoid.hpp"
 
 #include <cmath>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace pe {
 
-// One contact problem: squared semi-axes, both rotations and the centre offset.
+namespace lanes {
+typedef double D2 __attribute__((vector_size(16)));
+typedef long long M2 __attribute__((vector_size(16)));
+inline D2 splat(Real x) { return D2{x, x}; }
+inline D2 sqrt(D2 x) {
+#if defined(__SSE2__)
+    return (D2)_mm_sqrt_pd((__m128d)x);
+#else
+    return D2{std::sqrt(x[0]), std::sqrt(x[1])};
+#endif
+}
+inline D2 select(M2 mask, D2 a, D2 b) { return (D2)((mask & (M2)a) | (~mask & (M2)b)); }
+inline Real sum(D2 x) { return x[0] + x[1]; }
+} // namespace lanes
+
+// One contact problem: semi-axes, both rotations and the centre offset.
 struct OverlapProblem {
     const PolyEllipsoid* shape1;
     const PolyEllipsoid* shape2;
-    Real A1[6], A2[6]; // squared semi-axes (a+, a-, b+, b-, c+, c-) [length^2]
-    Matrix3r R1, R2;   // shape frame -> global
-    Vector3r d;        // c2 - c1, global [length]
+    lanes::D2 Ap[3], Am[3]; // squared + and - semi-axes along x, y, z, (body 1, body 2) [length^2]
+    lanes::D2 RR[3][3];     // (R1(j, i), -R2(j, i)) at [j][i]; R shape frame -> global
+    Matrix3r R1, R2;        // shape frame -> global
+    Vector3r d;             // c2 - c1, global [length]
+
+    void set(const PolyEllipsoid& s1, const PolyEllipsoid& s2, const Matrix3r& rot1, const Matrix3r& rot2,
+             const Vector3r& offset) {
+        shape1 = &s1;
+        shape2 = &s2;
+        const auto &a = s1.semiAxes(), &b = s2.semiAxes();
+        for (int i = 0; i < 3; ++i) {
+            Ap[i] = lanes::D2{a[2 * i] * a[2 * i], b[2 * i] * b[2 * i]};
+            Am[i] = lanes::D2{a[2 * i + 1] * a[2 * i + 1], b[2 * i + 1] * b[2 * i + 1]};
+        }
+        R1 = rot1;
+        R2 = rot2;
+        for (int j = 0; j < 3; ++j)
+            for (int i = 0; i < 3; ++i) RR[j][i] = lanes::D2{rot1(j, i), -rot2(j, i)};
+        d = offset;
+    }
 };
 
-// g and everything its derivatives need, at one direction.
-// The support points are s_i = sig_i * is_i, formed only where wanted (supportPoints): the solver uses
-// sig and is_i apart, which shortens its chain of dependent operations.
+// g and everything its derivatives need, at one direction. The support points are s = sig * is,
+// formed only where wanted (supportPoints): the solver uses sig and is apart, which shortens its
+// chain of dependent operations.
 struct OverlapPoint {
-    Vector3r n;          // unit direction, global
-    Real g;              // overlap along n [length]
-    Vector3r u1, u2;     // n in body 1's frame and -n in body 2's (unit)
-    Vector3r sig1, sig2; // D^2 u1, D^2 u2 with u unnormalised as evaluated [length^2 * |u|]
-    Real is1, is2;       // 1/|D u| for the same u, so that s_i = sig_i is_i [1/(length * |u|)]
-    Vector3r D1sq, D2sq; // squared octant semi-axes at the two support points [length^2]
-    Real h1, h2;         // support functions [length]
-    Real inv1, inv2;     // 1/h1, 1/h2 [1/length]
-    int oct1, oct2;      // octants used (PolyEllipsoid::octant numbering)
+    Vector3r n;       // unit direction, global
+    Real g;           // overlap along n [length]
+    lanes::D2 u[3];   // (u1, u2): n in body 1's frame, -n in body 2's (unit)
+    lanes::D2 sig[3]; // D^2 u with u unnormalised as evaluated [length^2 * |u|]
+    lanes::D2 is;     // 1/|D u| for the same u [1/(length * |u|)]
+    lanes::D2 D[3];   // squared octant semi-axes at the support points [length^2]
+    lanes::D2 h;      // support functions (h1, h2) [length]
+    lanes::D2 inv;    // 1/h [1/length]
+    int oct1, oct2;   // octants used (PolyEllipsoid::octant numbering)
 };
 
 // Support points along u1 and u2, shape frames, from the centres [length].
 inline void supportPoints(const OverlapPoint& pt, Vector3r& s1, Vector3r& s2) {
-    s1 = pt.sig1 * pt.is1;
-    s2 = pt.sig2 * pt.is2;
+    for (int k = 0; k < 3; ++k) {
+        const lanes::D2 s = pt.sig[k] * pt.is;
+        s1[k] = s[0];
+        s2[k] = s[1];
+    }
 }
 
 namespace detail {
-// Same rule as PolyEllipsoid::octantAxes: > 0 picks the + semi-axis, anything else the - one.
-// Indices, not branches: the signs are random from pair to pair and mispredictions cost more
-// than the rest of an evaluation.
-inline int octantIndex(Real x, Real y, Real z) { return int(!(x > 0)) | (int(!(y > 0)) << 1) | (int(!(z > 0)) << 2); }
-inline int octantSquared(const Real* A, Real x, Real y, Real z, Vector3r& Dsq) {
-    const int ix = !(x > 0), iy = !(y > 0), iz = !(z > 0);
-    Dsq[0] = A[ix];
-    Dsq[1] = A[2 + iy];
-    Dsq[2] = A[4 + iz];
-    return ix | (iy << 1) | (iz << 2);
+// R^T m for both lanes (body 2's with -R2).
+inline void turnBack(const lanes::D2 (&RR)[3][3], Real x, Real y, Real z, lanes::D2* out) {
+    const lanes::D2 X = lanes::splat(x), Y = lanes::splat(y), Z = lanes::splat(z);
+    for (int i = 0; i < 3; ++i) out[i] = RR[0][i] * X + RR[1][i] * Y + RR[2][i] * Z;
 }
-// R^T v
-inline void turnBack(const Matrix3r& R, Real x, Real y, Real z, Real* out) {
-    out[0] = R(0, 0) * x + R(1, 0) * y + R(2, 0) * z;
-    out[1] = R(0, 1) * x + R(1, 1) * y + R(2, 1) * z;
-    out[2] = R(0, 2) * x + R(1, 2) * y + R(2, 2) * z;
+// Same rule as PolyEllipsoid::octantAxes: > 0 picks the + semi-axis, anything else the - one. Masks,
+// not branches: the signs are random from pair to pair and mispredictions cost more than the rest of
+// an evaluation. Returns the octant indices of both lanes (bit k set for component k <= 0).
+inline void octants(const OverlapProblem& p, const lanes::D2* v, lanes::D2* D, int& oct1, int& oct2) {
+    const lanes::D2 zero = lanes::splat(0);
+    const lanes::M2 m0 = v[0] > zero, m1 = v[1] > zero, m2 = v[2] > zero;
+    D[0] = lanes::select(m0, p.Ap[0], p.Am[0]);
+    D[1] = lanes::select(m1, p.Ap[1], p.Am[1]);
+    D[2] = lanes::select(m2, p.Ap[2], p.Am[2]);
+    oct1 = int(m0[0] + 1) | (int(m1[0] + 1) << 1) | (int(m2[0] + 1) << 2);
+    oct2 = int(m0[1] + 1) | (int(m1[1] + 1) << 1) | (int(m2[1] + 1) << 2);
+}
+inline int octantIndex(Real x, Real y, Real z) {
+    return int(!(x > 0)) | (int(!(y > 0)) << 1) | (int(!(z > 0)) << 2);
 }
 } // namespace detail
 
@@ -74,46 +119,34 @@ inline void turnBack(const Matrix3r& R, Real x, Real y, Real z, Real* out) {
 // a separation test, from the parts that need no normalisation (h is of degree 1 and s of degree 0);
 // then the rest, with pt.n = m/|m|, given |m|^2 = mm.
 struct RawOverlap {
-    Real v[3], w[3]; // m in body 1's frame, -m in body 2's
-    Real q1, q2;     // |m|^2 h1^2, |m|^2 h2^2
-    Real hm1, hm2;   // |m| h1, |m| h2
-    Real gm;         // |m| g
+    lanes::D2 v[3]; // (R1^T m, -R2^T m)
+    lanes::D2 q;    // |m|^2 h^2
+    lanes::D2 hm;   // |m| h
+    Real gm;        // |m| g
 };
 
 inline void evaluateRaw(const OverlapProblem& p, const Vector3r& m, OverlapPoint& pt, RawOverlap& raw) {
-    Real* v = raw.v;
-    Real* w = raw.w;
-    detail::turnBack(p.R1, m[0], m[1], m[2], v);
-    detail::turnBack(p.R2, -m[0], -m[1], -m[2], w);
-    pt.oct1 = detail::octantSquared(p.A1, v[0], v[1], v[2], pt.D1sq);
-    pt.oct2 = detail::octantSquared(p.A2, w[0], w[1], w[2], pt.D2sq);
+    detail::turnBack(p.RR, m[0], m[1], m[2], raw.v);
+    detail::octants(p, raw.v, pt.D, pt.oct1, pt.oct2);
     // h = |D u| = sqrt(u^T D^2 u), s = D^2 u / h.
-    for (int k = 0; k < 3; ++k) {
-        pt.sig1[k] = pt.D1sq[k] * v[k];
-        pt.sig2[k] = pt.D2sq[k] * w[k];
-    }
-    raw.q1 = pt.sig1[0] * v[0] + pt.sig1[1] * v[1] + pt.sig1[2] * v[2];
-    raw.q2 = pt.sig2[0] * w[0] + pt.sig2[1] * w[1] + pt.sig2[2] * w[2];
-    raw.hm1 = std::sqrt(raw.q1);
-    raw.hm2 = std::sqrt(raw.q2);
-    raw.gm = raw.hm1 + raw.hm2 - (m[0] * p.d[0] + m[1] * p.d[1] + m[2] * p.d[2]);
+    for (int k = 0; k < 3; ++k) pt.sig[k] = pt.D[k] * raw.v[k];
+    raw.q = pt.sig[0] * raw.v[0] + pt.sig[1] * raw.v[1] + pt.sig[2] * raw.v[2];
+    raw.hm = lanes::sqrt(raw.q);
+    raw.gm = lanes::sum(raw.hm) - (m[0] * p.d[0] + m[1] * p.d[1] + m[2] * p.d[2]);
 }
 
 inline void finishOverlap(const Vector3r& m, Real mm, const RawOverlap& raw, OverlapPoint& pt) {
     // 1/q beside sqrt(q), then 1/sqrt(q) = sqrt(q)/q: one multiplication after the root, not a division.
-    const Real imm = 1 / mm, iq1 = 1 / raw.q1, iq2 = 1 / raw.q2;
-    const Real len = std::sqrt(mm), inl = len * imm;
-    pt.is1 = raw.hm1 * iq1;
-    pt.is2 = raw.hm2 * iq2;
+    const lanes::D2 iq = lanes::splat(1) / raw.q;
+    const Real len = std::sqrt(mm), inl = len * (1 / mm);
+    pt.is = raw.hm * iq;
+    const lanes::D2 L = lanes::splat(inl);
     for (int k = 0; k < 3; ++k) {
-        pt.u1[k] = raw.v[k] * inl;
-        pt.u2[k] = raw.w[k] * inl;
+        pt.u[k] = raw.v[k] * L;
         pt.n[k] = m[k] * inl;
     }
-    pt.h1 = raw.hm1 * inl;
-    pt.h2 = raw.hm2 * inl;
-    pt.inv1 = pt.is1 * len;
-    pt.inv2 = pt.is2 * len;
+    pt.h = raw.hm * L;
+    pt.inv = pt.is * lanes::splat(len);
     pt.g = raw.gm * inl;
 }
 
@@ -127,14 +160,10 @@ inline void evaluateOverlap(const OverlapProblem& p, const Vector3r& m, OverlapP
 
 // Only g at unit n, for rejection tests: no support points.
 inline Real overlapValue(const OverlapProblem& p, const Vector3r& n) {
-    Real v[3], w[3];
-    Vector3r D1, D2;
-    detail::turnBack(p.R1, n[0], n[1], n[2], v);
-    detail::turnBack(p.R2, n[0], n[1], n[2], w);
-    detail::octantSquared(p.A1, v[0], v[1], v[2], D1);
-    detail::octantSquared(p.A2, -w[0], -w[1], -w[2], D2);
-    return std::sqrt(D1[0] * v[0] * v[0] + D1[1] * v[1] * v[1] + D1[2] * v[2] * v[2]) +
-           std::sqrt(D2[0] * w[0] * w[0] + D2[1] * w[1] * w[1] + D2[2] * w[2] * w[2]) - n.dot(p.d);
+    OverlapPoint pt;
+    RawOverlap raw;
+    evaluateRaw(p, n, pt, raw);
+    return raw.gm;
 }
 
 // Riemannian gradient and Hessian of g on the unit sphere in an orthogonal tangent basis (t1, t2) at
@@ -145,16 +174,16 @@ inline Real overlapValue(const OverlapProblem& p, const Vector3r& n) {
 // curvature acting on the degree-1 function). In the orthonormal basis t_k/sqrt(rho) the gradient is
 // gt/sqrt(rho) and the Hessian H/rho.
 struct TangentModel {
-    Vector3r t1, t2; // global, orthogonal to n and to each other, both of squared length rho
+    Vector3r t1, t2;   // global, orthogonal to n and to each other, both of squared length rho
     Real rho;
-    Real a1[3], a2[3]; // t1, t2 in body 1's frame
-    Real c1[3], c2[3]; // t1, t2 in body 2's frame
-    Real p1, p2, q1, q2; // s1 . a1, s1 . a2, s2 . c1, s2 . c2 (support points along the basis)
+    lanes::D2 a1[3], a2[3]; // t1, t2 in the lanes' frames: (R1^T t, -R2^T t)
+    lanes::D2 p1, p2;       // s . a1, s . a2 per lane (support points along the basis) [length^2]
     Real gt[2];
     Real H00, H01, H11;
 };
 
 inline void tangentModel(const OverlapProblem& p, const OverlapPoint& pt, TangentModel& tm) {
+    using lanes::D2;
     const Real n0 = pt.n[0], n1 = pt.n[1], n2 = pt.n[2];
     // t1 orthogonal to n, in the coordinate plane n is least normal to; t2 = n x t1.
     Real t[3];
@@ -168,36 +197,33 @@ inline void tangentModel(const OverlapProblem& p, const OverlapPoint& pt, Tangen
     }
     tm.t1 = Vector3r(t[0], t[1], t[2]);
     tm.t2 = Vector3r(n1 * t[2] - n2 * t[1], n2 * t[0] - n0 * t[2], n0 * t[1] - n1 * t[0]);
-    // The basis in each shape frame: a1 = R1^T t1, a2 = R1^T t2 = (R1^T n) x a1 (rotations keep cross
-    // products), with R^T n = u1 for body 1 and -u2 for body 2.
-    Real* a1 = tm.a1;
-    Real* a2 = tm.a2;
-    Real* c1 = tm.c1;
-    Real* c2 = tm.c2;
-    detail::turnBack(p.R1, t[0], t[1], t[2], a1);
-    detail::turnBack(p.R2, t[0], t[1], t[2], c1);
-    const Vector3r& u = pt.u1;
-    const Vector3r& w = pt.u2;
-    a2[0] = u[1] * a1[2] - u[2] * a1[1], a2[1] = u[2] * a1[0] - u[0] * a1[2], a2[2] = u[0] * a1[1] - u[1] * a1[0];
-    c2[0] = c1[1] * w[2] - c1[2] * w[1], c2[1] = c1[2] * w[0] - c1[0] * w[2], c2[2] = c1[0] * w[1] - c1[1] * w[0];
-    const Vector3r &S1 = pt.sig1, &S2 = pt.sig2, &D1 = pt.D1sq, &D2 = pt.D2sq;
+    // In the lanes' frames: a1 = R^T t1, and a2 = R^T t2 = (R^T n) x a1 since rotations keep cross
+    // products; body 2's lane holds -R2^T t, so there a2 = -(u2 x a1) (u2 = -R2^T n).
+    D2* a1 = tm.a1;
+    D2* a2 = tm.a2;
+    detail::turnBack(p.RR, t[0], t[1], t[2], a1);
+    const D2* u = pt.u;
+    const D2 sgn{1, -1};
+    a2[0] = (u[1] * a1[2] - u[2] * a1[1]) * sgn;
+    a2[1] = (u[2] * a1[0] - u[0] * a1[2]) * sgn;
+    a2[2] = (u[0] * a1[1] - u[1] * a1[0]) * sgn;
+    const D2* S = pt.sig;
+    const D2* D = pt.D;
     // s . a = (sig . a) is: the dot products wait for no division.
-    const Real p1 = (S1[0] * a1[0] + S1[1] * a1[1] + S1[2] * a1[2]) * pt.is1;
-    const Real p2 = (S1[0] * a2[0] + S1[1] * a2[1] + S1[2] * a2[2]) * pt.is1;
-    const Real q1 = (S2[0] * c1[0] + S2[1] * c1[1] + S2[2] * c1[2]) * pt.is2;
-    const Real q2 = (S2[0] * c2[0] + S2[1] * c2[1] + S2[2] * c2[2]) * pt.is2;
-    tm.p1 = p1, tm.p2 = p2, tm.q1 = q1, tm.q2 = q2;
-    // s2 is body 2's support point along -n, so t . s2(global) = s2 . (R2^T t).
-    tm.gt[0] = p1 - q1 - p.d.dot(tm.t1);
-    tm.gt[1] = p2 - q2 - p.d.dot(tm.t2);
-    const Real i1 = pt.inv1, i2 = pt.inv2;
+    const D2 P1 = (S[0] * a1[0] + S[1] * a1[1] + S[2] * a1[2]) * pt.is;
+    const D2 P2 = (S[0] * a2[0] + S[1] * a2[1] + S[2] * a2[2]) * pt.is;
+    tm.p1 = P1;
+    tm.p2 = P2;
+    // t . (s1 - s2) globally: body 2's lane already carries the minus sign.
+    tm.gt[0] = lanes::sum(P1) - p.d.dot(tm.t1);
+    tm.gt[1] = lanes::sum(P2) - p.d.dot(tm.t2);
+    const D2 K00 = (D[0] * a1[0] * a1[0] + D[1] * a1[1] * a1[1] + D[2] * a1[2] * a1[2] - P1 * P1) * pt.inv;
+    const D2 K11 = (D[0] * a2[0] * a2[0] + D[1] * a2[1] * a2[1] + D[2] * a2[2] * a2[2] - P2 * P2) * pt.inv;
+    const D2 K01 = (D[0] * a1[0] * a2[0] + D[1] * a1[1] * a2[1] + D[2] * a1[2] * a2[2] - P1 * P2) * pt.inv;
     const Real gr = pt.g * tm.rho;
-    tm.H00 = (D1[0] * a1[0] * a1[0] + D1[1] * a1[1] * a1[1] + D1[2] * a1[2] * a1[2] - p1 * p1) * i1 +
-             (D2[0] * c1[0] * c1[0] + D2[1] * c1[1] * c1[1] + D2[2] * c1[2] * c1[2] - q1 * q1) * i2 - gr;
-    tm.H11 = (D1[0] * a2[0] * a2[0] + D1[1] * a2[1] * a2[1] + D1[2] * a2[2] * a2[2] - p2 * p2) * i1 +
-             (D2[0] * c2[0] * c2[0] + D2[1] * c2[1] * c2[1] + D2[2] * c2[2] * c2[2] - q2 * q2) * i2 - gr;
-    tm.H01 = (D1[0] * a1[0] * a2[0] + D1[1] * a1[1] * a2[1] + D1[2] * a1[2] * a2[2] - p1 * p2) * i1 +
-             (D2[0] * c1[0] * c2[0] + D2[1] * c1[1] * c2[1] + D2[2] * c1[2] * c2[2] - q1 * q2) * i2;
+    tm.H00 = lanes::sum(K00) - gr;
+    tm.H11 = lanes::sum(K11) - gr;
+    tm.H01 = lanes::sum(K01);
 }
 
 } // namespace pe

@@ -31,30 +31,34 @@ void retract(const OverlapProblem& p, const OverlapPoint& at, const TangentModel
 // particle, where the model's Hessian does not hold.
 bool finishLinearly(const OverlapPoint& at, const TangentModel& tm, Real y0, Real y1, Real xn2,
                     OverlapMinimiserResult& r) {
-    Real du1[3], du2[3], nu1[3], nu2[3];
+    using lanes::D2;
+    const D2 Y0 = lanes::splat(y0), Y1 = lanes::splat(y1);
+    D2 du[3], nu[3];
     for (int k = 0; k < 3; ++k) {
-        du1[k] = y0 * tm.a1[k] + y1 * tm.a2[k];
-        du2[k] = -(y0 * tm.c1[k] + y1 * tm.c2[k]); // u2 = -R2^T n
-        nu1[k] = at.u1[k] + du1[k];
-        nu2[k] = at.u2[k] + du2[k];
+        du[k] = Y0 * tm.a1[k] + Y1 * tm.a2[k]; // (R1^T dn, -R2^T dn)
+        nu[k] = at.u[k] + du[k];
     }
-    if (detail::octantIndex(nu1[0], nu1[1], nu1[2]) != at.oct1 || detail::octantIndex(nu2[0], nu2[1], nu2[2]) != at.oct2)
+    if (detail::octantIndex(nu[0][0], nu[1][0], nu[2][0]) != at.oct1 ||
+        detail::octantIndex(nu[0][1], nu[1][1], nu[2][1]) != at.oct2)
         return false;
-    Vector3r s1, s2;
-    supportPoints(at, s1, s2);
-    const Real sd1 = y0 * tm.p1 + y1 * tm.p2, sd2 = -(y0 * tm.q1 + y1 * tm.q2); // s . du
-    const Real il = 1 / std::sqrt(1 + xn2);
-    r.pt = at;
+    const D2 sd = Y0 * tm.p1 + Y1 * tm.p2; // s . du per lane
     for (int k = 0; k < 3; ++k) {
-        r.s1[k] = s1[k] + (at.D1sq[k] * du1[k] - s1[k] * sd1) * at.inv1;
-        r.s2[k] = s2[k] + (at.D2sq[k] * du2[k] - s2[k] * sd2) * at.inv2;
-        r.pt.n[k] = (at.n[k] + y0 * tm.t1[k] + y1 * tm.t2[k]) * il;
-        r.pt.u1[k] = nu1[k] * il;
-        r.pt.u2[k] = nu2[k] * il;
+        const D2 s = at.sig[k] * at.is;
+        const D2 sn = s + (at.D[k] * du[k] - s * sd) * at.inv;
+        r.s1[k] = sn[0];
+        r.s2[k] = sn[1];
     }
-    r.pt.g = at.g + 0.5 * (tm.gt[0] * y0 + tm.gt[1] * y1);
-    r.status = signStatus(r.pt.g);
+    const Real il = 1 / std::sqrt(1 + xn2);
+    r.n = (at.n + y0 * tm.t1 + y1 * tm.t2) * il;
+    r.g = at.g + 0.5 * (tm.gt[0] * y0 + tm.gt[1] * y1);
+    r.status = signStatus(r.g);
     return true;
+}
+
+void finish(const OverlapPoint& pt, OverlapMinimiserResult& r) {
+    r.n = pt.n;
+    r.g = pt.g;
+    supportPoints(pt, r.s1, r.s2);
 }
 } // namespace
 
@@ -75,16 +79,18 @@ OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const OverlapPoi
     r.evaluations = 1;
     r.status = OverlapStatus::NotConverged;
     if (start.g < 0 && prm.stopWhenSeparated) {
-        r.pt = start;
-        supportPoints(r.pt, r.s1, r.s2);
+        finish(start, r);
         r.status = OverlapStatus::Separated;
         return r;
     }
-    // Two buffers swapped, not copied, as trial points are accepted.
+    // Trial points alternate between two buffers (and start), never copied.
     OverlapPoint buf[2];
-    buf[0] = start;
-    OverlapPoint* cur = &buf[0];
-    OverlapPoint* trial = &buf[1];
+    const OverlapPoint* cur = &start;
+    OverlapPoint* trial = &buf[0];
+    const auto accept = [&] {
+        cur = trial;
+        trial = trial == &buf[0] ? &buf[1] : &buf[0];
+    };
     TangentModel tm;
     constexpr Real tiny = std::numeric_limits<Real>::min();
     constexpr Real eps = std::numeric_limits<Real>::epsilon();
@@ -131,14 +137,14 @@ OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const OverlapPoi
         // Depth moves by at most (1/2) lambda |x|^2 in a step; sqrt(tol) more caps the normal error
         // (~ |x|^2 after a quadratic step) at the tolerance too.
         const Real stepTol2 = std::min(2 * prm.depthTolerance * rho / std::max(lAbsMaxS, tiny),
-                                       prm.depthTolerance / (cur->h1 + cur->h2));
+                                       prm.depthTolerance / lanes::sum(cur->h));
         // Where the decrease Newton predicts is below what g's rounding resolves (ill-conditioned, e.g. a
         // sharp rim in one direction), a line search on g cannot judge the step but the gradient, a
         // difference of support points, is still exact enough for Newton: take the step unjudged.
-        const Real gScale = cur->h1 + cur->h2 + std::abs(cur->n.dot(p.d));
+        const Real gScale = lanes::sum(cur->h) + std::abs(cur->n.dot(p.d));
         const bool roundingFloor = -0.5 * (gs0 * y0 + gs1 * y1) <= 64 * eps * gScale;
         if (pd && xn2 <= stepTol2 && finishLinearly(*cur, tm, y0, y1, xn2, r)) {
-            if (r.pt.g < 0 && prm.stopWhenSeparated) r.status = OverlapStatus::Separated;
+            if (r.g < 0 && prm.stopWhenSeparated) r.status = OverlapStatus::Separated;
             return r;
         }
         if (pd && (xn2 <= stepTol2 || roundingFloor)) {
@@ -147,7 +153,7 @@ OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const OverlapPoi
             retract(p, *cur, tm, det, -a0, -a1, *trial);
             ++r.evaluations;
             const bool sameOctants = trial->oct1 == cur->oct1 && trial->oct2 == cur->oct2;
-            std::swap(cur, trial);
+            accept();
             if (cur->g < 0 && prm.stopWhenSeparated) {
                 r.status = OverlapStatus::Separated;
                 break;
@@ -188,7 +194,7 @@ OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const OverlapPoi
             else retract(p, *cur, tm, 1, alpha * y0, alpha * y1, *trial);
             ++r.evaluations;
             if (trial->g < 0 && prm.stopWhenSeparated) {
-                std::swap(cur, trial);
+                accept();
                 r.status = OverlapStatus::Separated;
                 accepted = true;
                 break;
@@ -206,10 +212,9 @@ OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const OverlapPoi
             r.status = -slope <= 64 * eps * gScale ? signStatus(cur->g) : OverlapStatus::NotConverged;
             break;
         }
-        std::swap(cur, trial);
+        accept();
     }
-    r.pt = *cur;
-    supportPoints(r.pt, r.s1, r.s2);
+    finish(*cur, r);
     return r;
 }
 

@@ -26,9 +26,8 @@ struct OverlapMinimiserParams {
 };
 
 struct OverlapMinimiserResult {
-    // The last accepted point (the minimiser when status == Overlap). When the solve ended on a step
-    // within the tolerance, n, u1, u2 and g are at its end and the rest at its start.
-    OverlapPoint pt;
+    Vector3r n;                 // the last accepted direction (the minimiser when status == Overlap), global
+    Real g;                     // g there [length]
     Vector3r s1, s2;            // its support points (supportPoints), shape frames [length]
     OverlapStatus status;
     int iterations;             // Newton iterations done
