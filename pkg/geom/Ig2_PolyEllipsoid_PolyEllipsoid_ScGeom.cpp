@@ -127,10 +127,10 @@ bool Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom::go(const PolyEllipsoid& s1, const P
         const Real dn = dG.norm();
         if (dn > 0) cand[nc++] = dG / dn;
         for (int i = 0; i < 3; ++i) {
-            cand[nc++] = pb.R1.col(i);
-            cand[nc++] = -pb.R1.col(i);
-            cand[nc++] = pb.R2.col(i);
-            cand[nc++] = -pb.R2.col(i);
+            cand[nc++] = R1.col(i);
+            cand[nc++] = -R1.col(i);
+            cand[nc++] = R2.col(i);
+            cand[nc++] = -R2.col(i);
         }
         Real val[maxCand];
         for (int k = 0; k < nc; ++k) {
@@ -152,11 +152,10 @@ bool Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom::go(const PolyEllipsoid& s1, const P
             // Next best candidate not within ~0.3 rad of one already used.
             int pick = -1;
             for (int k = 0; k < nc; ++k) {
-                if (used[k]) continue;
+                if (used[k] || (pick >= 0 && !(val[k] < val[pick]))) continue;
                 bool near = false;
-                for (int j = 0; j < nc; ++j)
-                    if (used[j] && cand[j].dot(cand[k]) > 0.955) near = true;
-                if (!near && (pick < 0 || val[k] < val[pick])) pick = k;
+                for (int j = 0; j < nc && !near; ++j) near = used[j] && cand[j].dot(cand[k]) > 0.955;
+                if (!near) pick = k;
             }
             if (pick < 0) break;
             used[pick] = true;
@@ -178,7 +177,7 @@ bool Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom::go(const PolyEllipsoid& s1, const P
     out.penetrationDepth = best.g;
     if (best.status != OverlapStatus::Overlap) return false;
     // Midway between the touching points: for spheres exactly YADE's pos1 + (r1 - depth/2) n.
-    out.contactPoint = 0.5 * (p1.centre + p2.centre + pb.R1 * best.s1 + pb.R2 * best.s2);
+    out.contactPoint = 0.5 * (p1.centre + p2.centre + turnedSum(pb, best.s1, best.s2));
     fillBranches(p1, p2, out);
     if (prm.wantRadii) {
         curvatureRadii(s1, best.s1, out.radii1);

@@ -5,13 +5,15 @@
 // minimum is the penetration depth, the minimiser the normal from body 1 to body 2.
 //  - two spheres: YADE's Ig2_Sphere_Sphere_ScGeom formula, exactly;
 //  - bounding spheres apart: rejected before any rotation is formed;
-//  - warm start (the pair's previous normal, overlapping or separating): g there straight from the
-//    quaternions first (a pair still separated by its last plane costs that one evaluation), then
-//    Newton on the sphere from it (OverlapMinimiser.hpp), ended by the first g(n) < 0 if any;
+//  - warm start (the pair's previous normal, overlapping or separating): the sign of g there first,
+//    before anything is normalised (a pair still separated by its last plane costs that one
+//    evaluation), then Newton on the sphere from it (OverlapMinimiser.hpp), ended by the first
+//    g(n) < 0 if any;
 //  - cold start, or a warm start whose Newton did not converge: g at 13 candidate directions (the
 //    centre line and both particles' six axis directions), Newton from the best coldStarts of them,
 //    lowest minimum kept; deep overlaps (rival minima appear once the depth is a few % of the least
-//    semi-axis) get deepStarts runs in all.
+//    semi-axis) get deepStarts runs in all. One run suffices below deepOverlap: in 7e5 seeded
+//    configurations of every class a second one never found a deeper minimum (by 1e-12 of the scale).
 // Failure modes: Newton finds a local minimum; a warm start trusts that the pair moved little since its
 // normal was found, and a cold start that one of the candidates lies in the global minimum's basin
 // (tested against a brute-force search in tests/cpp/geom). A call that did not converge says so in

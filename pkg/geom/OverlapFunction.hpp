@@ -48,7 +48,6 @@ struct OverlapProblem {
     const PolyEllipsoid* shape2;
     lanes::D2 Ap[3], Am[3]; // squared + and - semi-axes along x, y, z, (body 1, body 2) [length^2]
     lanes::D2 RR[3][3];     // (R1(j, i), -R2(j, i)) at [j][i]; R shape frame -> global
-    Matrix3r R1, R2;        // shape frame -> global
     Vector3r d;             // c2 - c1, global [length]
 
     void set(const PolyEllipsoid& s1, const PolyEllipsoid& s2, const Matrix3r& rot1, const Matrix3r& rot2,
@@ -60,8 +59,6 @@ struct OverlapProblem {
             Ap[i] = lanes::D2{a[2 * i] * a[2 * i], b[2 * i] * b[2 * i]};
             Am[i] = lanes::D2{a[2 * i + 1] * a[2 * i + 1], b[2 * i + 1] * b[2 * i + 1]};
         }
-        R1 = rot1;
-        R2 = rot2;
         for (int j = 0; j < 3; ++j)
             for (int i = 0; i < 3; ++i) RR[j][i] = lanes::D2{rot1(j, i), -rot2(j, i)};
         d = offset;
@@ -80,8 +77,19 @@ struct OverlapPoint {
     lanes::D2 D[3];   // squared octant semi-axes at the support points [length^2]
     lanes::D2 h;      // support functions (h1, h2) [length]
     lanes::D2 inv;    // 1/h [1/length]
-    int oct1, oct2;   // octants used (PolyEllipsoid::octant numbering)
+    int octs;         // both octants used, as detail::octantKey (equal keys: the same octants)
 };
+
+// R1 s1 + R2 s2 for support points s1 of body 1 and s2 of body 2 in their shape frames [length].
+inline Vector3r turnedSum(const OverlapProblem& p, const Vector3r& s1, const Vector3r& s2) {
+    Vector3r r;
+    for (int j = 0; j < 3; ++j) {
+        lanes::D2 acc = lanes::splat(0);
+        for (int i = 0; i < 3; ++i) acc += p.RR[j][i] * lanes::D2{s1[i], -s2[i]};
+        r[j] = lanes::sum(acc);
+    }
+    return r;
+}
 
 // Support points along u1 and u2, shape frames, from the centres [length].
 inline void supportPoints(const OverlapPoint& pt, Vector3r& s1, Vector3r& s2) {
@@ -98,20 +106,28 @@ inline void turnBack(const lanes::D2 (&RR)[3][3], Real x, Real y, Real z, lanes:
     const lanes::D2 X = lanes::splat(x), Y = lanes::splat(y), Z = lanes::splat(z);
     for (int i = 0; i < 3; ++i) out[i] = RR[0][i] * X + RR[1][i] * Y + RR[2][i] * Z;
 }
+// Which components of both lanes are > 0, as one integer: compared, not decoded.
+inline int octantKey(lanes::M2 m0, lanes::M2 m1, lanes::M2 m2) {
+#if defined(__SSE2__)
+    return _mm_movemask_pd((__m128d)m0) | (_mm_movemask_pd((__m128d)m1) << 2) | (_mm_movemask_pd((__m128d)m2) << 4);
+#else
+    return int(m0[0] & 1) | int(m0[1] & 2) | int(m1[0] & 4) | int(m1[1] & 8) | int(m2[0] & 16) | int(m2[1] & 32);
+#endif
+}
+inline int octantKey(const lanes::D2* v) {
+    const lanes::D2 zero = lanes::splat(0);
+    return octantKey(v[0] > zero, v[1] > zero, v[2] > zero);
+}
 // Same rule as PolyEllipsoid::octantAxes: > 0 picks the + semi-axis, anything else the - one. Masks,
 // not branches: the signs are random from pair to pair and mispredictions cost more than the rest of
-// an evaluation. Returns the octant indices of both lanes (bit k set for component k <= 0).
-inline void octants(const OverlapProblem& p, const lanes::D2* v, lanes::D2* D, int& oct1, int& oct2) {
+// an evaluation.
+inline int octants(const OverlapProblem& p, const lanes::D2* v, lanes::D2* D) {
     const lanes::D2 zero = lanes::splat(0);
     const lanes::M2 m0 = v[0] > zero, m1 = v[1] > zero, m2 = v[2] > zero;
     D[0] = lanes::select(m0, p.Ap[0], p.Am[0]);
     D[1] = lanes::select(m1, p.Ap[1], p.Am[1]);
     D[2] = lanes::select(m2, p.Ap[2], p.Am[2]);
-    oct1 = int(m0[0] + 1) | (int(m1[0] + 1) << 1) | (int(m2[0] + 1) << 2);
-    oct2 = int(m0[1] + 1) | (int(m1[1] + 1) << 1) | (int(m2[1] + 1) << 2);
-}
-inline int octantIndex(Real x, Real y, Real z) {
-    return int(!(x > 0)) | (int(!(y > 0)) << 1) | (int(!(z > 0)) << 2);
+    return octantKey(m0, m1, m2);
 }
 } // namespace detail
 
@@ -125,14 +141,19 @@ struct RawOverlap {
     Real gm;        // |m| g
 };
 
-inline void evaluateRaw(const OverlapProblem& p, const Vector3r& m, OverlapPoint& pt, RawOverlap& raw) {
-    detail::turnBack(p.RR, m[0], m[1], m[2], raw.v);
-    detail::octants(p, raw.v, pt.D, pt.oct1, pt.oct2);
+// The second half of evaluateRaw, once raw.v holds m in the lanes' frames.
+inline void evaluateRawTurned(const OverlapProblem& p, const Vector3r& m, OverlapPoint& pt, RawOverlap& raw) {
+    pt.octs = detail::octants(p, raw.v, pt.D);
     // h = |D u| = sqrt(u^T D^2 u), s = D^2 u / h.
     for (int k = 0; k < 3; ++k) pt.sig[k] = pt.D[k] * raw.v[k];
     raw.q = pt.sig[0] * raw.v[0] + pt.sig[1] * raw.v[1] + pt.sig[2] * raw.v[2];
     raw.hm = lanes::sqrt(raw.q);
     raw.gm = lanes::sum(raw.hm) - (m[0] * p.d[0] + m[1] * p.d[1] + m[2] * p.d[2]);
+}
+
+inline void evaluateRaw(const OverlapProblem& p, const Vector3r& m, OverlapPoint& pt, RawOverlap& raw) {
+    detail::turnBack(p.RR, m[0], m[1], m[2], raw.v);
+    evaluateRawTurned(p, m, pt, raw);
 }
 
 inline void finishOverlap(const Vector3r& m, Real mm, const RawOverlap& raw, OverlapPoint& pt) {
@@ -201,7 +222,10 @@ inline void tangentModel(const OverlapProblem& p, const OverlapPoint& pt, Tangen
     // products; body 2's lane holds -R2^T t, so there a2 = -(u2 x a1) (u2 = -R2^T n).
     D2* a1 = tm.a1;
     D2* a2 = tm.a2;
-    detail::turnBack(p.RR, t[0], t[1], t[2], a1);
+    // R^T t with one component of t zero: two columns of the product.
+    const int j0 = t[2] == 0 ? 0 : 1;
+    const D2 T0 = lanes::splat(t[j0]), T1 = lanes::splat(t[j0 + 1]);
+    for (int i = 0; i < 3; ++i) a1[i] = p.RR[j0][i] * T0 + p.RR[j0 + 1][i] * T1;
     const D2* u = pt.u;
     const D2 sgn{1, -1};
     a2[0] = (u[1] * a1[2] - u[2] * a1[1]) * sgn;

@@ -17,11 +17,17 @@ constexpr int maxBacktracks = 40;
 OverlapStatus signStatus(Real g) { return g > 0 ? OverlapStatus::Overlap : OverlapStatus::Separated; }
 
 // c n + z0 t1 + z1 t2 (unnormalised: evaluateOverlap normalises; |.|^2 is known for the orthogonal basis).
+// The lanes' frame directions follow from the same combination of n's and the basis' (known), so no
+// rotation is formed.
 void retract(const OverlapProblem& p, const OverlapPoint& at, const TangentModel& tm, Real c, Real z0, Real z1,
              OverlapPoint& out) {
     const Vector3r m(c * at.n[0] + z0 * tm.t1[0] + z1 * tm.t2[0], c * at.n[1] + z0 * tm.t1[1] + z1 * tm.t2[1],
                      c * at.n[2] + z0 * tm.t1[2] + z1 * tm.t2[2]);
-    evaluateOverlap(p, m, out, c * c + tm.rho * (z0 * z0 + z1 * z1));
+    RawOverlap raw;
+    const lanes::D2 C = lanes::splat(c), Z0 = lanes::splat(z0), Z1 = lanes::splat(z1);
+    for (int k = 0; k < 3; ++k) raw.v[k] = C * at.u[k] + Z0 * tm.a1[k] + Z1 * tm.a2[k];
+    evaluateRawTurned(p, m, out, raw);
+    finishOverlap(m, c * c + tm.rho * (z0 * z0 + z1 * z1), raw, out);
 }
 
 // The last step, of tangent length sqrt(xn2) within the tolerance, from the model alone: g to third
@@ -38,9 +44,7 @@ bool finishLinearly(const OverlapPoint& at, const TangentModel& tm, Real y0, Rea
         du[k] = Y0 * tm.a1[k] + Y1 * tm.a2[k]; // (R1^T dn, -R2^T dn)
         nu[k] = at.u[k] + du[k];
     }
-    if (detail::octantIndex(nu[0][0], nu[1][0], nu[2][0]) != at.oct1 ||
-        detail::octantIndex(nu[0][1], nu[1][1], nu[2][1]) != at.oct2)
-        return false;
+    if (detail::octantKey(nu) != at.octs) return false;
     const D2 sd = Y0 * tm.p1 + Y1 * tm.p2; // s . du per lane
     for (int k = 0; k < 3; ++k) {
         const D2 s = at.sig[k] * at.is;
@@ -152,7 +156,7 @@ OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const OverlapPoi
             // (det n - adj g is the step scaled by det > 0: no division before the evaluation.)
             retract(p, *cur, tm, det, -a0, -a1, *trial);
             ++r.evaluations;
-            const bool sameOctants = trial->oct1 == cur->oct1 && trial->oct2 == cur->oct2;
+            const bool sameOctants = trial->octs == cur->octs;
             accept();
             if (cur->g < 0 && prm.stopWhenSeparated) {
                 r.status = OverlapStatus::Separated;

@@ -160,5 +160,24 @@ TEST(Ig2PePeProperties, StressTwoHundredThousand) {
     EXPECT_GT(overlaps, 90000);
 }
 
+// The default cold start runs Newton once below Ig2Params::deepOverlap: extra runs from the next
+// candidates (up to all of them) must not find a deeper minimum.
+TEST(Ig2PePeProperties, OneShallowColdRunFindsTheDeepestMinimum) {
+    std::mt19937_64 rng(206);
+    Ig2Params many;
+    many.coldStarts = 13;
+    int shallow = 0;
+    for (int i = 0; i < 14000; ++i) {
+        const ShapeClass cls = static_cast<ShapeClass>(i % scenario::numShapeClasses);
+        const Config c = scenario::make(cls, scenario::logUniform(rng, 1e-9, 0.5), rng);
+        ScGeom one, all;
+        ASSERT_TRUE(solve(c, nullptr, one)) << scenario::name(cls) << " #" << i;
+        ASSERT_TRUE(solve(c, nullptr, all, many)) << scenario::name(cls) << " #" << i;
+        shallow += one.penetrationDepth <= Ig2Params{}.deepOverlap * c.scale;
+        EXPECT_NEAR(one.penetrationDepth, all.penetrationDepth, 1e-12 * c.scale) << scenario::name(cls) << " #" << i;
+    }
+    EXPECT_GT(shallow, 10000);
+}
+
 } // namespace
 } // namespace pe
