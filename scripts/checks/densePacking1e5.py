@@ -70,7 +70,7 @@ def finite(b):
 
 
 def main():
-    t0 = time.time()
+    t0, cpu0 = time.time(), time.process_time()
     mat = O.materials.append(W.FrictMat(young=YOUNG, poisson=0.3, frictionAngle=FRICTION, density=DENSITY))
     mix = kinds()
     sizes = pack.sizesFromGradation([D_MIN, D_MAX], [0, 100], n=N, density=DENSITY, seed=5)
@@ -189,9 +189,9 @@ def main():
     print('%d particles (%s), %d contacts at the start of agitation, deepest contact at step %d between %s'
           % (len(ids), ', '.join('%d %ss' % (v, k) for k, v in mixCount.items()), n0['contacts'], worst['iter'],
              ' and '.join('%d (%s)' % (i, kindOf.get(i, 'wall')) for i in (worst['pair'] or ()))))
-    print('dt %.3g s: %d deposit steps in %.0f s, %d agitated steps (%.3g s, %.1f wall cycles) in %.0f s (%.1f us per particle-step), total %.0f s'
+    print('dt %.3g s: %d deposit steps in %.0f s, %d agitated steps (%.3g s, %.1f wall cycles) in %.0f s (%.1f us per particle-step), total %.0f s, CPU time %.0f s'
           % (O.dt, depositSteps, seconds['deposit'], STEPS, STEPS * O.dt, STEPS * O.dt * SHEAR_FREQUENCY, seconds['agitated'],
-             1e6 * seconds['agitated'] / STEPS / len(ids), time.time() - t0))
+             1e6 * seconds['agitated'] / STEPS / len(ids), time.time() - t0, time.process_time() - cpu0))
     ok = all(r[3] for r in rows)
     print('densePacking1e5: %s' % ('passed' if ok else 'FAILED'))
     sys.exit(0 if ok else 1)
