@@ -35,24 +35,6 @@ bool sphereSphere(Real r1, Real r2, const Pose& p1, const Pose& p2, const Vector
     return true;
 }
 
-// Eigen's Quaternion::toRotationMatrix, on scalars (q unit).
-void rotationMatrix(const Eigen::Quaterniond& q, Matrix3r& R) {
-    const Real w = q.w(), x = q.x(), y = q.y(), z = q.z();
-    const Real tx = 2 * x, ty = 2 * y, tz = 2 * z;
-    const Real twx = tx * w, twy = ty * w, twz = tz * w;
-    const Real txx = tx * x, txy = ty * x, txz = tz * x;
-    const Real tyy = ty * y, tyz = tz * y, tzz = tz * z;
-    R(0, 0) = 1 - (tyy + tzz);
-    R(0, 1) = txy - twz;
-    R(0, 2) = txz + twy;
-    R(1, 0) = txy + twz;
-    R(1, 1) = 1 - (txx + tzz);
-    R(1, 2) = tyz - twx;
-    R(2, 0) = txz - twy;
-    R(2, 1) = tyz + twx;
-    R(2, 2) = 1 - (txx + tyy);
-}
-
 void curvatureRadii(const PolyEllipsoid& s, const Vector3r& x, Real* radii) {
     const auto c = s.curvatures(x);
     radii[0] = 1 / c.k1;
@@ -79,11 +61,8 @@ bool Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom::go(const PolyEllipsoid& s1, const P
         return false;
     }
 
-    Matrix3r R1, R2;
-    rotationMatrix(p1.ori, R1);
-    rotationMatrix(p2.ori, R2);
     OverlapProblem pb;
-    pb.set(s1, s2, R1, R2, dG);
+    pb.set(s1, s2, p1.ori, p2.ori, dG);
     const Real scale = std::min(s1.minSemiAxis(), s2.minSemiAxis());
     const OverlapMinimiserParams mp{prm.tolerance * scale, prm.maxIterations, true};
 
@@ -127,10 +106,11 @@ bool Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom::go(const PolyEllipsoid& s1, const P
         const Real dn = dG.norm();
         if (dn > 0) cand[nc++] = dG / dn;
         for (int i = 0; i < 3; ++i) {
-            cand[nc++] = R1.col(i);
-            cand[nc++] = -R1.col(i);
-            cand[nc++] = R2.col(i);
-            cand[nc++] = -R2.col(i);
+            const Vector3r e1 = pb.axis(0, i), e2 = pb.axis(1, i);
+            cand[nc++] = e1;
+            cand[nc++] = -e1;
+            cand[nc++] = e2;
+            cand[nc++] = -e2;
         }
         Real val[maxCand];
         for (int k = 0; k < nc; ++k) {

@@ -50,18 +50,40 @@ struct OverlapProblem {
     lanes::D2 RR[3][3];     // (R1(j, i), -R2(j, i)) at [j][i]; R shape frame -> global
     Vector3r d;             // c2 - c1, global [length]
 
-    void set(const PolyEllipsoid& s1, const PolyEllipsoid& s2, const Matrix3r& rot1, const Matrix3r& rot2,
-             const Vector3r& offset) {
+    // From both orientations (unit quaternions, shape frame -> global): Eigen's toRotationMatrix
+    // formula, for both bodies at once.
+    void set(const PolyEllipsoid& s1, const PolyEllipsoid& s2, const Eigen::Quaterniond& q1,
+             const Eigen::Quaterniond& q2, const Vector3r& offset) {
+        using lanes::D2;
         shape1 = &s1;
         shape2 = &s2;
         const auto &a = s1.semiAxes(), &b = s2.semiAxes();
         for (int i = 0; i < 3; ++i) {
-            Ap[i] = lanes::D2{a[2 * i] * a[2 * i], b[2 * i] * b[2 * i]};
-            Am[i] = lanes::D2{a[2 * i + 1] * a[2 * i + 1], b[2 * i + 1] * b[2 * i + 1]};
+            const D2 p{a[2 * i], b[2 * i]}, m{a[2 * i + 1], b[2 * i + 1]};
+            Ap[i] = p * p;
+            Am[i] = m * m;
         }
-        for (int j = 0; j < 3; ++j)
-            for (int i = 0; i < 3; ++i) RR[j][i] = lanes::D2{rot1(j, i), -rot2(j, i)};
+        const D2 w{q1.w(), q2.w()}, x{q1.x(), q2.x()}, y{q1.y(), q2.y()}, z{q1.z(), q2.z()};
+        const D2 tx = x + x, ty = y + y, tz = z + z;
+        const D2 twx = tx * w, twy = ty * w, twz = tz * w;
+        const D2 txx = tx * x, txy = ty * x, txz = tz * x;
+        const D2 tyy = ty * y, tyz = tz * y, tzz = tz * z;
+        const D2 one = lanes::splat(1), sgn{1, -1};
+        RR[0][0] = (one - (tyy + tzz)) * sgn;
+        RR[0][1] = (txy - twz) * sgn;
+        RR[0][2] = (txz + twy) * sgn;
+        RR[1][0] = (txy + twz) * sgn;
+        RR[1][1] = (one - (txx + tzz)) * sgn;
+        RR[1][2] = (tyz - twx) * sgn;
+        RR[2][0] = (txz - twy) * sgn;
+        RR[2][1] = (tyz + twx) * sgn;
+        RR[2][2] = (one - (txx + tyy)) * sgn;
         d = offset;
+    }
+    // Column i of R1 (lane 0) or of R2 (lane 1): shape axis i in global coordinates.
+    Vector3r axis(int lane, int i) const {
+        const Real s = lane ? -1 : 1;
+        return Vector3r(s * RR[0][i][lane], s * RR[1][i][lane], s * RR[2][i][lane]);
     }
 };
 
