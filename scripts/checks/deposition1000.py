@@ -4,9 +4,9 @@ wall, and the vertical reactions on the walls equal the total weight to 0.1 %.
 
 The sample: pebbles (pack.ShapeLibrary.pebbles) of equivalent diameters 4 to 6 mm, placed without
 overlap by pack.randomPacking in the box at a solid fraction of 0.3, so they fall about half the box
-height. Young's modulus 2e6 Pa keeps the static overlaps near 1e-3 of a particle (the deepest contact
-seen at the read-outs is printed, over the least semi-axis of the thinner particle), for a time step
-0.5 criticalTimeStep() ~ 1e-5 s; damping 0.5.
+height. Young's modulus 2e6 Pa keeps the contacts' depths below 1 % of the thinner particle's least
+semi-axis at rest and a few % during the fall (both printed), for a time step 0.5 criticalTimeStep()
+~ 1e-5 s; damping 0.5.
 
 The reaction: the sum of the z components of O.forces.f over the six walls (the friction forces on
 the side walls carry weight too), read after a step, when it holds that step's contact forces. It is
