@@ -68,6 +68,11 @@ bool Ig2_Box_PolyEllipsoid_ScGeom::go(const Box& box, const PolyEllipsoid& shape
     auto exactFace = [&](Vector3r& w, const Vector3r& signs) {
         if (signs[faceAxis] == faceSign) w[faceAxis] = faceBest;
     };
+    // A second bound from the particle's support point along the cone's central normal n_c (box
+    // frame): one point is loose for normals far from where it is deepest (a thin box: the point
+    // deepest through the top face lies below the bottom face's plane), the central one is tight
+    // across the cone. Either bound is valid, so the larger is taken.
+    auto centralPoint = [&](const Vector3r& nc) { return Vector3r(y + M.transpose() * shape.support(-(M * nc))); };
     bool converged = true;
     int iterations = 0;
 
@@ -86,6 +91,14 @@ bool Ig2_Box_PolyEllipsoid_ScGeom::go(const Box& box, const PolyEllipsoid& shape
                 exactFace(w, signs);
                 const bool mask[3] = {k != 0, k != 1, k != 2};
                 if (coneMin(w, mask) >= best) continue;
+                {
+                    const Vector3r zc = centralPoint(signs.normalized());
+                    Vector3r wc;
+                    wc[k] = 0;
+                    wc[j] = E[j] - sj * zc[j];
+                    wc[l] = E[l] - sl * zc[l];
+                    if (coneMin(wc, mask) >= best) continue;
+                }
                 Vector3r p = Vector3r::Zero();
                 p[j] = sj * E[j];
                 p[l] = sl * E[l];
@@ -108,6 +121,7 @@ bool Ig2_Box_PolyEllipsoid_ScGeom::go(const Box& box, const PolyEllipsoid& shape
         exactFace(w, sg);
         const bool mask[3] = {true, true, true};
         if (coneMin(w, mask) >= best) continue;
+        if (coneMin(Vector3r(E - sg.cwiseProduct(centralPoint(sg.normalized()))), mask) >= best) continue;
         const Vector3r p = sg.cwiseProduct(E);
         const Vector3r x = M * (p - y);
         // The cone sigma_i n.a_i >= 0 in the shape frame: c_i.m >= 0, c_i = -sigma_i M col i.

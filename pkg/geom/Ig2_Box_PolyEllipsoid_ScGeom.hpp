@@ -10,7 +10,8 @@
 //   - for each of the 8 corners, the minimum over the corner's normal octant (support gap of the
 //     corner point: Newton kept inside the octant, from the least of a grid of 15 starts).
 // Edges and corners whose cone cannot beat the best face are skipped, by the lower bound
-// g(n) >= n.(p - q) valid for any point q of the particle (q = the best face's deepest point).
+// g(n) >= n.(p - q) valid for any point q of the particle (q = the best face's deepest point, and
+// the support point along the cone's central normal; the larger bound counts).
 // Failure mode: an edge or corner buried deep in the particle (deeper than about its local radius
 // of curvature) can make the gap multi-modal on its cone and a narrow basin may be missed; the
 // random tests (depth up to the particle's size) found none; shallow contacts are exact to rounding.

@@ -116,6 +116,18 @@ SupportGap minimizeSupportGap(const PolyEllipsoid& shape, const Vector3r& x, con
                 r.converged = true;
                 break;
             }
+            // The boundary point itself, if lower: the next Newton step from there either leaves the
+            // cone again (its minimum is on the boundary: done, at once instead of after halving the
+            // distance some twenty times) or turns back inside towards an interior minimum.
+            {
+                const Vector3r mb = (m + aMax * v).normalized();
+                const Eval eb = eval(shape, mb, x);
+                if (eb.phi < e.phi) {
+                    m = mb;
+                    e = eb;
+                    continue;
+                }
+            }
             // Otherwise go half way to the boundary and look again: a Newton step from afar can
             // overshoot an interior minimum that lies near the boundary.
             v *= 0.5 * aMax;

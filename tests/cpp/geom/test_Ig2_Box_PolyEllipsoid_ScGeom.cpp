@@ -256,3 +256,24 @@ TEST(Ig2_Box_PolyEllipsoid_ScGeom, ExtremeShapesOnEdgesAndCorners) {
     EXPECT_EQ(failures, 0);
     EXPECT_GT(n, 100);
 }
+
+// aabbWalls(thickness=0) makes boxes of zero thickness: a particle on the middle of one must be a
+// closed-form face contact, every edge and corner pruned (the bound of the deepest point alone does
+// not prune them: that point lies beyond the opposite face's plane). Before that prune the functor
+// ran all twelve edges and eight corners: ten times the cost.
+TEST(Ig2_Box_PolyEllipsoid_ScGeom, FaceContactOnAZeroThicknessBoxPrunesEdgesAndCorners) {
+    std::mt19937_64 rng(21);
+    const Box b{Vector3r(0.5, 0.5, 0), Vector3r(0.5, 0.5, 0), Eigen::Quaterniond::Identity()};
+    for (int k = 0; k < 200; ++k) {
+        const PolyEllipsoid s = scaled(test::randomShape(rng, 0.3, 1.0), 0.02);
+        const Pose p = pose(Vector3r(0.5, 0.5, 0), test::randomRotation(rng));
+        Pose q = p;
+        q.centre.z() = s.supportFunction(p.ori.conjugate() * Vector3r(0, 0, -1)) - 1e-3;  // 1e-3 deep
+        q.centroid = q.centre;
+        ScGeom g;
+        ASSERT_TRUE(Ig2_Box_PolyEllipsoid_ScGeom::go(b, s, q, g));
+        EXPECT_NEAR(g.penetrationDepth, 1e-3, 1e-15);
+        EXPECT_NEAR(g.normal.z(), 1, 1e-14);  // rounding of the rotation matrices
+        EXPECT_EQ(g.iterations, 0) << k;
+    }
+}

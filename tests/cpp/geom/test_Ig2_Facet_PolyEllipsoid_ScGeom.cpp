@@ -330,3 +330,30 @@ TEST(Ig2_Facet_PolyEllipsoid_ScGeom, RidgeAndValley) {
     const MeshResult v = meshContact(valley, ball, pose(Vector3r(0, 0.1, 0.1 / std::cos(t) - 0.005), q));
     EXPECT_EQ(v.count, 2);
 }
+
+// A particle over the middle of an edge: its vertices' cones hold no interior minimum, and the
+// search must find that out at once (it used to creep to the cone's boundary in ~25 halvings per
+// vertex, ten times the cost of the edge itself).
+TEST(Ig2_Facet_PolyEllipsoid_ScGeom, EdgeContactFindsVertexConesEmptyQuickly) {
+    std::mt19937_64 rng(22);
+    const Facet f{{Vector3r(0, 0, 0), Vector3r(4, 0, 0), Vector3r(2, 3.5, 0)}, 0.1};
+    int worst = 0;
+    for (int k = 0; k < 200; ++k) {
+        const PolyEllipsoid s = test::randomShape(rng, 0.5, 1.0);
+        const Pose p0 = pose(Vector3r::Zero(), test::randomRotation(rng));
+        // over the edge v0-v1 (y = 0), outside the triangle, 0.05 deep below the swept surface
+        Pose p = p0;
+        p.centre = Vector3r(2, -0.5 * s.minSemiAxis(), 0.1 - 0.05 + s.supportFunction(p.ori.conjugate() * Vector3r(0, 0, -1)));
+        p.centroid = p.centre;
+        ScGeom g;
+        FacetFeature feat;
+        if (!Ig2_Facet_PolyEllipsoid_ScGeom::go(f, Vector3r::Zero(), s, p, g, &feat)) continue;
+        EXPECT_TRUE(g.converged);
+        const auto dirs = fibonacciSphere(4000);
+        Real gMin = INFINITY;
+        for (const Vector3r& n : dirs) gMin = std::min(gMin, overlap(f, s, p, n));
+        EXPECT_LE(g.penetrationDepth, gMin + 1e-12) << k;  // a global minimum: no sampled normal below it
+        worst = std::max(worst, g.iterations);
+    }
+    EXPECT_LE(worst, 40);
+}
