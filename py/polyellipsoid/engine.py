@@ -110,6 +110,10 @@ class _Handle:
             sh = b.shape
             if b.id in membraneNodes:
                 slotOf[b.id] = core.addNode(b.id, b.state.mass)
+            elif isinstance(sh, wrapper.GridConnection):
+                # A Sphere subclass in YADE, but a cylinder: not supported on its own; as an edge
+                # of PFacets it is part of their swept surface already.
+                continue
             elif s is not None:
                 core.addPolyEllipsoid(b.id, s, _material(core, mats, b.material, what), b.state.mass)
             elif isinstance(sh, wrapper.Sphere):

@@ -84,15 +84,24 @@ class Membrane:
         return sum(r) / len(r) - 0.5 * self.thickness
 
     def lateralArea(self):
-        """Area of the inner surface [m^2]: the node surface scaled by the inner radius over the
-        node radius (exact for a cylinder)."""
+        """Area of the inner surface projected on the cylinder [m^2]: sum over the triangles of their
+        outward area vectors dotted with the radial direction, scaled by the inner radius over the
+        node radius. A wrinkled membrane has more surface than that, but a uniform pressure (and the
+        stress on the sample) acts through the projection only.
+
+        >>> A = m.lateralArea()
+        """
         O = wrapper.Omega()
         a = 0.
         for t in self.triangles:
             p = [O.bodies[i].state.pos for i in t]
-            a += 0.5 * (p[1] - p[0]).cross(p[2] - p[0]).norm()
+            av = 0.5 * (p[1] - p[0]).cross(p[2] - p[0])
+            cx, cy = self._radial((p[0] + p[1] + p[2]) / 3.)
+            r = math.hypot(cx, cy)
+            if r > 0:
+                a += (av[0] * cx + av[1] * cy) / r
         rn = self.innerRadius() + 0.5 * self.thickness
-        return a * (rn - 0.5 * self.thickness) / rn
+        return abs(a) * (rn - 0.5 * self.thickness) / rn
 
     def volume(self):
         """Volume inside the membrane's inner surface between its end rings [m^3].
@@ -135,6 +144,25 @@ class Membrane:
             if r > 0:
                 total -= (f[0] * rx + f[1] * ry) / r  # force on the particle points inward
         return total / self.lateralArea()
+
+    def writeVtk(self, path):
+        """Write the membrane's PFacet triangles (node centres) as ParaView-readable legacy VTK, with
+        cell data 'pfacet' (O.bodies id) and 'radius' (the triangle centroid's distance from the
+        axis) [m]. Written to a temporary name and renamed. Returns path.
+
+        >>> m.writeVtk('out/membrane-0001.vtk')
+        """
+        from . import vtk
+        O = wrapper.Omega()
+        index = {n: k for k, n in enumerate(self.nodes)}
+        pts = [O.bodies[n].state.pos for n in self.nodes]
+        cells = [tuple(index[n] for n in t) for t in self.triangles]
+        radius = []
+        for t in self.triangles:
+            c = sum((pts[index[n]] for n in t), Vector3(0, 0, 0)) / 3.
+            radius.append(math.hypot(*self._radial(c)))
+        return vtk._writePolyData(path, pts, cells, {'pfacet': list(self.pfacets), 'radius': radius},
+                                  title='poly-ellipsoid membrane')
 
     def outside(self, particleIds, zBottom, zTop):
         """(radially, axially): how many of the particles have their centroid beyond the membrane's

@@ -1,0 +1,425 @@
+"""Triaxial test of poly-ellipsoid pebbles in a flexible membrane between two platens: the paper's
+set-up (Peters et al. 2009, 1,700 pebbles there), monotonic or cyclic.
+
+Stages:
+  compaction     a loose random packing inside the membrane, held rigid, is shrunk homothetically
+                 (membrane nodes and both platens moved towards the centre) at low friction
+                 (compactionFriction) until the mean boundary stress reaches sigma3;
+  consolidation  the membrane is released: the pressure sigma3 acts on every PFacet along its
+                 inward normal (the engine applies it in compiled code), the top platen is servoed
+                 to sigma3, until both platens and the membrane average are within consolidationTol;
+  cyclic         (loading='cyclic') friction set to ``friction``, the deviator q cycled by the top
+                 platen between cycleLow * sigma3 and cycleHigh * sigma3, ``cycles`` times;
+  shear          friction set, the top platen pressed down at strainRate to axialStrain.
+The membrane (YADE gridpfacet: GridNodes, GridConnections, PFacets, polyellipsoid.membrane) keeps
+its own elasticity through YADE's cohesive node links in YADE's InteractionLoop; its end rings move
+with the platens axially and follow the sample radially. Platens are YADE Walls.
+
+Run:  yade -n -x scripts/triaxialMembrane.py                          (defaults: 300 pebbles)
+      /usr/bin/python3 scripts/triaxialMembrane.py loading="'cyclic'"
+      /usr/bin/python3 scripts/triaxialMembrane.py nParticles=1700      (the paper's size)
+      yade-batch scripts/triaxialMembrane.table scripts/triaxialMembrane.py
+
+Output in outDir: loading.csv (flushed line by line; also in yade.plot), loading.png, particles.vtk,
+contacts.vtk, membrane.vtk (and numbered snapshots every vtkEvery records), summary.txt.
+Signs in the output: compression positive (stresses [Pa], strains [-]).
+"""
+import math
+import os
+import sys
+import time
+
+# One OpenMP thread unless asked (see scripts/triaxialWalls.py).
+os.environ.setdefault('OMP_NUM_THREADS', '1')
+HERE = os.path.dirname(os.path.abspath(sys._getframe().f_code.co_filename))
+sys.path.insert(0, os.path.join(HERE, '..', 'py'))
+import polyellipsoid as pe  # noqa: E402  (imports YADE)
+from polyellipsoid import membrane, pack, triaxial, triaxrun, vtk  # noqa: E402
+from yade import wrapper, utils  # noqa: E402
+from yade.minieigenHP import Vector3  # noqa: E402
+
+SCRIPT = 'triaxialMembrane'
+P = triaxrun.params(
+    SCRIPT,
+    nParticles=300,          # number of pebbles [-]
+    sigma3=100e3,            # confining pressure [Pa]
+    loading='monotonic',     # 'monotonic' or 'cyclic' (cycles, then monotonic to axialStrain)
+    strainRate=5.0,          # axial strain rate of the top platen [1/s]
+    axialStrain=0.2,         # stop at this axial strain [-]
+    cycles=3,                # deviator cycles (loading='cyclic') [-]
+    cycleLow=0.2,            # q bounds of the cycles, as multiples of sigma3 [-]
+    cycleHigh=1.2,
+    friction=30.,            # interparticle friction angle in shear [deg]
+    compactionFriction=5.,   # interparticle friction angle in compaction and consolidation [deg]
+    young=1e8,               # particle Young's modulus (contact kn = young * r) [Pa]
+    density=2650.,           # solid density [kg/m^3]
+    dMin=3e-3, dMax=6e-3,    # gradation: equivalent diameters from dMin to dMax [m], log-uniform by mass
+    shapeSpread=0.2,         # log-normal spread of the pebble semi-axes [-]
+    spheres=0,               # 1: volume-equivalent spheres instead of pebbles
+    solidFraction0=0.22,     # solid fraction of the initial loose packing in the membrane [-]
+    aspect=2.0,              # sample height over diameter [-]
+    compactionRate=20.,      # largest linear strain rate of the homothetic compaction [1/s]
+    # Membrane Young's modulus times thickness [N/m]. Latex 0.3 mm thick is ~400 N/m on a lab sample
+    # of ~35 mm radius; its effect on the confinement goes as stiffness / radius, so on these
+    # ~10 mm samples the same effect needs ~100.
+    membraneStiffness=100.,
+    membraneThickness=0.1,   # membrane thickness as a fraction of dMin [-]
+    membraneSegment=0.75,    # membrane mesh size (triangle side) as a fraction of the median size [-]
+    membraneFriction=0.,     # friction angle between pebbles and membrane [deg]
+    damping=0.3,             # NewtonIntegrator damping [-]
+    dtFactor=0.5,            # O.dt = dtFactor * the smaller of the pebbles' and membrane nodes' [-]
+    consolidationTol=0.01,   # consolidation ends when platens and membrane are within this of sigma3 [-]
+    unbalancedTol=0.02,      # ... and the unbalanced force is below this [-]
+    seed=1,
+    outDir='triaxialMembrane-out',
+    overwrite=0,
+    maxSteps=600000,
+    threads=1,               # OpenMP threads of the engine [-]
+    recordEvery=200,         # steps between CSV lines [-]
+    vtkEvery=0,              # records between VTK snapshots, 0 = at the end of each stage only [-]
+    progressSeconds=10.,     # wall-clock seconds between progress lines [s]
+)
+if P.loading not in ('monotonic', 'cyclic'):
+    sys.exit("%s: loading = %r must be 'monotonic' or 'cyclic'" % (SCRIPT, P.loading))
+if not 0 <= P.cycleLow < P.cycleHigh:
+    sys.exit('%s: need 0 <= cycleLow < cycleHigh (got %r, %r)' % (SCRIPT, P.cycleLow, P.cycleHigh))
+
+O = wrapper.Omega()
+t0 = time.time()
+COLUMNS = ['time', 'iter', 'stage', 'axialStrain', 'volumetricStrain', 'sigma1', 'sigma3', 'p', 'q', 'qOverP',
+           'porosity', 'coordination', 'unbalanced', 'sigmaTop', 'sigmaBottom', 'sigmaMembrane',
+           'loveWeberAxial', 'loveWeberRadial', 'radius', 'height', 'escaped']
+try:
+    rec = triaxrun.Recorder(P.outDir, COLUMNS, P.overwrite, scriptName=SCRIPT)
+except triaxrun.OutDirInUse as e:
+    sys.exit(str(e))
+prog = triaxrun.Progress(SCRIPT, P.progressSeconds, start=t0)
+
+# --- sample and membrane ------------------------------------------------------------------------
+grains = wrapper.FrictMat(young=P.young, poisson=0.3, frictionAngle=math.radians(P.compactionFriction),
+                          density=P.density, label='grains')
+platenMat = wrapper.FrictMat(young=P.young, poisson=0.3, frictionAngle=0., density=0., label='platens')
+sheetMat = wrapper.FrictMat(young=P.young, poisson=0.3, frictionAngle=math.radians(P.membraneFriction),
+                            density=0., label='membrane')
+for m in (grains, platenMat, sheetMat):
+    O.materials.append(m)
+
+if int(P.spheres):
+    library = [pe.PolyEllipsoid((1.,) * 6)]
+else:
+    library = pack.ShapeLibrary.pebbles(300, spread=P.shapeSpread, seed=P.seed)
+sizes = pack.sizesFromGradation([P.dMin, P.dMax], [0, 100], n=int(P.nParticles), density=P.density, seed=P.seed)
+solidVolume = sum(math.pi / 6 * d ** 3 for d in sizes)
+R0 = (solidVolume / P.solidFraction0 / (2 * math.pi * P.aspect)) ** (1. / 3)
+H0 = 2 * P.aspect * R0
+d50 = sorted(sizes)[len(sizes) // 2]
+
+# The membrane's node links are YADE interactions: the InteractionLoop must be there when they are made.
+ig2, ip2, law2 = membrane.MEMBRANE_FUNCTORS()
+peEngine = pe.Engine(threads=int(P.threads))
+newton = wrapper.NewtonIntegrator(damping=P.damping)
+O.engines = [wrapper.ForceResetter(), wrapper.InteractionLoop(ig2, ip2, law2), peEngine, newton]
+
+thickness = P.membraneThickness * P.dMin
+nCirc = max(12, int(round(2 * math.pi * R0 / (P.membraneSegment * d50))))
+nodeMass = P.density * math.pi / 6 * P.dMin ** 3  # a smallest pebble's: the nodes do not limit dt
+mem = membrane.cylindricalMembrane((0, 0, 0), R0, H0, nCirc, thickness, P.membraneStiffness, nodeMass, sheetMat)
+bottom = O.bodies.append(utils.wall(0., axis=2, sense=1, material=platenMat))
+top = O.bodies.append(utils.wall(H0, axis=2, sense=-1, material=platenMat))
+grainIds = O.bodies.append(pack.randomPacking(library, sizes, ((-R0, -R0, 0), (R0, R0, H0)), seed=P.seed,
+                                              material=grains, cylinder=(0., 0., R0)))
+ringNodes = set(mem.rings[0]) | set(mem.rings[-1])
+
+kContact = P.young * 0.5 * d50  # a pebble-membrane contact, about (Ip2_FrictMat: kn = young * r)
+O.dt = P.dtFactor * min(pe.criticalTimeStep(), math.sqrt(nodeMass / kContact))
+
+
+# --- measurements -------------------------------------------------------------------------------
+def platenStresses():
+    """(top, bottom) axial stresses [Pa], compression positive: the platen forces over the area
+    the clamped membrane rings enclose."""
+    R = ringRadius()
+    A = math.pi * R * R
+    # O.forces holds the force on each platen: the sample pushes the top one up, the bottom one down
+    return O.forces.f(top)[2] / A, -O.forces.f(bottom)[2] / A
+
+
+def ringRadius():
+    O_ = O
+    r = [math.hypot(O_.bodies[i].state.pos[0], O_.bodies[i].state.pos[1]) for i in mem.rings[0]]
+    return sum(r) / len(r) - 0.5 * thickness
+
+
+def sampleHeight():
+    return O.bodies[top].state.pos[2] - O.bodies[bottom].state.pos[2]
+
+
+def measure():
+    """Everything a record holds, from one contact list."""
+    c = pe.engine.handle().core.contacts()
+    sTop, sBottom = platenStresses()
+    V = mem.volume()
+    H = sampleHeight()
+    sMem = mem.contactStress(c)
+    # sigma1 over the mean cross-section V / H (the usual area correction)
+    s1 = 0.5 * (sTop + sBottom) * math.pi * ringRadius() ** 2 / (V / H)
+    lw = pe.stress(V)
+    ref = S['ref']
+    ea = 1 - H / ref[0]
+    ev = 1 - V / ref[1]
+    pp, q, eta = triaxial.invariants(s1, P.sigma3)
+    esc = mem.outside(grainIds, O.bodies[bottom].state.pos[2], O.bodies[top].state.pos[2])
+    return dict(time=O.time, iter=O.iter, stage=S['stage'], axialStrain=ea, volumetricStrain=ev, sigma1=s1,
+                sigma3=P.sigma3, p=pp, q=q, qOverP=eta, porosity=1 - solidVolume / V,
+                coordination=triaxial.coordinationNumber(c, grainIds), unbalanced=pe.unbalancedForce(),
+                sigmaTop=sTop, sigmaBottom=sBottom, sigmaMembrane=sMem, loveWeberAxial=-lw[2, 2],
+                loveWeberRadial=-0.5 * (lw[0, 0] + lw[1, 1]), radius=mem.innerRadius(), height=H,
+                escaped=esc[0] + esc[1])
+
+
+def record():
+    if S.get('lastRecord') == O.iter:
+        return S['last']
+    S['lastRecord'] = O.iter
+    m = measure()
+    S['last'] = m
+    S['maxEscaped'] = max(S['maxEscaped'], m['escaped'])
+    rec.row(m)
+    S['records'] += 1
+    if P.vtkEvery and S['records'] % int(P.vtkEvery) == 0:
+        snapshot('%04d' % (S['records'] // int(P.vtkEvery)))
+    return m
+
+
+def snapshot(tag=''):
+    suffix = '-' + tag if tag else ''
+    vtk.writeSurfaces(os.path.join(P.outDir, 'particles%s.vtk' % suffix))
+    vtk.writeContacts(os.path.join(P.outDir, 'contacts%s.vtk' % suffix))
+    mem.writeVtk(os.path.join(P.outDir, 'membrane%s.vtk' % suffix))
+
+
+# --- kinematics ---------------------------------------------------------------------------------
+def setPlatenVelocity(v):
+    """Top platen (and the membrane's top ring, clamped to it) moves at v along z [m/s]."""
+    O.bodies[top].state.vel = Vector3(0, 0, v)
+    if S.get('topVel') != v:
+        for i in mem.rings[-1]:
+            st = O.bodies[i].state
+            st.vel = Vector3(st.vel[0], st.vel[1], v)  # radially free (blockedDOFs z only)
+        S['topVel'] = v
+
+
+def shrink(rate):
+    """Homothetic compaction: every membrane node and both platens move towards the centre of the
+    sample at the linear strain rate ``rate`` [1/s] (velocities kept for the next updates)."""
+    zc = 0.5 * (O.bodies[top].state.pos[2] + O.bodies[bottom].state.pos[2])
+    for i in mem.nodes:
+        p = O.bodies[i].state.pos
+        O.bodies[i].state.vel = Vector3(-rate * p[0], -rate * p[1], -rate * (p[2] - zc))
+    for w in (top, bottom):
+        O.bodies[w].state.vel = Vector3(0, 0, -rate * (O.bodies[w].state.pos[2] - zc))
+
+
+def releaseMembrane():
+    """End of compaction: the shrunk links become the membrane's unstressed state, the nodes are
+    free but for the clamped end rings, and the pressure acts."""
+    for i in O.interactions:
+        if i.id1 in mem.nodesSet and i.id2 in mem.nodesSet and i.isReal:
+            i.phys.unp = i.geom.penetrationDepth
+            i.phys.shearForce = Vector3(0, 0, 0)
+    for i in mem.nodes:
+        b = O.bodies[i]
+        b.state.vel = Vector3(0, 0, 0)
+        # End rings: held at the platens' heights, free to follow the sample radially (clamped
+        # rings would carry part of the pressure straight into their supports instead of the sample).
+        b.state.blockedDOFs = 'zXYZ' if i in ringNodes else 'XYZ'
+    O.bodies[bottom].state.vel = Vector3(0, 0, 0)
+    S['topVel'] = None
+    setPlatenVelocity(0.)
+    updatePressure()
+
+
+def updatePressure():
+    # The pressure acts on the triangles through the node centres, half a thickness outside the
+    # surface the pebbles touch: scaled so that the force per unit inner area is sigma3.
+    R = mem.innerRadius()
+    pe.setMembranePressure(mem.pfacets, P.sigma3 * R / (R + 0.5 * thickness))
+
+
+def measureAxialStiffness():
+    """Stiffness of the top platen against the sample [N/m]: sum of Fn / depth of its contacts."""
+    c = pe.engine.handle().core.contacts()
+    k = 0.
+    for a, fn, d in zip(c['id1'], c['normalForce'], c['penetrationDepth']):
+        if a == top and d > 0:
+            k += fn.norm() / d
+    return max(k, kContact)
+
+
+def servoTop(goal):
+    """Top platen velocity [m/s] that removes 0.3 of the axial stress error per step."""
+    if O.iter % 50 == 0 or 'kTop' not in S:
+        S['kTop'] = measureAxialStiffness()
+    sTop = platenStresses()[0]
+    R = ringRadius()
+    dF = (sTop - goal) * math.pi * R * R
+    v = 0.3 * dF / (S['kTop'] * O.dt)
+    vMax = 0.01 * H0 / (100 * O.dt)
+    setPlatenVelocity(max(-vMax, min(vMax, v)))
+
+
+# --- stages -------------------------------------------------------------------------------------
+mem.nodesSet = set(mem.nodes)
+for i in mem.nodes:
+    O.bodies[i].state.blockedDOFs = 'xyzXYZ'
+S = {'stage': 'compaction', 'done': False, 'ok': 0, 'records': 0, 'maxEscaped': 0, 'cycle': 0,
+     'ref': (H0, mem.volume()), 'stages': {}}
+prog.stage('compaction')
+
+
+def beginStage(name):
+    S['stages'][S['stage']] = dict(endIter=O.iter, endTime=time.time() - t0)
+    snapshot(S['stage'])
+    S['stage'] = name
+    prog.stage(name)
+
+
+def controller():
+    st = S['stage']
+    if st == 'compaction':
+        if O.iter % 10 == 0:
+            c = pe.engine.handle().core.contacts()
+            sTop, sBottom = platenStresses()
+            sMem = mem.contactStress(c)
+            s = min(sMem, 0.5 * (sTop + sBottom))
+            S['compactionStress'] = s
+            # full speed while loose, slowing down as the stress nears sigma3
+            rate = P.compactionRate * max(0.02, min(1., 1 - s / P.sigma3))
+            if s >= P.sigma3:
+                releaseMembrane()
+                beginStage('consolidation')
+                print('%s: compacted at step %d (radius %.5g m, height %.5g m); consolidating'
+                      % (SCRIPT, O.iter, mem.innerRadius(), sampleHeight()))
+            else:
+                shrink(rate)
+    elif st == 'consolidation':
+        servoTop(P.sigma3)
+        if O.iter % 100 == 0:
+            updatePressure()
+            m = measure()
+            errs = [m['sigmaTop'] / P.sigma3 - 1, m['sigmaBottom'] / P.sigma3 - 1, m['sigmaMembrane'] / P.sigma3 - 1]
+            S['consolidationErrors'] = errs
+            if max(abs(e) for e in errs) < P.consolidationTol and m['unbalanced'] < P.unbalancedTol:
+                S['ok'] += 1
+            else:
+                S['ok'] = 0
+            if S['ok'] >= 3:
+                startLoading(m)
+    elif st in ('cyclic', 'shear'):
+        if O.iter % 100 == 0:
+            updatePressure()
+        if st == 'cyclic' and O.iter % 10 == 0:
+            cyclicControl()
+        elif st == 'shear' and 1 - sampleHeight() / S['ref'][0] >= P.axialStrain:
+            finish()
+    if O.iter >= P.maxSteps and not S['done']:
+        print('%s: maxSteps = %d reached in stage %s' % (SCRIPT, P.maxSteps, S['stage']))
+        finish()
+    if prog.due():
+        progress()
+
+
+def startLoading(m):
+    S['consolidated'] = dict(iter=O.iter, sigmaTop=m['sigmaTop'], sigmaBottom=m['sigmaBottom'],
+                             sigmaMembrane=m['sigmaMembrane'], porosity=m['porosity'], unbalanced=m['unbalanced'],
+                             loveWeberAxial=m['loveWeberAxial'], loveWeberRadial=m['loveWeberRadial'],
+                             radius=m['radius'], height=m['height'])
+    record()
+    triaxial.setFriction(math.radians(P.friction), [grains])
+    S['ref'] = (sampleHeight(), mem.volume())
+    print('%s: consolidated at step %d: platens %.1f %.1f kPa, membrane %.1f kPa, porosity %.4f; Love-Weber '
+          'axial %.1f radial %.1f kPa' % (SCRIPT, O.iter, m['sigmaTop'] / 1e3, m['sigmaBottom'] / 1e3,
+                                        m['sigmaMembrane'] / 1e3, m['porosity'], m['loveWeberAxial'] / 1e3,
+                                        m['loveWeberRadial'] / 1e3))
+    if P.loading == 'cyclic':
+        beginStage('cyclic')
+        S['direction'] = -1
+    else:
+        beginStage('shear')
+    setPlatenVelocity(-P.strainRate * S['ref'][0])
+
+
+def cyclicControl():
+    sTop, sBottom = platenStresses()
+    q = 0.5 * (sTop + sBottom) - P.sigma3
+    if S['direction'] < 0 and q >= P.cycleHigh * P.sigma3:
+        S['direction'] = 1
+        setPlatenVelocity(P.strainRate * S['ref'][0])
+    elif S['direction'] > 0 and q <= P.cycleLow * P.sigma3:
+        S['cycle'] += 1
+        S['direction'] = -1
+        setPlatenVelocity(-P.strainRate * S['ref'][0])
+        if S['cycle'] >= int(P.cycles):
+            record()
+            beginStage('shear')
+
+
+def progress():
+    st = S['stage']
+    if st == 'compaction':
+        frac = max(0., S.get('compactionStress', 0.) / P.sigma3)
+        prog.report(frac, O.iter, 'boundary stress %.1f kPa' % (S.get('compactionStress', 0.) / 1e3), estimate=False)
+    elif st == 'consolidation':
+        e = S.get('consolidationErrors', [1, 1, 1])
+        prog.report(0., O.iter, 'errors top %.3f bottom %.3f membrane %.3f' % tuple(e), estimate=False)
+    elif st == 'cyclic':
+        prog.report(S['cycle'] / float(P.cycles), O.iter, 'cycle %d of %d' % (S['cycle'] + 1, int(P.cycles)))
+    else:
+        ea = 1 - sampleHeight() / S['ref'][0]
+        prog.report(ea / P.axialStrain, O.iter, 'axial strain %.4f' % ea)
+
+
+def finish():
+    if S['done']:
+        return
+    S['done'] = True
+    record()
+
+
+# O.step() from this thread, controller and recorder between steps (see scripts/triaxialWalls.py).
+while not S['done']:
+    O.step()
+    controller()
+    if O.iter % int(P.recordEvery) == 0 and not S['done']:
+        record()
+rec.close()
+S['stages'][S['stage']] = dict(endIter=O.iter, endTime=time.time() - t0)
+snapshot()
+
+# --- results ------------------------------------------------------------------------------------
+triaxrun.plotLoading(rec.path, os.path.join(P.outDir, 'loading.png'),
+                     'poly-ellipsoids in a membrane, %d pebbles, sigma3 = %g kPa' % (len(grainIds), P.sigma3 / 1e3))
+head = ['%s summary' % SCRIPT,
+        'particles %d, sigma3 %g Pa, loading %s, strain rate %g 1/s, friction %g deg (compaction %g deg)'
+        % (len(grainIds), P.sigma3, P.loading, P.strainRate, P.friction, P.compactionFriction),
+        'membrane: %d nodes, %d PFacets, thickness %.3g m, sheet stiffness %g N/m' % (
+            len(mem.nodes), len(mem.pfacets), thickness, P.membraneStiffness),
+        'steps %d, dt %.4g s, run time %.1f s' % (O.iter, O.dt, time.time() - t0),
+        'stages ' + ', '.join('%s to step %d (%.0f s)' % (k, v['endIter'], v['endTime']) for k, v in S['stages'].items())]
+if 'consolidated' in S:
+    c = S['consolidated']
+    head.append('consolidated at step %d: platens %.1f %.1f Pa, membrane %.1f Pa (errors %.4f %.4f %.4f), '
+                'porosity %.4f, unbalanced %.4f' % (
+                    c['iter'], c['sigmaTop'], c['sigmaBottom'], c['sigmaMembrane'], c['sigmaTop'] / P.sigma3 - 1,
+                    c['sigmaBottom'] / P.sigma3 - 1, c['sigmaMembrane'] / P.sigma3 - 1, c['porosity'], c['unbalanced']))
+    head.append('Love-Weber stress of the sample at consolidation: axial %.1f Pa (%.2f %% from the platens), '
+                'radial %.1f Pa (%.2f %% from the membrane)' % (
+                    c['loveWeberAxial'], 100 * (c['loveWeberAxial'] / (0.5 * (c['sigmaTop'] + c['sigmaBottom'])) - 1),
+                    c['loveWeberRadial'], 100 * (c['loveWeberRadial'] / c['sigmaMembrane'] - 1)))
+if P.loading == 'cyclic':
+    head.append('cycles completed %d of %d (q between %g and %g kPa)' % (
+        S['cycle'], int(P.cycles), P.cycleLow * P.sigma3 / 1e3, P.cycleHigh * P.sigma3 / 1e3))
+tail = ['particles outside the membrane or past a platen: at most %d at any record (0 required)' % S['maxEscaped'],
+        'particles in the scene %d of %d' % (sum(1 for i in grainIds if O.bodies[i] is not None), len(grainIds)),
+        'counters %s' % pe.counters()]
+print(triaxrun.summary(rec.path, head, tail, path=os.path.join(P.outDir, 'summary.txt')))
