@@ -6,6 +6,8 @@
 #include "geom/ScGeom.hpp"
 #include "law/FrictPhys.hpp"
 #include "law/Law2_ScGeom_FrictPhys_CundallStrack.hpp"
+#include "law/MindlinPhys.hpp"
+#include "law/RollingResistance.hpp"
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -28,6 +30,14 @@ struct EngineContact {
 
     // The pair's identity, independent of functor order.
     long long key() const { return (long long)std::min(b1, b2) << 32 | (unsigned)std::max(b1, b2); }
+};
+
+// What the optional laws keep per contact. The engine holds these in an array beside its pairs (same
+// order) only when a scene selects the Mindlin law or rolling resistance, so that the default
+// EngineContact stays as small as it was. Meaningful while the pair is real.
+struct ContactLawState {
+    MindlinPhys mindlin;        // law Mindlin: the Hertz-Mindlin state (FrictPhys mirrors its forces)
+    RollingResistance rolling;  // krot or ktwist > 0: bending and twisting moments
 };
 
 } // namespace pe

@@ -11,7 +11,8 @@ namespace pe {
 
 namespace {
 const char* const MAGIC = "polyellipsoid-engine-state";
-const int VERSION = 1;
+// 1: CundallStrack only; 2: a "law" record, and per pair the state of the optional laws.
+const int VERSION = 2;
 
 void put(std::ostream& o, Real x) {
     char buf[40];
@@ -64,12 +65,15 @@ std::string PolyEllipsoidEngine::stateToText() const {
     std::ostringstream o;
     o << MAGIC << " " << VERSION << "\n";
     o << "steps " << counters_.steps << "\n";
+    const bool mindlin = params_.law == ContactLaw::Mindlin, rolling = params_.hasRolling();
+    o << "law " << contactLawName(params_.law) << " rolling " << int(rolling) << "\n";
     o << "bodies " << bodies_.size() << "\n";
     for (int s = 0; s < bodies_.size(); ++s) o << bodies_.yadeId[s] << " " << int(bodies_.kind[s]) << "\n";
     long n = 0;
     for (const EngineContact& c : pairs_) n += c.real || c.hasNormal;
     o << "pairs " << n << "\n";
-    for (const EngineContact& c : pairs_) {
+    for (std::size_t i = 0; i < pairs_.size(); ++i) {
+        const EngineContact& c = pairs_[i];
         if (!(c.real || c.hasNormal)) continue;
         o << c.b1 << " " << c.b2 << " " << c.cellDist[0] << " " << c.cellDist[1] << " " << c.cellDist[2] << " "
           << int(c.real) << " " << int(c.hasNormal);
@@ -80,6 +84,18 @@ std::string PolyEllipsoidEngine::stateToText() const {
         put(o, p.shearForce);
         put(o, p.normal);
         put(o, p.shearInc);
+        if (mindlin) {
+            const MindlinPhys& m = lawState_[i].mindlin;
+            for (Real x : {m.kno, m.kso, m.tangensOfFrictionAngle, m.betan, m.betas, m.mbar, m.radius1, m.radius2, m.kn, m.ks})
+                put(o, x);
+            for (const Vector3r* v : {&m.normalForce, &m.shearForce, &m.shearElastic, &m.normal}) put(o, *v);
+        }
+        if (rolling) {
+            const RollingResistance& r = lawState_[i].rolling;
+            for (Real x : {r.kr, r.ktw, r.maxBendPl}) put(o, x);
+            put(o, r.momentBend);
+            put(o, r.momentTwist);
+        }
         o << "\n";
     }
     o << "end\n";
@@ -90,9 +106,25 @@ void PolyEllipsoidEngine::stateFromText(const std::string& text) {
     Reader r(text);
     if (r.word() != MAGIC) r.fail("not an engine state (no '" + std::string(MAGIC) + "' header)");
     const long version = r.integer();
-    if (version != VERSION) r.fail("version " + std::to_string(version) + ", this engine reads " + std::to_string(VERSION));
+    if (version != 1 && version != VERSION)
+        r.fail("version " + std::to_string(version) + ", this engine reads 1 and " + std::to_string(VERSION));
     r.expect("steps");
     const long steps = r.integer();
+    std::string law = contactLawName(ContactLaw::CundallStrack);
+    long withRolling = 0;
+    if (version >= 2) {
+        r.expect("law");
+        law = r.word();
+        r.expect("rolling");
+        withRolling = r.integer();
+    }
+    // Not corrupt, but another model: its per-contact state would mean something else here.
+    if (law != contactLawName(params_.law) || (withRolling != 0) != params_.hasRolling())
+        throw std::invalid_argument(std::string("engine state was saved with law ") + law +
+                                    (withRolling ? " and" : " without") + " rolling resistance; this engine has law " +
+                                    contactLawName(params_.law) + (params_.hasRolling() ? " and" : " without") +
+                                    " rolling resistance (krot, ktwist): make it with the parameters of the saved run");
+    const bool mindlin = params_.law == ContactLaw::Mindlin, rolling = params_.hasRolling();
     r.expect("bodies");
     const long nb = r.integer();
     if (nb != bodies_.size())
@@ -109,6 +141,7 @@ void PolyEllipsoidEngine::stateFromText(const std::string& text) {
     const long np = r.integer();
     if (np < 0) r.fail("negative pair count");
     std::vector<EngineContact> pairs(np);
+    std::vector<ContactLawState> lawState(params_.hasLawState() ? np : 0);
     for (long i = 0; i < np; ++i) {
         r.line = int(i + 1);
         EngineContact& c = pairs[i];
@@ -125,11 +158,25 @@ void PolyEllipsoidEngine::stateFromText(const std::string& text) {
         p.shearForce = r.vec();
         p.normal = r.vec();
         p.shearInc = r.vec();
+        if (mindlin) {
+            MindlinPhys& m = lawState[i].mindlin;
+            for (Real* x : {&m.kno, &m.kso, &m.tangensOfFrictionAngle, &m.betan, &m.betas, &m.mbar, &m.radius1,
+                            &m.radius2, &m.kn, &m.ks})
+                *x = r.real();
+            for (Vector3r* v : {&m.normalForce, &m.shearForce, &m.shearElastic, &m.normal}) *v = r.vec();
+        }
+        if (rolling) {
+            RollingResistance& rr = lawState[i].rolling;
+            for (Real* x : {&rr.kr, &rr.ktw, &rr.maxBendPl}) *x = r.real();
+            rr.momentBend = r.vec();
+            rr.momentTwist = r.vec();
+        }
         if (i > 0 && !(pairs[i - 1].key() < c.key())) r.fail("pairs not sorted");
     }
     r.expect("end");
     // All read and checked: only now is anything replaced.
     pairs_ = std::move(pairs);
+    lawState_ = std::move(lawState);
     counters_.steps = steps;
     inBroad_.clear();  // the next step sets up the broad phase afresh
     pairsValid_ = false;

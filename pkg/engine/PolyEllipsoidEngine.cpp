@@ -7,6 +7,8 @@
 #include "geom/Ig2_Sphere_PolyEllipsoid_ScGeom.hpp"
 #include "geom/Ig2_Wall_PolyEllipsoid_ScGeom.hpp"
 #include "law/Ip2_FrictMat_FrictMat_FrictPhys.hpp"
+#include "law/Ip2_FrictMat_FrictMat_MindlinPhys.hpp"
+#include "law/Law2_ScGeom_MindlinPhys_Mindlin.hpp"
 #include "law/ReferenceRadii.hpp"
 
 #include <algorithm>
@@ -23,11 +25,39 @@ bool isBoundary(BodyKind k) { return k != BodyKind::PolyEllipsoid; }
 bool inBroadPhase(BodyKind k) { return k != BodyKind::Wall && k != BodyKind::Node; }
 } // namespace
 
+const char* contactLawName(ContactLaw law) {
+    return law == ContactLaw::Mindlin ? "Mindlin" : "CundallStrack";
+}
+
 PolyEllipsoidEngine::PolyEllipsoidEngine(const EngineParams& p) : params_(p) {
     if (!(std::isfinite(p.verletFraction) && p.verletFraction >= 0))
         throw std::invalid_argument("verletFraction = " + std::to_string(p.verletFraction) + " must be >= 0");
     if (!(p.normalDampingRatio >= 0 && p.shearDampingRatio >= 0))
         throw std::invalid_argument("damping ratios must be >= 0");
+    if (p.law != ContactLaw::CundallStrack && p.law != ContactLaw::Mindlin)
+        throw std::invalid_argument("law = " + std::to_string(int(p.law)) + " is not a contact law");
+    auto nonNegative = [](const char* what, Real v) {
+        if (!(std::isfinite(v) && v >= 0))
+            throw std::invalid_argument(std::string(what) + " = " + std::to_string(v) + " must be finite and >= 0");
+    };
+    nonNegative("betan", p.betan);
+    nonNegative("betas", p.betas);
+    nonNegative("krot", p.krot);
+    nonNegative("ktwist", p.ktwist);
+    nonNegative("rollingFriction", p.rollingFriction);
+    // Each law has its own damping form; a ratio meant for the other would be silently ignored.
+    if (p.law == ContactLaw::Mindlin && (p.normalDampingRatio > 0 || p.shearDampingRatio > 0))
+        throw std::invalid_argument("normalDamping/shearDamping are the CundallStrack law's damping; the Mindlin law "
+                                    "takes betan, betas (YADE's Ip2_FrictMat_FrictMat_MindlinPhys)");
+    if (p.law == ContactLaw::CundallStrack && (p.betan > 0 || p.betas > 0))
+        throw std::invalid_argument("betan = " + std::to_string(p.betan) + ", betas = " + std::to_string(p.betas) +
+                                    " are the Mindlin law's damping; with CundallStrack use normalDamping/shearDamping");
+    if (p.rollingFriction > 0 && !(p.krot > 0))
+        throw std::invalid_argument("rollingFriction = " + std::to_string(p.rollingFriction) +
+                                    " limits a rolling moment that only a rolling stiffness krot > 0 builds up (krot = " +
+                                    std::to_string(p.krot) + ")");
+    ig2Radii_ = p.ig2;
+    ig2Radii_.wantRadii = true;
     lawSpheres_.sphericalBodies = true;
     lawShapes_.sphericalBodies = false;
     lawSpheres_.neverErase = lawShapes_.neverErase = p.neverErase;
@@ -263,6 +293,7 @@ void PolyEllipsoidEngine::collectPairs() {
     wallKeys_.clear();
     for (const EngineContact& c : wallPairs) wallKeys_.push_back(c.key());
     if (!broad_.rebuiltLastStep() && pairsValid_ && wallKeys_ == lastWallKeys_) return;
+    const bool lawState = params_.hasLawState();
     std::swap(wallKeys_, lastWallKeys_);
     pairsValid_ = true;
     // Merge broad-phase candidates (sorted by (id1, id2), i.e. by key) with the wall pairs.
@@ -289,7 +320,9 @@ void PolyEllipsoidEngine::collectPairs() {
     pushWallsBefore(std::numeric_limits<long long>::max());
     // Carry each pair's history over from the last step (both lists sorted by key).
     std::size_t io = 0;
-    for (EngineContact& c : next_) {
+    if (lawState) nextLawState_.assign(next_.size(), ContactLawState());
+    for (std::size_t i = 0; i < next_.size(); ++i) {
+        EngineContact& c = next_[i];
         const long long k = c.key();
         while (io < pairs_.size() && pairs_[io].key() < k) ++io;
         if (io < pairs_.size() && pairs_[io].key() == k) {
@@ -298,6 +331,7 @@ void PolyEllipsoidEngine::collectPairs() {
             c.hasNormal = o.hasNormal;
             c.geom = o.geom;
             c.phys = o.phys;
+            if (lawState) nextLawState_[i] = lawState_[io];
         }
         const BodyKind k1 = kind[c.b1], k2 = kind[c.b2];
         const bool s1 = k1 != BodyKind::PolyEllipsoid || bodies_.shapes[bodies_.shape[c.b1]].isSphere;
@@ -305,6 +339,7 @@ void PolyEllipsoidEngine::collectPairs() {
         c.sphereLike = s1 && s2;
     }
     std::swap(pairs_, next_);
+    if (lawState) std::swap(lawState_, nextLawState_);
 }
 
 bool PolyEllipsoidEngine::geometry(EngineContact& c) const {
@@ -322,10 +357,14 @@ bool PolyEllipsoidEngine::geometry(EngineContact& c) const {
     const BodyState& st1 = bodies_.state[c.b1];
     bool touching = false;
     switch (k1) {
-    case BodyKind::PolyEllipsoid:
+    case BodyKind::PolyEllipsoid: {
+        // The Mindlin law needs the curvature radii when a contact is made (its stiffness is fixed
+        // then): asked for only on pairs not yet in contact, where a touching call is a creation.
+        const Ig2Params& prm = params_.law == ContactLaw::Mindlin && !c.real ? ig2Radii_ : params_.ig2;
         touching = Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom::go(bodies_.shapes[bodies_.shape[c.b1]].shape,
-                                                              pose_[c.b1], s2, p2, warm, params_.ig2, c.geom);
+                                                              pose_[c.b1], s2, p2, warm, prm, c.geom);
         break;
+    }
     case BodyKind::Sphere:
         touching = Ig2_Sphere_PolyEllipsoid_ScGeom::go(Sphere{st1.pos, bodies_.radius[c.b1]}, s2, p2, c.geom, warm);
         break;
@@ -347,7 +386,38 @@ bool PolyEllipsoidEngine::geometry(EngineContact& c) const {
     return touching && c.geom.converged && c.geom.penetrationDepth >= 0;
 }
 
-void PolyEllipsoidEngine::evaluate(EngineContact& c, Real dt) const {
+void PolyEllipsoidEngine::hertzRadii(const EngineContact& c, Real& r1, Real& r2) const {
+    const Real inf = std::numeric_limits<Real>::infinity();
+    const BodyKind k1 = bodies_.kind[c.b1];
+    // Body 2 is a poly-ellipsoid; its touching point is its support point along -normal.
+    const ShapeEntry& e2 = bodies_.shapes[bodies_.shape[c.b2]];
+    if (e2.isSphere) {
+        r2 = bodies_.radius[c.b2];
+    } else if (k1 == BodyKind::PolyEllipsoid) {
+        r2 = hertzRadius(c.geom.radii2);  // the Ig2 filled them (ig2Radii_)
+    } else {
+        const Vector3r x = e2.shape.support(pose_[c.b2].ori.conjugate() * (-c.geom.normal));
+        const PolyEllipsoid::Curvatures k = e2.shape.curvatures(x);
+        r2 = 1 / std::sqrt(k.k1 * k.k2);
+    }
+    switch (k1) {
+    case BodyKind::PolyEllipsoid:
+        r1 = bodies_.shapes[bodies_.shape[c.b1]].isSphere ? bodies_.radius[c.b1] : hertzRadius(c.geom.radii1);
+        break;
+    case BodyKind::Sphere: r1 = bodies_.radius[c.b1]; break;
+    case BodyKind::Facet:
+        // A PFacet's vertex is a sphere of its radius; its edges (cylinders, radii r and inf: geometric
+        // mean inf) and faces are flat. A plain facet's edges and corners are taken as flat too: Hertz
+        // has no sharp edge, and the particle's curvature then sets the contact.
+        r1 = c.feature.type == FacetFeature::Vertex && bodies_.radius[c.b1] > 0 ? bodies_.radius[c.b1] : inf;
+        break;
+    case BodyKind::Wall:
+    case BodyKind::Box:
+    case BodyKind::Node: r1 = inf; break;
+    }
+}
+
+void PolyEllipsoidEngine::evaluate(EngineContact& c, ContactLawState* ls, Real dt) const {
     c.created = false;
     bool touching = geometry(c);
     if (touching && !c.real && c.hasNormal) {
@@ -359,7 +429,17 @@ void PolyEllipsoidEngine::evaluate(EngineContact& c, Real dt) const {
     }
     c.hasNormal = c.geom.normal.allFinite() && c.geom.normal.squaredNorm() > 0.5;
     if (!touching) {
-        if (c.real && params_.neverErase) c.phys.normalForce = c.phys.shearForce = Vector3r::Zero();
+        if (c.real && params_.neverErase) {
+            c.phys.normalForce = c.phys.shearForce = Vector3r::Zero();
+            // What each Law2 does with a kept contact that opened (its depth < 0 branch).
+            if (params_.law == ContactLaw::Mindlin) {
+                MindlinPhys& m = ls->mindlin;
+                m.normalForce = m.shearForce = Vector3r::Zero();
+                m.kn = m.ks = 0;
+            } else if (ls) {
+                ls->rolling.momentBend = ls->rolling.momentTwist = Vector3r::Zero();
+            }
+        }
         c.real = c.real && params_.neverErase;
         c.forces = ContactForces();
         return;
@@ -378,11 +458,30 @@ void PolyEllipsoidEngine::evaluate(EngineContact& c, Real dt) const {
         case BodyKind::Facet: rr = refRadiiFacetSphere(r2); break;
         case BodyKind::Node: break;
         }
-        c.phys = Ip2_FrictMat_FrictMat_FrictPhys::go(bodies_.materials[bodies_.material[c.b1]],
-                                                     bodies_.materials[bodies_.material[c.b2]], rr.radius1, rr.radius2);
-        if (params_.normalDampingRatio > 0 || params_.shearDampingRatio > 0)
-            setDampingRatios(c.phys, bodies_.mass[c.b1], bodies_.mass[c.b2], params_.normalDampingRatio,
-                             params_.shearDampingRatio);
+        const FrictMat &m1 = bodies_.materials[bodies_.material[c.b1]], &m2 = bodies_.materials[bodies_.material[c.b2]];
+        if (params_.law == ContactLaw::CundallStrack) {
+            c.phys = Ip2_FrictMat_FrictMat_FrictPhys::go(m1, m2, rr.radius1, rr.radius2);
+            if (params_.normalDampingRatio > 0 || params_.shearDampingRatio > 0)
+                setDampingRatios(c.phys, bodies_.mass[c.b1], bodies_.mass[c.b2], params_.normalDampingRatio,
+                                 params_.shearDampingRatio);
+        } else {
+            // Stiffness from the surfaces' curvature where they touch; the reference radii stay the
+            // lever arms of the kinematics (as for CundallStrack; for spheres both are YADE's radii).
+            Real h1, h2;
+            hertzRadii(c, h1, h2);
+            MindlinPhys& m = ls->mindlin;
+            m = Ip2_FrictMat_FrictMat_MindlinPhys::go(m1, m2, h1, h2);
+            m.radius1 = rr.radius1;
+            m.radius2 = rr.radius2;
+            if (params_.betan > 0 || params_.betas > 0)
+                setMindlinDamping(m, bodies_.mass[c.b1], bodies_.mass[c.b2], params_.betan, params_.betas);
+            c.phys = FrictPhys();
+            c.phys.tangensOfFrictionAngle = m.tangensOfFrictionAngle;
+            c.phys.radius1 = rr.radius1;
+            c.phys.radius2 = rr.radius2;
+        }
+        if (params_.hasRolling())
+            ls->rolling = rollingResistance(params_.krot, params_.ktwist, params_.rollingFriction, rr.radius1, rr.radius2);
     }
     const BodyState& st2 = bodies_.state[c.b2];
     const BodyVelocity v1 = velocityOf(c.b1, c.geom.contactPoint), v2{st2.vel, st2.angVel};
@@ -391,8 +490,24 @@ void PolyEllipsoidEngine::evaluate(EngineContact& c, Real dt) const {
     // and walls; true material velocities for boxes, facets and any non-spherical particle.
     const bool radiiKin = c.sphereLike && (k1 == BodyKind::PolyEllipsoid || k1 == BodyKind::Sphere || k1 == BodyKind::Wall);
     const ContactKinematics kin = radiiKin ? ContactKinematics::SphereRadii : ContactKinematics::BranchVectors;
-    const Law2_ScGeom_FrictPhys_CundallStrack& law = c.sphereLike ? lawSpheres_ : lawShapes_;
-    c.real = law.go(c.geom, c.phys, v1, v2, shiftVel, dt, isNew, kin, c.forces);
+    RollingResistance* rolling = params_.hasRolling() ? &ls->rolling : nullptr;
+    if (params_.law == ContactLaw::CundallStrack) {
+        const Law2_ScGeom_FrictPhys_CundallStrack& law = c.sphereLike ? lawSpheres_ : lawShapes_;
+        c.real = law.go(c.geom, c.phys, v1, v2, shiftVel, dt, isNew, kin, c.forces, rolling);
+    } else {
+        Law2_ScGeom_MindlinPhys_Mindlin law;
+        law.neverErase = params_.neverErase;
+        // YADE's Mindlin takes the branch vectors as lever arms, but the sphere arms in a periodic cell.
+        law.sphericalBodies = c.sphereLike && hasCell_;
+        MindlinPhys& m = ls->mindlin;
+        c.real = law.go(c.geom, m, v1, v2, shiftVel, dt, isNew, kin, c.forces, rolling);
+        // The read-outs (contacts(), stress) read FrictPhys.
+        c.phys.normalForce = m.normalForce;
+        c.phys.shearForce = m.shearForce;
+        c.phys.kn = m.kn;
+        c.phys.ks = m.ks;
+        c.phys.normal = m.normal;
+    }
     if (!c.real) c.forces = ContactForces();
 }
 
@@ -529,11 +644,13 @@ void PolyEllipsoidEngine::step(Real dt) {
     computeBoxes();
     collectPairs();
     const int m = int(pairs_.size());
+    if (params_.hasLawState() && lawState_.size() != pairs_.size())
+        throw std::logic_error("engine: " + std::to_string(lawState_.size()) + " law states for " + std::to_string(m) + " pairs");
     const int threads = threads_;
     // Below a few hundred pairs a parallel region costs more than it saves (and far more on a
     // loaded machine, where waking threads waits for the scheduler).
 #pragma omp parallel for schedule(dynamic, 32) num_threads(threads) if (threads > 1 && m >= 512)
-    for (int i = 0; i < m; ++i) evaluate(pairs_[i], dt);
+    for (int i = 0; i < m; ++i) evaluate(pairs_[i], lawState_.empty() ? nullptr : &lawState_[i], dt);
     if (hasFacets_) selectOnMeshes();
     accumulate();
     ++counters_.steps;

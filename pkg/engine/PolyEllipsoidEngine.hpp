@@ -4,7 +4,8 @@
 // The host (YADE, through the Python package) copies body states in (setState), calls step(dt), and
 // reads forces and torques out (force(slot), torque(slot)); it integrates the motion itself.
 // Each step: shape-frame poses -> exact tight AABBs -> broad phase (Verlet margin, periodic cell) ->
-// narrow phase per pair, warm-started from the pair's last normal -> Ip2 for new contacts -> Law2.
+// narrow phase per pair, warm-started from the pair's last normal -> Ip2 for new contacts -> Law2
+// (EngineParams.law; optional rolling resistance).
 // The pair loop runs under OpenMP; each pair writes only its own record, and forces are summed over
 // the sorted pair list afterwards, so results depend on the inputs alone, not on thread scheduling.
 // Boundaries (YADE spheres, boxes, facets, walls) only meet poly-ellipsoids here: pairs of two
@@ -21,16 +22,33 @@
 
 namespace pe {
 
+// The contact law of every contact: Law2_ScGeom_FrictPhys_CundallStrack (linear, the default) or
+// Law2_ScGeom_MindlinPhys_Mindlin (Hertz-Mindlin; stiffness from the local curvature radii at the
+// contact, fixed when the contact is made).
+enum class ContactLaw { CundallStrack = 0, Mindlin = 1 };
+const char* contactLawName(ContactLaw law);
+
 struct EngineParams {
     // Verlet margin as a fraction of the smallest particle's least semi-axis [-] (YADE's
     // InsertionSortCollider.verletDist < 0 means the same, as a fraction of the mean radius).
     Real verletFraction = 0.1;
     Ig2Params ig2;
-    // Viscous damping as fractions of critical (0 = off, the default, and then free).
+    // CundallStrack only: viscous damping as fractions of critical (0 = off, the default, and then free).
     Real normalDampingRatio = 0;
     Real shearDampingRatio = 0;
     // Keep contacts whose depth went negative, with zero force (YADE's Law2.neverErase).
     bool neverErase = false;
+    ContactLaw law = ContactLaw::CundallStrack;
+    // Mindlin only: viscous damping as fractions of critical of the tangent stiffnesses (YADE's
+    // Ip2_FrictMat_FrictMat_MindlinPhys.betan, betas), 0 = off. CundallStrack uses the ratios above.
+    Real betan = 0, betas = 0;
+    // Rolling and twisting resistance, either law (law/RollingResistance.hpp, YADE's Ip2_..._MindlinPhys
+    // krot, ktwist, eta): stiffnesses [force*length/rad], and the plastic bending limit per unit normal
+    // force and mean reference radius [-] (0 = no limit; > 0 needs krot > 0). All 0 = off and free.
+    Real krot = 0, ktwist = 0, rollingFriction = 0;
+    bool hasRolling() const { return krot > 0 || ktwist > 0; }
+    // Whether contacts carry a ContactLawState.
+    bool hasLawState() const { return law != ContactLaw::CundallStrack || hasRolling(); }
     // Threads for the pair loop; 0 = OpenMP's default.
     int threads = 0;
 };
@@ -86,6 +104,8 @@ class PolyEllipsoidEngine {
 
     const EngineBodies& bodies() const { return bodies_; }
     const std::vector<EngineContact>& pairs() const { return pairs_; }
+    // Per pair, in the order of pairs(), when params().hasLawState(); empty otherwise.
+    const std::vector<ContactLawState>& lawStates() const { return lawState_; }
     const EngineCounters& counters() const { return counters_; }
     const BroadPhase& broadPhase() const { return broad_; }
     const EngineParams& params() const { return params_; }
@@ -105,7 +125,8 @@ class PolyEllipsoidEngine {
     void computePoses();
     void computeBoxes();
     void collectPairs();
-    void evaluate(EngineContact& c, Real dt) const;
+    void evaluate(EngineContact& c, ContactLawState* ls, Real dt) const;
+    void hertzRadii(const EngineContact& c, Real& r1, Real& r2) const;
     bool geometry(EngineContact& c) const;
     void selectOnMeshes();
     void accumulate();
@@ -124,6 +145,8 @@ class PolyEllipsoidEngine {
     std::vector<Aabb> boxes_;       // per slot, tight
     std::vector<char> inBroad_;     // per slot: takes part in the broad phase
     std::vector<EngineContact> pairs_, next_, wallPairs_;
+    std::vector<ContactLawState> lawState_, nextLawState_;  // beside pairs_, next_ (hasLawState only)
+    Ig2Params ig2Radii_;  // params_.ig2 with wantRadii: for pairs that may become Mindlin contacts
     std::vector<long long> wallKeys_, lastWallKeys_;
     bool pairsValid_ = false;  // pairs_ matches the broad phase's current list and the wall pairs
     std::vector<Vector3r> force_, torque_;

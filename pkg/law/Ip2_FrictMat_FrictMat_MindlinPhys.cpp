@@ -13,7 +13,8 @@ MindlinPhys Ip2_FrictMat_FrictMat_MindlinPhys::go(const FrictMat& m1, const Fric
     const Real Ga = Ea / (2 * (1 + Va)), Gb = Eb / (2 * (1 + Vb));
     const Real G = 1.0 / ((2 - Va) / Ga + (2 - Vb) / Gb);
     const Real E = Ea * Eb / ((1. - std::pow(Va, 2)) * Eb + (1. - std::pow(Vb, 2)) * Ea);
-    const Real R = Da * Db / (Da + Db);
+    // A flat face (radius +inf) leaves the other surface's radius (the quotient would be inf / inf).
+    const Real R = std::isinf(Da) ? Db : std::isinf(Db) ? Da : Da * Db / (Da + Db);
     MindlinPhys p;
     p.kno = 4. / 3. * E * std::sqrt(R);
     p.kso = 8 * std::sqrt(R) * G;

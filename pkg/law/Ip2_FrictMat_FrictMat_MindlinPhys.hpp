@@ -4,7 +4,7 @@
 // the installed one was checked step by step, tests/cpp/law/test_Law2_yade_reference.cpp):
 //   Da = r1 > 0 ? r1 : r2,  Db = r2 > 0 ? r2 : r1
 //   G_i = E_i / (2 (1 + nu_i)),  G* = 1 / ((2 - nu_a) / Ga + (2 - nu_b) / Gb)
-//   E* = Ea Eb / ((1 - nu_a^2) Eb + (1 - nu_b^2) Ea),  R = Da Db / (Da + Db)
+//   E* = Ea Eb / ((1 - nu_a^2) Eb + (1 - nu_b^2) Ea),  R = Da Db / (Da + Db)  (the other one if one is +inf)
 //   kno = 4/3 E* sqrt(R),  kso = 8 sqrt(R) G*,  tan(min(phi_a, phi_b))
 // Here FrictMat.poisson is a true Poisson ratio (it enters G and E*), unlike in the linear law.
 // For a poly-ellipsoid, r_i should be the local radius of curvature at the contact: hertzRadius() of
@@ -18,7 +18,7 @@
 namespace pe {
 
 struct Ip2_FrictMat_FrictMat_MindlinPhys {
-    // radius1, radius2 [length]: one > 0 (a zero one borrows the other). Materials checked where they
+    // radius1, radius2 [length]: one > 0 (a zero one borrows the other), at most one +inf (flat). Materials checked where they
     // entered (checkFrictMat, and poisson < 1 for this law).
     static MindlinPhys go(const FrictMat& m1, const FrictMat& m2, Real radius1, Real radius2);
 };

@@ -50,7 +50,8 @@ using Clock = std::chrono::steady_clock;
 double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
 std::shared_ptr<PyEngine> makeEngine(Real verletFraction, Real tolerance, Real normalDamping, Real shearDamping,
-                                     bool neverErase, int threads) {
+                                     bool neverErase, int threads, const std::string& law, Real betan, Real betas,
+                                     Real krot, Real ktwist, Real rollingFriction) {
     EngineParams p;
     p.verletFraction = checkFinite(verletFraction, "verletFraction");
     p.ig2.tolerance = checkFinite(tolerance, "tolerance");
@@ -60,7 +61,18 @@ std::shared_ptr<PyEngine> makeEngine(Real verletFraction, Real tolerance, Real n
     p.neverErase = neverErase;
     if (threads < 0) throw std::invalid_argument("threads = " + std::to_string(threads) + " must be >= 0");
     p.threads = threads;
-    return std::make_shared<PyEngine>(p);
+    if (law == contactLawName(ContactLaw::CundallStrack))
+        p.law = ContactLaw::CundallStrack;
+    else if (law == contactLawName(ContactLaw::Mindlin))
+        p.law = ContactLaw::Mindlin;
+    else
+        throw std::invalid_argument("law = '" + law + "' must be 'CundallStrack' or 'Mindlin'");
+    p.betan = checkFinite(betan, "betan");
+    p.betas = checkFinite(betas, "betas");
+    p.krot = checkFinite(krot, "krot");
+    p.ktwist = checkFinite(ktwist, "ktwist");
+    p.rollingFriction = checkFinite(rollingFriction, "rollingFriction");
+    return std::make_shared<PyEngine>(p);  // the engine checks the ranges
 }
 
 int addMaterial(PyEngine& e, Real young, Real poisson, Real frictionAngle) {
@@ -261,7 +273,10 @@ void exportEngine() {
         .def("__init__", bp::make_constructor(&makeEngine, bp::default_call_policies(),
                                               (bp::arg("verletFraction") = 0.1, bp::arg("tolerance") = 1e-12,
                                                bp::arg("normalDamping") = 0.0, bp::arg("shearDamping") = 0.0,
-                                               bp::arg("neverErase") = false, bp::arg("threads") = 0)))
+                                               bp::arg("neverErase") = false, bp::arg("threads") = 0,
+                                               bp::arg("law") = std::string("CundallStrack"), bp::arg("betan") = 0.0,
+                                               bp::arg("betas") = 0.0, bp::arg("krot") = 0.0, bp::arg("ktwist") = 0.0,
+                                               bp::arg("rollingFriction") = 0.0)))
         .def("addMaterial", &addMaterial, (bp::arg("young"), bp::arg("poisson"), bp::arg("frictionAngle")))
         .def("addPolyEllipsoid", &addPE, (bp::arg("id"), bp::arg("shape"), bp::arg("material"), bp::arg("mass")))
         .def("addSphere", &addSphere, (bp::arg("id"), bp::arg("radius"), bp::arg("material"), bp::arg("mass")))

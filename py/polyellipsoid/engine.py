@@ -31,8 +31,25 @@ _engines = {}  # label -> _Handle, in this process
 
 
 def Engine(label='polyEllipsoidEngine', verletFraction=0.1, tolerance=1e-12, normalDamping=0.,
-           shearDamping=0., neverErase=False, threads=0):
+           shearDamping=0., neverErase=False, threads=0, law='CundallStrack', betan=0., betas=None,
+           krot=0., ktwist=0., rollingFriction=0.):
     """A YADE engine (a PyRunner) that computes every contact of the poly-ellipsoids in the scene.
+
+    Contact laws, with YADE's numbers (materials: FrictMat young [Pa], poisson, frictionAngle [rad]):
+
+    - ``law='CundallStrack'`` (default): Ip2_FrictMat_FrictMat_FrictPhys +
+      Law2_ScGeom_FrictPhys_CundallStrack, linear kn, ks from the reference radii (a particle's
+      volume-equivalent radius);
+    - ``law='Mindlin'``: Ip2_FrictMat_FrictMat_MindlinPhys + Law2_ScGeom_MindlinPhys_Mindlin, Hertz
+      normal force kno depth^1.5 and Mindlin shear stiffness kso depth^0.5, with R from the local
+      curvature radii where the surfaces touch (geometric mean of each surface's two principal
+      radii, taken when the contact is made; walls, boxes and facets are flat). poisson enters E* and
+      G* and must be < 1. For equal semi-axes this is YADE's run of spheres.
+
+    Rolling and twisting resistance (either law; YADE's Mindlin includeMoment): moments built up
+    incrementally with stiffnesses ``krot``, ``ktwist``; ``rollingFriction`` caps the bending moment at
+    rollingFriction * (r1 + r2) / 2 * |normal force| (r_i the reference radii; YADE's Ip2 ``eta``).
+    All three 0 (the default): no moments at all, and nothing computed for them.
 
     :param label: YADE label of the engine; also names its state in O.tags (one per scene).
     :param verletFraction: Verlet margin of the broad phase as a fraction of the smallest particle's
@@ -43,12 +60,27 @@ def Engine(label='polyEllipsoidEngine', verletFraction=0.1, tolerance=1e-12, nor
     :param shearDamping: viscous tangential damping as a fraction of critical [-], 0 = off.
     :param neverErase: keep contacts that opened (zero force), as YADE's Law2.neverErase.
     :param threads: OpenMP threads for the pair loop, 0 = OpenMP's default.
+    :param law: 'CundallStrack' or 'Mindlin'.
+    :param betan: Mindlin only: normal viscous damping ratio [-] of the tangent stiffness, 0 = off
+        (YADE's Ip2_FrictMat_FrictMat_MindlinPhys.betan; restitution en/es is not offered).
+    :param betas: Mindlin only: shear viscous damping ratio [-]; None = betan, as YADE.
+    :param krot: rolling (bending) stiffness [N m/rad], 0 = none.
+    :param ktwist: twisting stiffness [N m/rad], 0 = none.
+    :param rollingFriction: plastic limit of the rolling moment [-] (needs krot > 0), 0 = no limit.
 
     >>> O.engines = [ForceResetter(), Engine(), NewtonIntegrator(damping=.3, gravity=(0, 0, -9.81))]
+    >>> Engine(law='Mindlin', betan=0.2, krot=1e-3, rollingFriction=0.1)
     """
+    if law not in ('CundallStrack', 'Mindlin'):
+        raise ValueError("law = %r must be 'CundallStrack' or 'Mindlin'" % (law,))
     params = dict(verletFraction=float(verletFraction), tolerance=float(tolerance),
                   normalDamping=float(normalDamping), shearDamping=float(shearDamping),
                   neverErase=bool(neverErase), threads=int(threads))
+    # Only what differs from the default law is recorded, so a default engine's O.tags are as before.
+    extra = dict(law=law, betan=float(betan), betas=float(betan if betas is None else betas), krot=float(krot),
+                 ktwist=float(ktwist), rollingFriction=float(rollingFriction))
+    defaults = dict(law='CundallStrack', betan=0., betas=0., krot=0., ktwist=0., rollingFriction=0.)
+    params.update({k: v for k, v in extra.items() if v != defaults[k]})
     EngineCore(**params)  # checks every value now, with an error that names it
     # YADE runs its engines in a worker thread while the script's thread waits in O.run/O.step; a
     # PyRunner must get the GIL from the waiting thread, which by default lets go only every 5 ms

@@ -3,6 +3,7 @@
 #include "law/SphereContact.hpp"
 
 #include <cmath>
+#include <limits>
 #include <gtest/gtest.h>
 #include <stdexcept>
 
@@ -76,4 +77,20 @@ TEST(Law2_ScGeom_MindlinPhys_Mindlin, DampingSetsReducedMassAndRefusesBadInput) 
     EXPECT_EQ(p.mbar, 3);
     EXPECT_THROW(setMindlinDamping(p, 0, INFINITY, 0.3, 0.2), std::invalid_argument);
     EXPECT_THROW(setMindlinDamping(p, 1, 1, -0.3, 0.2), std::invalid_argument);
+}
+
+TEST(Ip2_FrictMat_FrictMat_MindlinPhys, FlatFaceLeavesTheOtherRadius) {
+    // A wall or box face has curvature radius +inf: R is the particle's radius, not inf / inf.
+    FrictMat m;
+    m.young = 1e7;
+    m.poisson = 0.3;
+    m.frictionAngle = 0.5;
+    const Real inf = std::numeric_limits<Real>::infinity(), r = 0.02;
+    const MindlinPhys flat = Ip2_FrictMat_FrictMat_MindlinPhys::go(m, m, inf, r);
+    const MindlinPhys mirrored = Ip2_FrictMat_FrictMat_MindlinPhys::go(m, m, r, inf);
+    const Real Estar = m.young / (2 * (1 - m.poisson * m.poisson));
+    EXPECT_NEAR(flat.kno, 4. / 3. * Estar * std::sqrt(r), 1e-12 * flat.kno);
+    EXPECT_EQ(flat.kno, mirrored.kno);
+    EXPECT_EQ(flat.kso, mirrored.kso);
+    EXPECT_TRUE(std::isfinite(flat.kso) && flat.kso > 0);
 }
