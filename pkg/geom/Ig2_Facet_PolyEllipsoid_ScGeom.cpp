@@ -10,13 +10,13 @@ namespace pe {
 
 namespace {
 
-// min over theta in [t0, t1] (t1 - t0 <= pi) of a cos(theta) + b sin(theta).
-Real arcMin(Real a, Real b, Real t0, Real t1) {
-    Real v = std::min(a * std::cos(t0) + b * std::sin(t0), a * std::cos(t1) + b * std::sin(t1));
-    Real ts = std::atan2(-b, -a);
-    while (ts < t0) ts += 2 * M_PI;
-    while (ts >= t0 + 2 * M_PI) ts -= 2 * M_PI;
-    if (ts <= t1) v = std::min(v, -std::hypot(a, b));
+// min over theta in [t0, t1] (t1 - t0 <= pi) of a cos(theta) + b sin(theta), the arc given by the
+// unit vectors (c0, s0) and (c1, s1) of its ends: no trigonometry. The unconstrained minimum,
+// -hypot(a, b), lies at the direction -(a, b), counted if that is within the arc.
+Real arcMin(Real a, Real b, Real c0, Real s0, Real c1, Real s1) {
+    Real v = std::min(a * c0 + b * s0, a * c1 + b * s1);
+    const Real wx = -a, wy = -b;
+    if (c0 * wy - s0 * wx >= 0 && wx * s1 - wy * c1 >= 0) v = std::min(v, -std::hypot(a, b));
     return v;
 }
 
@@ -86,7 +86,7 @@ bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& face
     for (int k = 0; k < 3 && !overFace; ++k) {
         const Vector3r& a = V[k];
         const Vector3r wU = a - zUp, wD = a - zDown;
-        const Real lb = r + std::min(arcMin(nUp, t[k].dot(wU), 0, M_PI / 2), arcMin(-nDown, t[k].dot(wD), M_PI / 2, M_PI));
+        const Real lb = r + std::min(arcMin(nUp, t[k].dot(wU), 1, 0, 0, 1), arcMin(-nDown, t[k].dot(wD), 0, 1, -1, 0));
         if (lb >= best) continue;
         const Vector3r x = Rt * (a - c);
         const Vector3r u = -(Rt * N), w = -(Rt * t[k]);
@@ -106,10 +106,11 @@ bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& face
         const Vector3r &ta = t[k], &tb = t[(k + 2) % 3];
         Vector3r tp = N.cross(ta);
         if (tp.dot(tb) < 0) tp = -tp;
-        const Real psi = std::atan2(tb.dot(tp), tb.dot(ta));
+        const Real cPsi = tb.dot(ta), sPsi = tb.dot(tp);
+        const Real psi = std::atan2(sPsi, cPsi);
         const Vector3r wU = p - zUp, wD = p - zDown;
-        const Real lb = r + std::min(quarterMin(nUp, arcMin(ta.dot(wU), tp.dot(wU), 0, psi)),
-                                     quarterMin(nDown, arcMin(ta.dot(wD), tp.dot(wD), 0, psi)));
+        const Real lb = r + std::min(quarterMin(nUp, arcMin(ta.dot(wU), tp.dot(wU), 1, 0, cPsi, sPsi)),
+                                     quarterMin(nDown, arcMin(ta.dot(wD), tp.dot(wD), 1, 0, cPsi, sPsi)));
         if (lb >= best) continue;
         const Vector3r x = Rt * (p - c);
         // The cone n.(v_k - v_i) >= 0 in the shape frame: c_i.m >= 0, c_i = -R^T (v_k - v_i).
@@ -119,10 +120,17 @@ bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& face
         Real phi0 = cone[0].dot(m0) > 0 && cone[1].dot(m0) > 0 ? shape.supportFunction(m0) - m0.dot(x) : INFINITY;
         Vector3r m1 = m0;
         Real phi1 = INFINITY;
-        for (Real fa : {0.1, 0.5, 0.9})
-            for (Real el : {-1.35, -0.9, -0.45, 0.0, 0.45, 0.9, 1.35}) {
-                const Vector3r d = std::cos(fa * psi) * ta + std::sin(fa * psi) * tp;
-                const Vector3r mg = -(Rt * (std::cos(el) * d + std::sin(el) * N));
+        // (the same directions as before, their sines and cosines taken once: 84 -> 6 per vertex)
+        static const Real elevation[7] = {-1.35, -0.9, -0.45, 0.0, 0.45, 0.9, 1.35};
+        static const Real cosEl[7] = {std::cos(elevation[0]), std::cos(elevation[1]), std::cos(elevation[2]), 1.0,
+                                      std::cos(elevation[4]), std::cos(elevation[5]), std::cos(elevation[6])};
+        static const Real sinEl[7] = {std::sin(elevation[0]), std::sin(elevation[1]), std::sin(elevation[2]), 0.0,
+                                      std::sin(elevation[4]), std::sin(elevation[5]), std::sin(elevation[6])};
+        const Vector3r RtN = Rt * N;
+        for (Real fa : {0.1, 0.5, 0.9}) {
+            const Vector3r RtD = Rt * Vector3r(std::cos(fa * psi) * ta + std::sin(fa * psi) * tp);
+            for (int e = 0; e < 7; ++e) {
+                const Vector3r mg = -(cosEl[e] * RtD + sinEl[e] * RtN);
                 const Real pg = shape.supportFunction(mg) - mg.dot(x);
                 if (pg < phi0) {
                     phi1 = phi0;
@@ -134,6 +142,7 @@ bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& face
                     m1 = mg;
                 }
             }
+        }
         SupportGap s = minimizeSupportGap(shape, x, m0, cone, 2);
         iterations += s.iterations;
         // Run out onto the boundary with the vertex inside the particle (phi > 0, where phi can be
