@@ -3,7 +3,7 @@ PY      := /usr/bin/python3
 BUILD   := build
 JOBS    ?= 2
 
-.PHONY: all deps build test test-cpp test-python demo bench bench-contact bench-engine stress clean
+.PHONY: all deps build test test-cpp test-python demo demo-walls demo-periodic demo-cyclic paper bench bench-contact bench-engine stress clean
 
 all: build
 
@@ -19,11 +19,23 @@ test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 	@$(PY) -m pytest -q tests/python
 
-# The main job: the wall-based triaxial test on a small default sample (300 pebbles, ~3 min), into
-# a new time-stamped folder so that earlier results are never overwritten; then the shape gallery.
+# The main job: the paper's membrane-confined triaxial test on a small default sample (300 pebbles,
+# monotonic), into a new time-stamped folder so that earlier results are never overwritten; then
+# the shape gallery.
+STAMP = $$(date +%Y%m%d-%H%M%S)
 demo: build
 	@$(PY) scripts/demo.py --out $(BUILD)/demo
-	@$(PY) scripts/triaxialWalls.py outDir=$(BUILD)/demo/triaxialWalls-$$(date +%Y%m%d-%H%M%S)
+	@$(PY) scripts/triaxialMembrane.py outDir=$(BUILD)/demo/triaxialMembrane-$(STAMP)
+
+# The other assemblies of the same sample, the cyclic load, and the paper's size (1,700 pebbles).
+demo-walls: build
+	@$(PY) scripts/triaxialWalls.py outDir=$(BUILD)/demo/triaxialWalls-$(STAMP)
+demo-periodic: build
+	@$(PY) scripts/triaxialPeriodic.py outDir=$(BUILD)/demo/triaxialPeriodic-$(STAMP)
+demo-cyclic: build
+	@$(PY) scripts/triaxialMembrane.py loading=cyclic outDir=$(BUILD)/demo/triaxialMembrane-cyclic-$(STAMP)
+paper: build
+	@$(PY) scripts/triaxialMembrane.py nParticles=1700 loading=cyclic outDir=$(BUILD)/demo/triaxialMembrane-1700-$(STAMP)
 
 bench: bench-contact bench-engine
 
@@ -35,11 +47,16 @@ bench-contact: build
 bench-engine: build
 	@$(PY) scripts/bench/bench_engine.py --out $(BUILD)/bench
 
-# Longer checks than make test allows (~2 min): the settled sphere-limit deposition against YADE,
-# and needles, discs and half-domes deposited together, then hit by a needle at 10 m/s.
+# Longer checks than make test allows (~10 min on an idle machine): the settled sphere-limit
+# deposition against YADE; needles, discs and half-domes deposited together, then hit by a needle at
+# 10 m/s; a static periodic packing's stress against the applied one; 1000 pebbles settled in a box
+# (wall reactions = weight); 1e5 steps of an agitated dense packing.
 stress: build
 	@$(PY) scripts/checks/sphereDeposition.py
 	@$(PY) scripts/checks/extremeShapes.py
+	@$(PY) scripts/checks/periodicStaticStress.py
+	@$(PY) scripts/checks/deposition1000.py
+	@$(PY) scripts/checks/densePacking1e5.py
 
 clean:
 	rm -rf $(BUILD) py/polyellipsoid/_polyellipsoid.so

@@ -44,7 +44,7 @@ P = triaxrun.params(
     nParticles=300,          # number of pebbles [-]
     sigma3=100e3,            # confining pressure [Pa]
     loading='monotonic',     # 'monotonic' or 'cyclic' (cycles, then monotonic to axialStrain)
-    strainRate=5.0,          # axial strain rate of the top platen [1/s]
+    strainRate=8.0,          # axial strain rate of the top platen [1/s] (inertial number ~0.006)
     axialStrain=0.2,         # stop at this axial strain [-]
     cycles=3,                # deviator cycles (loading='cyclic') [-]
     cycleLow=0.2,            # q bounds of the cycles, as multiples of sigma3 [-]
@@ -58,13 +58,14 @@ P = triaxrun.params(
     spheres=0,               # 1: volume-equivalent spheres instead of pebbles
     solidFraction0=0.22,     # solid fraction of the initial loose packing in the membrane [-]
     aspect=2.0,              # sample height over diameter [-]
-    compactionRate=20.,      # largest linear strain rate of the homothetic compaction [1/s]
+    compactionRate=40.,      # largest linear strain rate of the homothetic compaction [1/s]
     # Membrane Young's modulus times thickness [N/m]. Latex 0.3 mm thick is ~400 N/m on a lab sample
     # of ~35 mm radius; its effect on the confinement goes as stiffness / radius, so on these
-    # ~10 mm samples the same effect needs ~100.
+    # ~10 mm samples the same effect needs ~100 (lower: the mesh folds between pebbles and the run
+    # goes unstable, seen at 50).
     membraneStiffness=100.,
     membraneThickness=0.1,   # membrane thickness as a fraction of dMin [-]
-    membraneSegment=0.75,    # membrane mesh size (triangle side) as a fraction of the median size [-]
+    membraneSegment=1.2,     # membrane mesh size (triangle side) as a fraction of the median size [-]
     membraneFriction=0.,     # friction angle between pebbles and membrane [deg]
     damping=0.3,             # NewtonIntegrator damping [-]
     dtFactor=0.5,            # O.dt = dtFactor * the smaller of the pebbles' and membrane nodes' [-]
@@ -88,7 +89,7 @@ O = wrapper.Omega()
 t0 = time.time()
 COLUMNS = ['time', 'iter', 'stage', 'axialStrain', 'volumetricStrain', 'sigma1', 'sigma3', 'p', 'q', 'qOverP',
            'porosity', 'coordination', 'unbalanced', 'sigmaTop', 'sigmaBottom', 'sigmaMembrane',
-           'loveWeberAxial', 'loveWeberRadial', 'radius', 'height', 'escaped']
+           'loveWeberAxial', 'loveWeberRadial', 'cellPressure', 'radius', 'height', 'escaped']
 try:
     rec = triaxrun.Recorder(P.outDir, COLUMNS, P.overwrite, scriptName=SCRIPT)
 except triaxrun.OutDirInUse as e:
@@ -173,7 +174,7 @@ def measure():
                 sigma3=P.sigma3, p=pp, q=q, qOverP=eta, porosity=1 - solidVolume / V,
                 coordination=triaxial.coordinationNumber(c, grainIds), unbalanced=pe.unbalancedForce(),
                 sigmaTop=sTop, sigmaBottom=sBottom, sigmaMembrane=sMem, loveWeberAxial=-lw[2, 2],
-                loveWeberRadial=-0.5 * (lw[0, 0] + lw[1, 1]), radius=mem.innerRadius(), height=H,
+                loveWeberRadial=-0.5 * (lw[0, 0] + lw[1, 1]), cellPressure=S['pressure'], radius=mem.innerRadius(), height=H,
                 escaped=esc[0] + esc[1])
 
 
@@ -239,11 +240,18 @@ def releaseMembrane():
     updatePressure()
 
 
-def updatePressure():
+def updatePressure(sMem=None):
     # The pressure acts on the triangles through the node centres, half a thickness outside the
-    # surface the pebbles touch: scaled so that the force per unit inner area is sigma3.
+    # surface the pebbles touch: scaled so that the force per unit inner area is sigma3. The
+    # membrane's own stiffness takes or adds a little (its hoop stress, its end rows): the lab's
+    # membrane correction, done here by a slow integral control of the cell pressure on the
+    # membrane's measured stress on the sample, so that the sample feels sigma3.
+    if sMem is not None:
+        S['pressureCorrection'] += 0.3 * (P.sigma3 - sMem)
+        S['pressureCorrection'] = max(-0.2 * P.sigma3, min(0.2 * P.sigma3, S['pressureCorrection']))
     R = mem.innerRadius()
-    pe.setMembranePressure(mem.pfacets, P.sigma3 * R / (R + 0.5 * thickness))
+    S['pressure'] = P.sigma3 + S['pressureCorrection']
+    pe.setMembranePressure(mem.pfacets, S['pressure'] * R / (R + 0.5 * thickness))
 
 
 def measureAxialStiffness():
@@ -273,7 +281,7 @@ mem.nodesSet = set(mem.nodes)
 for i in mem.nodes:
     O.bodies[i].state.blockedDOFs = 'xyzXYZ'
 S = {'stage': 'compaction', 'done': False, 'ok': 0, 'records': 0, 'maxEscaped': 0, 'cycle': 0,
-     'ref': (H0, mem.volume()), 'stages': {}}
+     'ref': (H0, mem.volume()), 'stages': {}, 'pressureCorrection': 0., 'pressure': 0.}
 prog.stage('compaction')
 
 
@@ -305,11 +313,14 @@ def controller():
     elif st == 'consolidation':
         servoTop(P.sigma3)
         if O.iter % 100 == 0:
-            updatePressure()
             m = measure()
+            updatePressure(m['sigmaMembrane'])
             errs = [m['sigmaTop'] / P.sigma3 - 1, m['sigmaBottom'] / P.sigma3 - 1, m['sigmaMembrane'] / P.sigma3 - 1]
             S['consolidationErrors'] = errs
-            if max(abs(e) for e in errs) < P.consolidationTol and m['unbalanced'] < P.unbalancedTol:
+            # The platens' mean and the membrane; each platen alone is reported (the membrane's end
+            # rows carry a few per cent of the axial load between them: see the summary).
+            mean = 0.5 * (errs[0] + errs[1])
+            if max(abs(mean), abs(errs[2])) < P.consolidationTol and m['unbalanced'] < P.unbalancedTol:
                 S['ok'] += 1
             else:
                 S['ok'] = 0
@@ -317,7 +328,7 @@ def controller():
                 startLoading(m)
     elif st in ('cyclic', 'shear'):
         if O.iter % 100 == 0:
-            updatePressure()
+            updatePressure(mem.contactStress(pe.engine.handle().core.contacts()))
         if st == 'cyclic' and O.iter % 10 == 0:
             cyclicControl()
         elif st == 'shear' and 1 - sampleHeight() / S['ref'][0] >= P.axialStrain:
@@ -416,6 +427,8 @@ if 'consolidated' in S:
                 'radial %.1f Pa (%.2f %% from the membrane)' % (
                     c['loveWeberAxial'], 100 * (c['loveWeberAxial'] / (0.5 * (c['sigmaTop'] + c['sigmaBottom'])) - 1),
                     c['loveWeberRadial'], 100 * (c['loveWeberRadial'] / c['sigmaMembrane'] - 1)))
+head.append('cell pressure at the end %.1f Pa (sigma3 %g Pa plus the membrane correction %.1f Pa that keeps the '
+            'membrane\'s stress on the sample at sigma3)' % (S['pressure'], P.sigma3, S['pressureCorrection']))
 if P.loading == 'cyclic':
     head.append('cycles completed %d of %d (q between %g and %g kPa)' % (
         S['cycle'], int(P.cycles), P.cycleLow * P.sigma3 / 1e3, P.cycleHigh * P.sigma3 / 1e3))
