@@ -137,12 +137,18 @@ O.dt = P.dtFactor * min(pe.criticalTimeStep(), math.sqrt(nodeMass / kContact))
 
 # --- measurements -------------------------------------------------------------------------------
 def platenStresses():
-    """(top, bottom) axial stresses [Pa], compression positive: the platen forces over the area
-    the clamped membrane rings enclose."""
+    """(top, bottom) axial stresses [Pa], compression positive: what each platen carries, over the
+    area its membrane ring encloses. As a lab's load cell, that is the pebbles' push on the platen
+    plus the axial pull or push of the membrane, whose end rings are held at the platens' heights
+    (the reactions of their blocked z: the membrane's end rows carry a share of the axial load
+    between the platens, more in small samples)."""
     R = ringRadius()
     A = math.pi * R * R
-    # O.forces holds the force on each platen: the sample pushes the top one up, the bottom one down
-    return O.forces.f(top)[2] / A, -O.forces.f(bottom)[2] / A
+    # O.forces holds the force on each platen and ring node: the sample pushes the top one up, the
+    # bottom one down
+    fTop = O.forces.f(top)[2] + sum(O.forces.f(i)[2] for i in mem.rings[-1])
+    fBottom = O.forces.f(bottom)[2] + sum(O.forces.f(i)[2] for i in mem.rings[0])
+    return fTop / A, -fBottom / A
 
 
 def ringRadius():
