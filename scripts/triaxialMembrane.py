@@ -323,10 +323,7 @@ def controller():
             updatePressure(m['sigmaMembrane'])
             errs = [m['sigmaTop'] / P.sigma3 - 1, m['sigmaBottom'] / P.sigma3 - 1, m['sigmaMembrane'] / P.sigma3 - 1]
             S['consolidationErrors'] = errs
-            # The platens' mean and the membrane; each platen alone is reported (the membrane's end
-            # rows carry a few per cent of the axial load between them: see the summary).
-            mean = 0.5 * (errs[0] + errs[1])
-            if max(abs(mean), abs(errs[2])) < P.consolidationTol and m['unbalanced'] < P.unbalancedTol:
+            if max(abs(e) for e in errs) < P.consolidationTol and m['unbalanced'] < P.unbalancedTol:
                 S['ok'] += 1
             else:
                 S['ok'] = 0
