@@ -12,8 +12,8 @@ Stages:
                  platen between cycleLow * sigma3 and cycleHigh * sigma3, ``cycles`` times;
   shear          friction set, the top platen pressed down at strainRate to axialStrain.
 The membrane (YADE gridpfacet: GridNodes, GridConnections, PFacets, polyellipsoid.membrane) keeps
-its own elasticity through YADE's cohesive node links in YADE's InteractionLoop; its end rings move
-with the platens axially and follow the sample radially. Platens are YADE Walls.
+its own elasticity through YADE's cohesive node links in YADE's InteractionLoop; its end rings are
+clamped to the platens. Platens are YADE Walls.
 
 Run:  yade -n -x scripts/triaxialMembrane.py                          (defaults: 300 pebbles)
       /usr/bin/python3 scripts/triaxialMembrane.py loading="'cyclic'"
@@ -212,7 +212,7 @@ def setPlatenVelocity(v):
     if S.get('topVel') != v:
         for i in mem.rings[-1]:
             st = O.bodies[i].state
-            st.vel = Vector3(st.vel[0], st.vel[1], v)  # radially free (blockedDOFs z only)
+            st.vel = Vector3(st.vel[0], st.vel[1], v)
         S['topVel'] = v
 
 
@@ -237,9 +237,12 @@ def releaseMembrane():
     for i in mem.nodes:
         b = O.bodies[i]
         b.state.vel = Vector3(0, 0, 0)
-        # End rings: held at the platens' heights, free to follow the sample radially (clamped
-        # rings would carry part of the pressure straight into their supports instead of the sample).
-        b.state.blockedDOFs = 'zXYZ' if i in ringNodes else 'XYZ'
+        # End rings: clamped to the platens' rims, both at the same radius, as a lab membrane sealed
+        # on its caps; then the cell pressure has no net axial push on the open tube and the two
+        # platens carry the same load. (Rings left free radially end at different radii: the
+        # pressure then pushes the tube along its axis, 2-5 % of sigma3 on one platen, seen.) The
+        # rings take part of the pressure into the platens: the membrane correction makes it up.
+        b.state.blockedDOFs = 'xyzXYZ' if i in ringNodes else 'XYZ'
     O.bodies[bottom].state.vel = Vector3(0, 0, 0)
     S['topVel'] = None
     setPlatenVelocity(0.)
