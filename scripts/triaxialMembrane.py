@@ -168,12 +168,15 @@ def measure():
     V = mem.volume()
     H = sampleHeight()
     sMem = mem.contactStress(c)
-    # sigma1 over the mean cross-section V / H (the usual area correction)
-    s1 = 0.5 * (sTop + sBottom) * math.pi * ringRadius() ** 2 / (V / H)
     lw = pe.stress(V)
     ref = S['ref']
     ea = 1 - H / ref[0]
     ev = 1 - V / ref[1]
+    # sigma1: the platens' mean force over the sample's area, from the platen area at the start of
+    # loading with the usual correction A = A0 (1 - ev) / (1 - ea); before loading the platen stress
+    s1 = 0.5 * (sTop + sBottom)
+    if 'A0' in S:
+        s1 *= math.pi * ringRadius() ** 2 / (S['A0'] * (1 - ev) / (1 - ea))
     pp, q, eta = triaxial.invariants(s1, P.sigma3)
     esc = mem.outside(grainIds, O.bodies[bottom].state.pos[2], O.bodies[top].state.pos[2])
     return dict(time=O.time, iter=O.iter, stage=S['stage'], axialStrain=ea, volumetricStrain=ev, sigma1=s1,
@@ -354,6 +357,7 @@ def startLoading(m):
     record()
     triaxial.setFriction(math.radians(P.friction), [grains])
     S['ref'] = (sampleHeight(), mem.volume())
+    S['A0'] = math.pi * ringRadius() ** 2
     print('%s: consolidated at step %d: platens %.1f %.1f kPa, membrane %.1f kPa, porosity %.4f; Love-Weber '
           'axial %.1f radial %.1f kPa' % (SCRIPT, O.iter, m['sigmaTop'] / 1e3, m['sigmaBottom'] / 1e3,
                                         m['sigmaMembrane'] / 1e3, m['porosity'], m['loveWeberAxial'] / 1e3,
