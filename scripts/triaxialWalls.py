@@ -189,8 +189,11 @@ def peEngine_contacts():
 
 def startShear():
     recorder()
+    size = boxSize()
+    lw = pe.stress(size[0] * size[1] * size[2])
     S['consolidated'] = dict(iter=O.iter, stresses=wallStresses(), porosity=triax.porosity,
-                             unbalanced=triaxial.unbalancedForce(peEngine_contacts()))
+                             unbalanced=triaxial.unbalancedForce(peEngine_contacts()),
+                             loveWeber=[-lw[k, k] for k in range(3)])
     triaxial.setFriction(math.radians(P.friction), [grains])
     S['ref'] = boxSize()
     triax.stressMask = 5
@@ -258,6 +261,9 @@ if 'consolidated' in S:
     c = S['consolidated']
     head.append('consolidated at step %d: wall stresses %s Pa, porosity %.4f, unbalanced %.4f'
                 % (c['iter'], ' '.join('%.1f' % x for x in c['stresses']), c['porosity'], c['unbalanced']))
+    head.append('Love-Weber stress of the sample at consolidation: %s Pa (%s %% from the walls)' % (
+        ' '.join('%.1f' % x for x in c['loveWeber']),
+        ' '.join('%.2f' % (100 * (a / b - 1)) for a, b in zip(c['loveWeber'], c['stresses']))))
 bounds = [(O.bodies[wallIds[2 * k]].state.pos[k], O.bodies[wallIds[2 * k + 1]].state.pos[k]) for k in range(3)]
 tail = ['box ' + ' '.join('%.10g %.10g' % b for b in bounds) + ' (x, y, z inner faces [m])',
         'counters %s' % pe.counters()]
