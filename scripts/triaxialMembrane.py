@@ -127,8 +127,10 @@ nodeMass = P.density * math.pi / 6 * P.dMin ** 3  # a smallest pebble's: the nod
 mem = membrane.cylindricalMembrane((0, 0, 0), R0, H0, nCirc, thickness, P.membraneStiffness, nodeMass, sheetMat)
 bottom = O.bodies.append(utils.wall(0., axis=2, sense=1, material=platenMat))
 top = O.bodies.append(utils.wall(H0, axis=2, sense=-1, material=platenMat))
+shapeOfGrain = []
 grainIds = O.bodies.append(pack.randomPacking(library, sizes, ((-R0, -R0, 0), (R0, R0, H0)), seed=P.seed,
-                                              material=grains, cylinder=(0., 0., R0)))
+                                              material=grains, cylinder=(0., 0., R0), shapeIds=shapeOfGrain))
+shapeIds = dict(zip(grainIds, shapeOfGrain))
 ringNodes = set(mem.rings[0]) | set(mem.rings[-1])
 
 kContact = P.young * 0.5 * d50  # a pebble-membrane contact, about (Ip2_FrictMat: kn = young * r)
@@ -203,7 +205,7 @@ def record():
 
 def snapshot(tag=''):
     suffix = '-' + tag if tag else ''
-    vtk.writeSurfaces(os.path.join(P.outDir, 'particles%s.vtk' % suffix))
+    vtk.writeSurfaces(os.path.join(P.outDir, 'particles%s.vtk' % suffix), shapeIds=shapeIds)
     vtk.writeContacts(os.path.join(P.outDir, 'contacts%s.vtk' % suffix))
     mem.writeVtk(os.path.join(P.outDir, 'membrane%s.vtk' % suffix))
 

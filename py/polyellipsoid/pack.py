@@ -324,7 +324,7 @@ def randomOrientation(rng):
 
 
 def randomPacking(shapes, sizes, box, seed=0, material=-1, cylinder=None, maxAttempts=2000,
-                  returnPlacement=False):
+                  returnPlacement=False, shapeIds=None):
     """Place particles at random without overlap inside a box, largest first; YADE bodies.
 
     :param shapes: a ShapeLibrary (each particle draws a shape, equally likely) or a list of
@@ -336,6 +336,8 @@ def randomPacking(shapes, sizes, box, seed=0, material=-1, cylinder=None, maxAtt
     :param maxAttempts: random positions tried per particle before giving up (ValueError).
     :param material: as for ``body()``.
     :param returnPlacement: also return [(shape, pos, ori)] (shape frame pose).
+    :param shapeIds: a list that receives each returned particle's shape id, in order: its id in the
+        ShapeLibrary, or its index in the list of shapes (e.g. for vtk.writeSurfaces' shapeIds).
 
     Overlaps are rejected with a grid of bounding spheres (the largest semi-axis bounds the shape
     around its geometric centre), then the exact AABBs, then the exact contact test (a pair whose
@@ -350,16 +352,19 @@ def randomPacking(shapes, sizes, box, seed=0, material=-1, cylinder=None, maxAtt
         raise ValueError('box = %r: hi must exceed lo on every axis' % (box,))
     if isinstance(shapes, ShapeLibrary):
         def pick(i):
-            return shapes.draw(rng)[1]
+            return shapes.draw(rng)
     else:
         shapes = list(shapes)
         if not shapes:
             raise ValueError('shapes is empty')
 
         def pick(i):
-            return shapes[i % len(shapes)]
+            return i % len(shapes), shapes[i % len(shapes)]
     order = sorted(range(len(sizes)), key=lambda i: -sizes[i])
-    chosen = [scaledShape(pick(i), sizes[i]) for i in range(len(sizes))]
+    picked = [pick(i) for i in range(len(sizes))]
+    chosen = [scaledShape(sh, sizes[i]) for i, (_, sh) in enumerate(picked)]
+    if shapeIds is not None:
+        shapeIds.extend(k for k, _ in picked)
     if not chosen:
         return ([], []) if returnPlacement else []
     cell = 2 * max(s.maxSemiAxis for s in chosen)

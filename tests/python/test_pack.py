@@ -199,3 +199,17 @@ def test_random_packing_cylinder_and_too_small_box():
         assert math.hypot(p[0], p[1]) + s.maxSemiAxis <= .008 + 1e-12
     with pytest.raises(ValueError, match='placed'):
         pack.randomPacking(shapes, [4e-3] * 200, ((0, 0, 0), (.01, .01, .01)), material=mat, maxAttempts=50)
+
+
+def test_random_packing_reports_each_particles_shape_id():
+    lib = pack.ShapeLibrary.pebbles(20, spread=0.3, seed=4)
+    sizes = [2e-3 + 1e-4 * k for k in range(12)]
+    ids = []
+    bodies = pack.randomPacking(lib, sizes, ((0, 0, 0), (.03, .03, .03)), seed=2, shapeIds=ids)
+    assert len(ids) == len(bodies) == len(sizes)
+    for b, k, d in zip(bodies, ids, sizes):
+        s, ref = pe.shapeOf(b), lib.shapes[k]
+        # the library shape scaled to the particle's size: same semi-axis ratios
+        ratio = [x / y for x, y in zip(s.semiAxes, ref.semiAxes)]
+        assert max(ratio) - min(ratio) < 1e-12 * max(ratio)
+        assert s.equivalentRadius == pytest.approx(d / 2, rel=1e-12)
