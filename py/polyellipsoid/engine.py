@@ -7,7 +7,9 @@ InteractionLoop would be: after ForceResetter (and YADE's own collider and Inter
 native bodies, if any), before NewtonIntegrator.
 
 The engine finds by itself the poly-ellipsoids made by ``polyellipsoid.body()`` and the YADE bodies
-they can touch: Sphere (and GridNode), Box (e.g. aabbWalls), Facet and Wall. It binds to the scene
+they can touch: Sphere (and a GridNode of no PFacet), Box (e.g. aabbWalls), Facet, Wall and PFacet
+(a membrane: the forces on a PFacet go to its three GridNodes; ``setMembranePressure`` adds a
+confining pressure). GridConnections on their own are not touched. It binds to the scene
 at its first step, and again whenever the number of bodies changes (losing the shear history of the
 contacts then: add bodies before running).
 
