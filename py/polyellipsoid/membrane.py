@@ -83,6 +83,15 @@ class Membrane:
         r = self.nodeRadii()
         return sum(r) / len(r) - 0.5 * self.thickness
 
+    def _triangleAreas(self):
+        """Per PFacet now: its area vector (node winding, outward) [m^2] and its centroid's offset
+        from the axis (x, y) [m]."""
+        O = wrapper.Omega()
+        for t in self.triangles:
+            p = [O.bodies[i].state.pos for i in t]
+            cx, cy = self._radial((p[0] + p[1] + p[2]) / 3.)
+            yield 0.5 * (p[1] - p[0]).cross(p[2] - p[0]), cx, cy
+
     def lateralArea(self):
         """Area of the inner surface projected on the cylinder [m^2]: sum over the triangles of their
         outward area vectors dotted with the radial direction, scaled by the inner radius over the
@@ -91,12 +100,8 @@ class Membrane:
 
         >>> A = m.lateralArea()
         """
-        O = wrapper.Omega()
         a = 0.
-        for t in self.triangles:
-            p = [O.bodies[i].state.pos for i in t]
-            av = 0.5 * (p[1] - p[0]).cross(p[2] - p[0])
-            cx, cy = self._radial((p[0] + p[1] + p[2]) / 3.)
+        for av, cx, cy in self._triangleAreas():
             r = math.hypot(cx, cy)
             if r > 0:
                 a += (av[0] * cx + av[1] * cy) / r
@@ -112,13 +117,7 @@ class Membrane:
 
         >>> V = m.volume()
         """
-        O = wrapper.Omega()
-        v = 0.
-        for t in self.triangles:
-            p = [O.bodies[i].state.pos for i in t]
-            a = 0.5 * (p[1] - p[0]).cross(p[2] - p[0])
-            cx, cy = self._radial((p[0] + p[1] + p[2]) / 3.)
-            v += 0.5 * (a[0] * cx + a[1] * cy)
+        v = sum(0.5 * (a[0] * cx + a[1] * cy) for a, cx, cy in self._triangleAreas())
         return abs(v) - 0.5 * self.thickness * self.lateralArea()
 
     def height(self):
