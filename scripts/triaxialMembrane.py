@@ -413,7 +413,9 @@ def finish():
 while not S['done']:
     O.step()
     controller()
-    if O.iter % int(P.recordEvery) == 0 and not S['done']:
+    # ten times as often in the cycles, which last a few hundred steps each, so that their loops show
+    every = max(1, int(P.recordEvery) // 10) if S['stage'] == 'cyclic' else int(P.recordEvery)
+    if O.iter % every == 0 and not S['done']:
         record()
 rec.close()
 S['stages'][S['stage']] = dict(endIter=O.iter, endTime=time.time() - t0)

@@ -250,8 +250,11 @@ def plotLoading(csvPath, pngPath, title, stages=('shear', 'cyclic')):
     import matplotlib
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(2, 1, figsize=(6, 7), sharex=True)
     present = [s for s in stages if any(r['stage'] == s for r in rows)]
+    cyclic = 'cyclic' in present
+    # The cycles lie within a fraction of a per cent of strain: their loops get a panel of their own.
+    fig, ax = plt.subplots(3 if cyclic else 2, 1, figsize=(6, 10 if cyclic else 7))
+    ax[1].sharex(ax[0])
     for s in present:
         ea, ev, q = _series(rows, s, ('axialStrain', 'volumetricStrain', 'q'))
         ax[0].plot([100 * x for x in ea], [x / 1e3 for x in q], label=s)
@@ -262,6 +265,11 @@ def plotLoading(csvPath, pngPath, title, stages=('shear', 'cyclic')):
     ax[1].set_xlabel('axial strain [%]')
     if len(present) > 1:
         ax[0].legend()
+    if cyclic:
+        ea, q = _series(rows, 'cyclic', ('axialStrain', 'q'))
+        ax[2].plot([100 * x for x in ea], [x / 1e3 for x in q], color='C1')
+        ax[2].set_xlabel('axial strain [%] (cyclic stage)')
+        ax[2].set_ylabel('q [kPa]')
     for a in ax:
         a.grid(True)
     fig.tight_layout()
