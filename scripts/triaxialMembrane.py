@@ -9,7 +9,8 @@ Stages:
                  inward normal (the engine applies it in compiled code), the top platen is servoed
                  to sigma3, until both platens and the membrane average are within consolidationTol;
   cyclic         (loading='cyclic') friction set to ``friction``, the deviator q cycled by the top
-                 platen between cycleLow * sigma3 and cycleHigh * sigma3, ``cycles`` times;
+                 platen (at cycleStrainRate) between cycleLow * sigma3 and cycleHigh * sigma3,
+                 ``cycles`` times;
   shear          friction set, the top platen pressed down at strainRate to axialStrain.
 The membrane (YADE gridpfacet: GridNodes, GridConnections, PFacets, polyellipsoid.membrane) keeps
 its own elasticity through YADE's cohesive node links in YADE's InteractionLoop; its end rings are
@@ -47,6 +48,7 @@ P = triaxrun.params(
     strainRate=8.0,          # axial strain rate of the top platen [1/s] (inertial number ~0.006)
     axialStrain=0.2,         # stop at this axial strain [-]
     cycles=3,                # deviator cycles (loading='cyclic') [-]
+    cycleStrainRate=1.0,     # axial strain rate of the platen in the cycles [1/s] (slower: cleaner loops)
     cycleLow=0.2,            # q bounds of the cycles, as multiples of sigma3 [-]
     cycleHigh=1.2,
     friction=30.,            # interparticle friction angle in shear [deg]
@@ -367,9 +369,10 @@ def startLoading(m):
     if P.loading == 'cyclic':
         beginStage('cyclic')
         S['direction'] = -1
+        setPlatenVelocity(-P.cycleStrainRate * S['ref'][0])
     else:
         beginStage('shear')
-    setPlatenVelocity(-P.strainRate * S['ref'][0])
+        setPlatenVelocity(-P.strainRate * S['ref'][0])
 
 
 def cyclicControl():
@@ -377,14 +380,16 @@ def cyclicControl():
     q = 0.5 * (sTop + sBottom) - P.sigma3
     if S['direction'] < 0 and q >= P.cycleHigh * P.sigma3:
         S['direction'] = 1
-        setPlatenVelocity(P.strainRate * S['ref'][0])
+        setPlatenVelocity(P.cycleStrainRate * S['ref'][0])
     elif S['direction'] > 0 and q <= P.cycleLow * P.sigma3:
         S['cycle'] += 1
         S['direction'] = -1
-        setPlatenVelocity(-P.strainRate * S['ref'][0])
         if S['cycle'] >= int(P.cycles):
             record()
             beginStage('shear')
+            setPlatenVelocity(-P.strainRate * S['ref'][0])
+        else:
+            setPlatenVelocity(-P.cycleStrainRate * S['ref'][0])
 
 
 def progress():

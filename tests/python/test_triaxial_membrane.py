@@ -67,3 +67,19 @@ def test_used_outdir_is_refused(small_run):
     tmp, out, _, _ = small_run
     r = _run(tmp, out)
     assert r.returncode != 0 and 'already holds a run' in (r.stdout + r.stderr)
+
+
+def test_cyclic_load_runs_its_cycles_between_the_bounds(tmp_path):
+    out = tmp_path / 'cyclic'
+    table = tmp_path / 'cyclic.table'
+    table.write_text("description nParticles sigma3 loading cycles cycleLow cycleHigh strainRate axialStrain seed outDir "
+                     "maxSteps\ncyc 40 %r 'cyclic' 2 0.2 0.8 10.0 0.005 2 %r 90000\n" % (SIGMA3, str(out)))
+    env = dict(os.environ, YADE_BATCH='%s:2' % table, OMP_NUM_THREADS='1')
+    r = subprocess.run([sys.executable, SCRIPT], env=env, capture_output=True, text=True, timeout=400)
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    assert 'cycles completed 2 of 2' in (out / 'summary.txt').read_text()
+    with open(out / 'loading.csv') as f:
+        rows = [x for x in csv.DictReader(f) if x['stage'] == 'cyclic']
+    # the platen turned at the bounds: q went up to about 0.8 sigma3 and came back down to 0.2
+    q = [float(x['q']) for x in rows]
+    assert max(q) > 0.6 * SIGMA3 and min(q[len(q) // 3:]) < 0.4 * SIGMA3
