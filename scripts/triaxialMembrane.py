@@ -107,12 +107,7 @@ sheetMat = wrapper.FrictMat(young=P.young, poisson=0.3, frictionAngle=math.radia
 for m in (grains, platenMat, sheetMat):
     O.materials.append(m)
 
-if int(P.spheres):
-    library = [pe.PolyEllipsoid((1.,) * 6)]
-else:
-    library = pack.ShapeLibrary.pebbles(300, spread=P.shapeSpread, seed=P.seed)
-sizes = pack.sizesFromGradation([P.dMin, P.dMax], [0, 100], n=int(P.nParticles), density=P.density, seed=P.seed)
-solidVolume = sum(math.pi / 6 * d ** 3 for d in sizes)
+library, sizes, solidVolume = triaxrun.sample(P)
 R0 = (solidVolume / P.solidFraction0 / (2 * math.pi * P.aspect)) ** (1. / 3)
 H0 = 2 * P.aspect * R0
 d50 = sorted(sizes)[len(sizes) // 2]

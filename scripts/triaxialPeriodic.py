@@ -79,12 +79,7 @@ prog.stage('consolidation')
 grains = wrapper.FrictMat(young=P.young, poisson=P.poisson, frictionAngle=math.radians(P.compactionFriction),
                           density=P.density, label='grains')
 O.materials.append(grains)
-if int(P.spheres):
-    library = [pe.PolyEllipsoid((1.,) * 6)]
-else:
-    library = pack.ShapeLibrary.pebbles(300, spread=P.shapeSpread, seed=P.seed)
-sizes = pack.sizesFromGradation([P.dMin, P.dMax], [0, 100], n=int(P.nParticles), density=P.density, seed=P.seed)
-solidVolume = sum(math.pi / 6 * d ** 3 for d in sizes)
+library, sizes, solidVolume = triaxrun.sample(P)
 L = (solidVolume / P.solidFraction0) ** (1. / 3)
 O.periodic = True
 O.cell.setBox(L, L, L)

@@ -78,12 +78,7 @@ wallMat = wrapper.FrictMat(young=P.young, poisson=0.3, frictionAngle=0., density
 O.materials.append(grains)
 O.materials.append(wallMat)
 
-if int(P.spheres):
-    library = [pe.PolyEllipsoid((1.,) * 6)]   # same sizes (equivalent diameters), no shape
-else:
-    library = pack.ShapeLibrary.pebbles(300, spread=P.shapeSpread, seed=P.seed)
-sizes = pack.sizesFromGradation([P.dMin, P.dMax], [0, 100], n=int(P.nParticles), density=P.density, seed=P.seed)
-solidVolume = sum(math.pi / 6 * d ** 3 for d in sizes)
+library, sizes, solidVolume = triaxrun.sample(P)
 L = (solidVolume / P.solidFraction0) ** (1. / 3)
 lo, hi = Vector3(0, 0, 0), Vector3(L, L, L)
 walls = utils.aabbWalls([lo, hi], thickness=0, material=wallMat)

@@ -26,7 +26,7 @@ import time
 from ._yade import wrapper  # noqa: F401  (loads YADE before yade.utils / yade.plot)
 from . import triaxial
 
-__all__ = ['COLUMNS', 'params', 'OutDirInUse', 'guardOutDir', 'Recorder', 'Progress', 'readRows', 'plotLoading',
+__all__ = ['COLUMNS', 'params', 'sample', 'OutDirInUse', 'guardOutDir', 'Recorder', 'Progress', 'readRows', 'plotLoading',
            'summary', 'dilatancyAngle']
 
 # The loading-path columns of the triaxial scripts: time [s], iter, stage, axial and volumetric
@@ -61,6 +61,25 @@ def params(scriptName, argv=None, **defaults):
         except (ValueError, SyntaxError):
             setattr(P, name, value)
     return P
+
+
+def sample(P):
+    """The sample every triaxial script builds from the same parameters, so that the assemblies test
+    the same sample: (library, sizes, solidVolume). ``library`` is 300 pebble shapes (a ShapeLibrary
+    drawn with P.seed and P.shapeSpread), or one sphere shape if P.spheres; ``sizes`` are
+    P.nParticles equivalent diameters [m] drawn by mass, log-uniform from P.dMin to P.dMax;
+    ``solidVolume`` is their total volume [m^3].
+
+    >>> library, sizes, Vs = sample(P)
+    """
+    from . import pack
+    from ._polyellipsoid import PolyEllipsoid
+    if int(P.spheres):
+        library = [PolyEllipsoid((1.,) * 6)]   # same sizes (equivalent diameters), no shape
+    else:
+        library = pack.ShapeLibrary.pebbles(300, spread=P.shapeSpread, seed=P.seed)
+    sizes = pack.sizesFromGradation([P.dMin, P.dMax], [0, 100], n=int(P.nParticles), density=P.density, seed=P.seed)
+    return library, sizes, sum(math.pi / 6 * d ** 3 for d in sizes)
 
 
 class OutDirInUse(FileExistsError):
