@@ -151,8 +151,7 @@ def platenStresses():
 
 
 def ringRadius():
-    O_ = O
-    r = [math.hypot(O_.bodies[i].state.pos[0], O_.bodies[i].state.pos[1]) for i in mem.rings[0]]
+    r = [math.hypot(O.bodies[i].state.pos[0], O.bodies[i].state.pos[1]) for i in mem.rings[0]]
     return sum(r) / len(r) - 0.5 * thickness
 
 
@@ -232,8 +231,9 @@ def shrink(rate):
 def releaseMembrane():
     """End of compaction: the shrunk links become the membrane's unstressed state, the nodes are
     free but for the clamped end rings, and the pressure acts."""
+    nodes = set(mem.nodes)
     for i in O.interactions:
-        if i.id1 in mem.nodesSet and i.id2 in mem.nodesSet and i.isReal:
+        if i.id1 in nodes and i.id2 in nodes and i.isReal:
             i.phys.unp = i.geom.penetrationDepth
             i.phys.shearForce = Vector3(0, 0, 0)
     for i in mem.nodes:
@@ -288,7 +288,6 @@ def servoTop(goal):
 
 
 # --- stages -------------------------------------------------------------------------------------
-mem.nodesSet = set(mem.nodes)
 for i in mem.nodes:
     O.bodies[i].state.blockedDOFs = 'xyzXYZ'
 S = {'stage': 'compaction', 'done': False, 'ok': 0, 'records': 0, 'maxEscaped': 0, 'cycle': 0,
