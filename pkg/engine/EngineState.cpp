@@ -180,6 +180,7 @@ void PolyEllipsoidEngine::stateFromText(const std::string& text) {
     counters_.steps = steps;
     inBroad_.clear();  // the next step sets up the broad phase afresh
     pairsValid_ = false;
+    incidenceValid_ = false;
 }
 
 } // namespace pe

@@ -339,6 +339,7 @@ void PolyEllipsoidEngine::collectPairs() {
         c.sphereLike = s1 && s2;
     }
     std::swap(pairs_, next_);
+    incidenceValid_ = false;
     if (lawState) std::swap(lawState_, nextLawState_);
 }
 
@@ -556,34 +557,82 @@ void PolyEllipsoidEngine::selectOnMeshes() {
     }
 }
 
-void PolyEllipsoidEngine::accumulate() {
+void PolyEllipsoidEngine::buildIncidence() {
+    // Per body, its pairs in pair order (a counting sort): entry 2 i + side, side 0 for body 1 (which
+    // takes -force2 and torque1), 1 for body 2. A PFacet's side goes to its nodes instead (facetPairs_).
     const int n = bodies_.size();
-    force_.assign(n, Vector3r::Zero());
-    torque_.assign(n, Vector3r::Zero());
-    std::vector<char> hit(n, 0);
-    long contacts = 0;
-    for (const EngineContact& c : pairs_) {
-        ++counters_.pairsTested;
-        if (!c.geom.converged) ++counters_.nonConverged;
-        if (!c.real) continue;
-        ++contacts;
-        if (c.created) ++counters_.newContacts;
-        if (bodies_.isPFacet(c.b1)) {
-            addOnNodes(c.b1, c.geom.contactPoint, -c.forces.force2, hit);
-        } else {
-            force_[c.b1] -= c.forces.force2;
-            torque_[c.b1] += c.forces.torque1;
-            hit[c.b1] = 1;
-        }
-        force_[c.b2] += c.forces.force2;
-        torque_[c.b2] += c.forces.torque2;
-        hit[c.b2] = 1;
+    const int m = int(pairs_.size());
+    incStart_.assign(n + 1, 0);
+    facetPairs_.clear();
+    for (int i = 0; i < m; ++i) {
+        const EngineContact& c = pairs_[i];
+        if (bodies_.isPFacet(c.b1)) facetPairs_.push_back(i);
+        else ++incStart_[c.b1 + 1];
+        ++incStart_[c.b2 + 1];
     }
+    for (int s = 0; s < n; ++s) incStart_[s + 1] += incStart_[s];
+    incEntry_.resize(incStart_[n]);
+    std::vector<int> fill(incStart_.begin(), incStart_.end() - 1);
+    for (int i = 0; i < m; ++i) {
+        const EngineContact& c = pairs_[i];
+        if (!bodies_.isPFacet(c.b1)) incEntry_[fill[c.b1]++] = 2 * i;
+        incEntry_[fill[c.b2]++] = 2 * i + 1;
+    }
+    incidenceValid_ = true;
+}
+
+void PolyEllipsoidEngine::accumulate() {
+    // Each body sums its own pairs' forces in pair order: the same additions in the same order as a
+    // serial sweep over the pairs, so the bits do not depend on the thread count, and the bodies are
+    // shared out between threads with nothing written twice.
+    if (!incidenceValid_) buildIncidence();
+    const int n = bodies_.size();
+    force_.resize(n);
+    torque_.resize(n);
+    hit_.assign(n, 0);
+    long tested = 0, contacts = 0, nonConverged = 0, created = 0;
+    const int threads = threads_;
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1 && n >= 1024) \
+    reduction(+ : tested, contacts, nonConverged, created)
+    for (int s = 0; s < n; ++s) {
+        Vector3r f = Vector3r::Zero(), t = Vector3r::Zero();
+        char any = 0;
+        for (int k = incStart_[s]; k < incStart_[s + 1]; ++k) {
+            const int e = incEntry_[k];
+            const EngineContact& c = pairs_[e >> 1];
+            const bool side2 = e & 1;
+            if (side2) {  // every pair has exactly one body-2 entry: count it there
+                ++tested;
+                nonConverged += !c.geom.converged;
+                contacts += c.real;
+                created += c.real && c.created;
+            }
+            if (!c.real) continue;
+            any = 1;
+            if (side2) {
+                f += c.forces.force2;
+                t += c.forces.torque2;
+            } else {
+                f -= c.forces.force2;
+                t += c.forces.torque1;
+            }
+        }
+        force_[s] = f;
+        torque_[s] = t;
+        hit_[s] = any;
+    }
+    counters_.pairsTested += tested;
+    counters_.nonConverged += nonConverged;
+    counters_.newContacts += created;
     counters_.contacts = contacts;
-    if (!pressureFacets_.empty()) applyPressure(hit);
+    for (int i : facetPairs_) {
+        const EngineContact& c = pairs_[i];
+        if (c.real) addOnNodes(c.b1, c.geom.contactPoint, -c.forces.force2, hit_);
+    }
+    if (!pressureFacets_.empty()) applyPressure(hit_);
     loaded_.clear();
     for (int s = 0; s < n; ++s)
-        if (hit[s]) loaded_.push_back(s);
+        if (hit_[s]) loaded_.push_back(s);
 }
 
 void PolyEllipsoidEngine::addOnNodes(int s, const Vector3r& point, const Vector3r& force, std::vector<char>& hit) {
@@ -613,6 +662,11 @@ void PolyEllipsoidEngine::applyPressure(std::vector<char>& hit) {
     }
 }
 
+void PolyEllipsoidEngine::setThreads(int threads) {
+    if (threads < 0) throw std::invalid_argument("threads = " + std::to_string(threads) + " must be >= 0");
+    params_.threads = threads;
+}
+
 void PolyEllipsoidEngine::step(Real dt) {
     if (!(std::isfinite(dt) && dt > 0)) throw std::invalid_argument("dt = " + std::to_string(dt) + " must be > 0");
     const int n = bodies_.size();
@@ -633,6 +687,7 @@ void PolyEllipsoidEngine::step(Real dt) {
         broad_ = BroadPhase(bp);
         broad_.setPeriodic(hasCell_ ? &cell_ : nullptr);
         pairsValid_ = false;
+        incidenceValid_ = false;
     }
     for (int s = 0; s < n; ++s) {
         const BodyState& st = bodies_.state[s];

@@ -95,6 +95,8 @@ class PolyEllipsoidEngine {
                  const Matrix3r* prevHSize = nullptr);
 
     void step(Real dt);
+    // OpenMP threads from the next step on; 0 = OpenMP's default (std::invalid_argument if < 0).
+    void setThreads(int threads);
 
     // Per slot, after step: the sums over this step's contacts [force], [force*length].
     const Vector3r& force(int slot) const { return force_[slot]; }
@@ -130,6 +132,7 @@ class PolyEllipsoidEngine {
     bool geometry(EngineContact& c) const;
     void selectOnMeshes();
     void accumulate();
+    void buildIncidence();
     void addOnNodes(int pfacet, const Vector3r& point, const Vector3r& force, std::vector<char>& hit);
     void applyPressure(std::vector<char>& hit);
     BodyVelocity velocityOf(int slot, const Vector3r& point) const;
@@ -150,6 +153,11 @@ class PolyEllipsoidEngine {
     std::vector<long long> wallKeys_, lastWallKeys_;
     bool pairsValid_ = false;  // pairs_ matches the broad phase's current list and the wall pairs
     std::vector<Vector3r> force_, torque_;
+    // Per slot, its pairs (entries 2 * pair + side, in pair order) from incStart_[s] to incStart_[s + 1];
+    // pairs whose body 1 is a PFacet, whose forces go to its nodes; valid until pairs_ changes.
+    std::vector<int> incStart_, incEntry_, facetPairs_;
+    bool incidenceValid_ = false;
+    std::vector<char> hit_;  // per slot: got a force this step
     std::vector<int> loaded_;
     std::vector<int> walls_, particles_;
     std::vector<Facet> facetGlobal_;  // per slot: a facet's triangle in global coordinates

@@ -259,6 +259,7 @@ bp::list forcesOf(const PyEngine& e) {
 
 std::string stateToText(const PyEngine& e) { return e.engine.stateToText(); }
 void stateFromText(PyEngine& e, const std::string& s) { e.engine.stateFromText(s); }
+void setThreads(PyEngine& e, int threads) { e.engine.setThreads(threads); }
 int size(const PyEngine& e) { return e.engine.bodies().size(); }
 Real smallestSize(const PyEngine& e) { return e.engine.smallestSize(); }
 
@@ -304,6 +305,7 @@ void exportEngine() {
         .def("stateToText", &stateToText)
         .def("stateFromText", &stateFromText)
         .def("smallestSize", &smallestSize)
+        .def("setThreads", &setThreads, bp::arg("threads"), "OpenMP threads from the next step on (0 = OpenMP's default).")
         .def("__len__", &size);
 }
 

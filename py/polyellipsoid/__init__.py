@@ -20,7 +20,7 @@ from .body import body, shapePose, shapeOf, isPolyEllipsoid, setAngularVelocity 
 
 __all__ = ['PolyEllipsoid', 'contact', 'contactWall', 'contactBox', 'contactSphere', 'contactFacet', 'body', 'shapePose', 'shapeOf', 'isPolyEllipsoid', 'setAngularVelocity']
 from .engine import Engine, save, counters, criticalTimeStep, stress, fabric, unbalancedForce, contacts  # noqa: E402,F401
-from .engine import setMembranePressure  # noqa: E402,F401
+from .engine import setMembranePressure, setThreads  # noqa: E402,F401
 
 __all__ += ['Engine', 'save', 'counters', 'criticalTimeStep', 'stress', 'fabric', 'unbalancedForce', 'contacts',
             'setMembranePressure']

@@ -181,7 +181,7 @@ class _Handle:
         """Hands the membrane pressure of O.tags (set by setMembranePressure) to the bound core."""
         O = wrapper.Omega()
         key = _TAG + '.' + self.label + '.membrane'
-        if key not in O.tags.keys():
+        if not O.tags.has_key(key):
             return
         try:
             m = json.loads(O.tags[key])
@@ -213,7 +213,9 @@ def _stale(h):
         return False
     O = wrapper.Omega()
     key = _TAG + '.' + h.label + '.token'
-    if key not in O.tags.keys() or O.tags[key] != h.token:
+    # has_key, never `in O.tags.keys()`: keys() copies every tag, a checkpoint's engine state of
+    # megabytes included, and this runs every step.
+    if not O.tags.has_key(key) or O.tags[key] != h.token:
         return True
     # The engine ran at step nextIter - 1: later engines of that same step (O.iter still
     # nextIter - 1) and the next step are this scene; any other step means a loaded checkpoint.
@@ -236,7 +238,7 @@ def _restore(label):
     fresh = label in _pendingParams
     if fresh:
         params = _pendingParams.pop(label)
-    elif tagParams in O.tags.keys():
+    elif O.tags.has_key(tagParams):
         try:
             params = json.loads(O.tags[tagParams])
         except ValueError:
@@ -245,7 +247,7 @@ def _restore(label):
         raise ValueError('engine %r: no parameters found; make it with polyellipsoid.Engine()' % label)
     h = _Handle(label, params)
     if not fresh and O.iter > 0:
-        if tagState not in O.tags.keys():
+        if not O.tags.has_key(tagState):
             raise ValueError('engine %r: the scene is at step %d but holds no engine state; save '
                              'checkpoints with polyellipsoid.save(path), not O.save' % (label, O.iter))
         text = O.tags[tagState]
@@ -271,7 +273,7 @@ def _shapesFromTags(label):
     from ._polyellipsoid import PolyEllipsoid
     O = wrapper.Omega()
     key = _TAG + '.' + label + '.shapes'
-    if key not in O.tags.keys():
+    if not O.tags.has_key(key):
         raise ValueError('engine %r: the checkpoint holds no poly-ellipsoid shapes' % label)
     try:
         shapes = json.loads(O.tags[key])
@@ -378,6 +380,24 @@ def counters(label='polyEllipsoidEngine'):
     c['stepSeconds'] = h.seconds
     c['bridgeSeconds'] = max(0., h.seconds - c['computeSeconds'])
     return c
+
+
+def setThreads(threads, label='polyEllipsoidEngine'):
+    """OpenMP threads of the engine's compiled work from the next step on (0 = OpenMP's default,
+    i.e. OMP_NUM_THREADS). Each pair is computed on its own and the forces are summed in pair order,
+    so every thread count gives the same bits. Kept in the engine's parameters (and in checkpoints).
+
+    :param threads: number of threads [-], >= 0.
+
+    >>> setThreads(2)
+    """
+    t = int(threads)
+    if t < 0 or t != threads:
+        raise ValueError('setThreads: threads = %r must be an integer >= 0' % (threads,))
+    h = handle(label)
+    h.core.setThreads(t)
+    h.params['threads'] = t
+    wrapper.Omega().tags[_TAG + '.' + label + '.params'] = json.dumps(h.params)
 
 
 def criticalTimeStep():

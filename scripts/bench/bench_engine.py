@@ -23,16 +23,19 @@ BASE = (1.0, 0.7, 0.6, 0.5, 0.5, 0.35)
 SCALE = 0.005
 
 
-def scene(n, spheres, threads, seed=1):
+def scene(n, spheres, seed=1):
     """A column of particles on a loose lattice (spacing 1.02 of the longest extent), falling
-    into a box; after settling steps the packing is dense and every particle has contacts."""
+    into a box. Each lattice site is shifted sideways at random (the same shifts for both scenes):
+    spheres on an exact lattice would fall in straight columns and settle as chains with two
+    contacts each, no packing at all."""
     O.reset()
     mat = O.materials.append(W.FrictMat(young=5e6, poisson=0.3, frictionAngle=0.5, density=2600))
     rng = random.Random(seed)
     shapes = [pe.PolyEllipsoid(tuple(SCALE * a * rng.uniform(0.85, 1.15) for a in BASE)) for _ in range(16)]
     pitch = 2.04 * SCALE
-    side = max(2, int(round((n / 4.) ** (1 / 3.))))   # a column twice... four times as tall as wide
+    side = max(2, int(round((n / 4.) ** (1 / 3.))))   # a column four times as tall as wide
     nz = int(math.ceil(n / float(side * side)))
+    jitter = 0.04 * pitch
     k = 0
     for l in range(nz):
         for j in range(side):
@@ -40,11 +43,12 @@ def scene(n, spheres, threads, seed=1):
                 if k == n:
                     break
                 s = shapes[k % len(shapes)]
-                pos = Vector3(pitch * (i + 0.5), pitch * (j + 0.5), pitch * (l + 0.5))
+                pos = Vector3(pitch * (i + 0.5) + rng.uniform(-jitter, jitter),
+                              pitch * (j + 0.5) + rng.uniform(-jitter, jitter), pitch * (l + 0.5))
+                q = Quaternion(Vector3(rng.gauss(0, 1), rng.gauss(0, 1), rng.gauss(0, 1)).normalized(), rng.uniform(0, 6.28))
                 if spheres:
                     O.bodies.append(utils.sphere(pos, s.equivalentRadius, material=mat))
                 else:
-                    q = Quaternion(Vector3(rng.gauss(0, 1), rng.gauss(0, 1), rng.gauss(0, 1)).normalized(), rng.uniform(0, 6.28))
                     O.bodies.append(pe.body(s, mat, pos=pos, ori=q))
                 k += 1
     O.bodies.append(utils.aabbWalls([Vector3(0, 0, 0), Vector3(pitch * side, pitch * side, pitch * (nz + 2))],
@@ -58,7 +62,7 @@ def scene(n, spheres, threads, seed=1):
                      W.NewtonIntegrator(damping=0.4, gravity=g)]
         O.dt = 0.5 * utils.PWaveTimeStep()
     else:
-        O.engines = [W.ForceResetter(), pe.Engine(threads=threads), W.NewtonIntegrator(damping=0.4, gravity=g)]
+        O.engines = [W.ForceResetter(), pe.Engine(threads=1), W.NewtonIntegrator(damping=0.4, gravity=g)]
         O.dt = 0.5 * pe.criticalTimeStep()
 
 
@@ -68,45 +72,61 @@ def contactsNow(spheres):
     return pe.counters()['contacts']
 
 
-def measure(n, spheres, threads, settle, steps):
-    scene(n, spheres, threads)
-    # Settle in simulated time, not steps, so both scenes are equally dense when timed.
-    O.run(max(1, int(settle / O.dt)), True)
+def unbalanced(spheres):
+    return utils.unbalancedForce() if spheres else pe.unbalancedForce()
+
+
+def timed(n, spheres, steps):
     c0 = None if spheres else pe.counters()
     t = time.time()
     O.run(steps, True)
     wall = time.time() - t
-    row = dict(n=n, threads=threads, us_per_particle_step=1e6 * wall / (steps * n),
-               contacts_per_particle=2. * contactsNow(spheres) / n)
+    row = dict(n=n, us_per_particle_step=1e6 * wall / (steps * n), contacts_per_particle=2. * contactsNow(spheres) / n,
+               unbalanced=unbalanced(spheres))
     if not spheres:
         c1 = pe.counters()
         row['bridge_us'] = 1e6 * (c1['bridgeSeconds'] - c0['bridgeSeconds']) / (steps * n)
         row['compute_us'] = 1e6 * (c1['computeSeconds'] - c0['computeSeconds']) / (steps * n)
+        row['rebuilds'] = c1['broadPhaseRebuilds'] - c0['broadPhaseRebuilds']
         assert c1['nonConverged'] == 0
     return row
+
+
+def measure(n, spheres, settle, steps):
+    """Rows of one scene: settled for `settle` simulated seconds (dense, unbalanced force ~1e-3),
+    then timed; poly-ellipsoids on 1 then 2 threads, the same packing going on."""
+    scene(n, spheres)
+    O.run(max(1, int(settle / O.dt)), True)
+    if spheres:
+        return [dict(timed(n, True, steps), case='spheres', threads=1)]
+    rows = []
+    for threads in (1, 2):
+        pe.setThreads(threads)
+        O.run(10, True)  # the thread team made and warmed up outside the timing
+        rows.append(dict(timed(n, False, steps), case='polyellipsoids', threads=threads))
+    return rows
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument('--n', type=int, nargs='+', default=[1000, 4000, 16000])
     ap.add_argument('--steps', type=int, default=200)
-    ap.add_argument('--settle', type=float, default=0.08, help='simulated settling time [s]')
+    ap.add_argument('--settle', type=float, default=0.16, help='simulated settling time [s]')
     ap.add_argument('--out', default='build/bench')
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     rows = []
     for n in a.n:
-        ref = measure(n, True, 1, a.settle, a.steps)
-        ref['case'] = 'spheres'
+        t0 = time.time()
+        ref = measure(n, True, a.settle, a.steps)[0]
         ref['ratio_to_spheres'] = 1.0
         rows.append(ref)
-        for threads in (1, 2):
-            r = measure(n, False, threads, a.settle, a.steps)
-            r['case'] = 'polyellipsoids'
+        for r in measure(n, False, a.settle, a.steps):
             r['ratio_to_spheres'] = r['us_per_particle_step'] / ref['us_per_particle_step']
             rows.append(r)
+        print('N=%d measured in %.0f s' % (n, time.time() - t0), flush=True)
     cols = ['case', 'n', 'threads', 'us_per_particle_step', 'contacts_per_particle', 'ratio_to_spheres',
-            'bridge_us', 'compute_us']
+            'bridge_us', 'compute_us', 'unbalanced', 'rebuilds']
     path = os.path.join(a.out, 'engine.csv')
     with open(path + '.tmp', 'w', newline='') as f:
         w = csv.DictWriter(f, cols)
@@ -114,17 +134,19 @@ def main():
         for r in rows:
             w.writerow({k: r.get(k, '') for k in cols})
     os.replace(path + '.tmp', path)
-    print('%-15s %6s %7s %10s %9s %8s %9s %10s' % tuple(c[:10] for c in cols))
+    print('%-15s %6s %7s %10s %9s %8s %9s %10s %10s %8s' % tuple(c[:10] for c in cols))
     for r in rows:
-        print('%-15s %6d %7d %10.3f %9.2f %8.2f %9s %10s' % (
+        print('%-15s %6d %7d %10.3f %9.2f %8.2f %9s %10s %10.1e %8s' % (
             r['case'], r['n'], r['threads'], r['us_per_particle_step'], r['contacts_per_particle'],
             r['ratio_to_spheres'], '%.3f' % r['bridge_us'] if 'bridge_us' in r else '-',
-            '%.3f' % r['compute_us'] if 'compute_us' in r else '-'))
+            '%.3f' % r['compute_us'] if 'compute_us' in r else '-', r['unbalanced'], r.get('rebuilds', '-')))
     pes = [r for r in rows if r['case'] == 'polyellipsoids']
     for n in a.n:
         one = [r for r in pes if r['n'] == n and r['threads'] == 1][0]
         two = [r for r in pes if r['n'] == n and r['threads'] == 2][0]
         print('N=%d: compiled work 2 threads vs 1: %.2fx faster' % (n, one['compute_us'] / two['compute_us']))
+    one = {r['n']: r['us_per_particle_step'] for r in pes if r['threads'] == 1}
+    print('cost per particle-step at N=%d vs N=%d (1 thread): %+.0f%%' % (max(a.n), min(a.n), 100 * (one[max(a.n)] / one[min(a.n)] - 1)))
     try:
         import matplotlib
         matplotlib.use('Agg')

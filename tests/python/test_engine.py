@@ -115,6 +115,23 @@ def test_checkpoint_resumes_exactly(tmp_path):
     assert np.max(np.abs(np.array(straight) - np.array(resumed))) <= 1e-12 * np.max(np.abs(straight))
 
 
+def test_thread_count_changes_nothing_but_speed(tmp_path):
+    ids, walls, half = deposit(64, steps=500)
+    path = str(tmp_path / 'run.yade.gz')
+    pe.save(path)
+    runs = []
+    for threads in (1, 2):
+        O.load(path)
+        pe.setThreads(threads)
+        O.run(300, True)
+        runs.append([tuple(O.bodies[i].state.pos) + tuple(O.bodies[i].state.vel) for i in ids])
+    assert runs[0] == runs[1]
+    with pytest.raises(ValueError, match='threads = -1'):
+        pe.setThreads(-1)
+    with pytest.raises(ValueError, match='threads = 1.5'):
+        pe.setThreads(1.5)
+
+
 def test_checkpoint_saved_with_plain_O_save_is_refused(tmp_path):
     deposit(8, steps=500)
     path = str(tmp_path / 'plain.yade.gz')

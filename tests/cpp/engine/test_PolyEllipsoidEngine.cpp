@@ -53,6 +53,38 @@ TEST(PolyEllipsoidEngine, ResultsDoNotDependOnThreads) {
     }
 }
 
+TEST(PolyEllipsoidEngine, BodySumsAreThePairSumsInPairOrderOnAnyThreadCount) {
+    // Enough bodies that the per-body sums run in parallel; a thread count changed between steps.
+    PolyEllipsoidEngine a = makeScene(1, 1600), b = makeScene(2, 1600);
+    for (int step = 0; step < 3; ++step) {
+        if (step == 2) b.setThreads(1), a.setThreads(2);
+        a.step(1e-4);
+        b.step(1e-4);
+    }
+    const int n = a.bodies().size();
+    std::vector<Vector3r> f(n, Vector3r::Zero()), t(n, Vector3r::Zero());
+    long contacts = 0;
+    for (const EngineContact& c : a.pairs()) {
+        if (!c.real) continue;
+        ++contacts;
+        f[c.b1] -= c.forces.force2;
+        t[c.b1] += c.forces.torque1;
+        f[c.b2] += c.forces.force2;
+        t[c.b2] += c.forces.torque2;
+    }
+    ASSERT_GT(contacts, 300);
+    EXPECT_EQ(a.counters().contacts, contacts);
+    EXPECT_EQ(a.counters().pairsTested, b.counters().pairsTested);
+    EXPECT_EQ(a.counters().newContacts, b.counters().newContacts);
+    for (int s = 0; s < n; ++s) {
+        EXPECT_EQ(a.force(s), f[s]) << s;
+        EXPECT_EQ(a.torque(s), t[s]) << s;
+        EXPECT_EQ(a.force(s), b.force(s)) << s;
+        EXPECT_EQ(a.torque(s), b.torque(s)) << s;
+    }
+    EXPECT_THROW(a.setThreads(-1), std::invalid_argument);
+}
+
 TEST(PolyEllipsoidEngine, ForcesBalanceAndStressIsSymmetricOnAverage) {
     PolyEllipsoidEngine e = makeScene(2);
     e.step(1e-4);
