@@ -12,6 +12,7 @@
 #include "law/ReferenceRadii.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <omp.h>
@@ -206,24 +207,25 @@ Pose PolyEllipsoidEngine::poseOf(int s) const {
     return p;
 }
 
-void PolyEllipsoidEngine::computePoses() {
+bool PolyEllipsoidEngine::computePosesAndBoxes() {
     const int n = bodies_.size();
     pose_.resize(n);
-    const int np = int(particles_.size());
-#pragma omp parallel for schedule(static) num_threads(threads_) if (threads_ > 1 && np >= 2048)
-    for (int i = 0; i < np; ++i) pose_[particles_[i]] = poseOf(particles_[i]);
-}
-
-void PolyEllipsoidEngine::computeBoxes() {
-    const int n = bodies_.size();
     boxes_.resize(n);
     facetGlobal_.resize(n);
-#pragma omp parallel for schedule(static) num_threads(threads_) if (threads_ > 1 && n >= 2048)
+    int bad = 0;
+    const int threads = threads_;
+    // One parallel pass: a few hundred bodies already pay for waking the threads.
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1 && n >= 256) reduction(| : bad)
     for (int s = 0; s < n; ++s) {
         const BodyState& st = bodies_.state[s];
+        if (!(st.pos.allFinite() && st.vel.allFinite() && st.angVel.allFinite() && st.ori.coeffs().allFinite())) {
+            bad = 1;  // named after the loop: nothing may be thrown out of a parallel region
+            continue;
+        }
         Aabb& b = boxes_[s];
         switch (bodies_.kind[s]) {
         case BodyKind::PolyEllipsoid:
+            pose_[s] = poseOf(s);
             b = Bo1_PolyEllipsoid_Aabb::go(bodies_.shapes[bodies_.shape[s]].shape, pose_[s].centre, pose_[s].ori);
             break;
         case BodyKind::Sphere:
@@ -261,6 +263,7 @@ void PolyEllipsoidEngine::computeBoxes() {
             break;
         }
     }
+    return !bad;
 }
 
 void PolyEllipsoidEngine::collectPairs() {
@@ -548,9 +551,13 @@ void PolyEllipsoidEngine::selectOnMeshes() {
             for (std::size_t k = g; k < e; ++k) {
                 if (keep[k - g]) continue;
                 EngineContact& c = pairs_[idx[k]];
+                --stepContacts_;
+                stepCreated_ -= c.created;
                 c.real = false;
                 c.created = false;
                 c.forces = ContactForces();
+                pairSum_[idx[k]] = ContactForces();
+                pairReal_[idx[k]] = 0;
             }
         }
         g = e;
@@ -584,47 +591,34 @@ void PolyEllipsoidEngine::buildIncidence() {
 void PolyEllipsoidEngine::accumulate() {
     // Each body sums its own pairs' forces in pair order: the same additions in the same order as a
     // serial sweep over the pairs, so the bits do not depend on the thread count, and the bodies are
-    // shared out between threads with nothing written twice.
+    // shared out between threads with nothing written twice. (A pair that is not a contact adds
+    // zeros, which change no sum: a sum that starts at +0 never becomes -0.)
     if (!incidenceValid_) buildIncidence();
     const int n = bodies_.size();
     force_.resize(n);
     torque_.resize(n);
-    hit_.assign(n, 0);
-    long tested = 0, contacts = 0, nonConverged = 0, created = 0;
+    hit_.resize(n);
     const int threads = threads_;
-#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1 && n >= 1024) \
-    reduction(+ : tested, contacts, nonConverged, created)
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1 && n >= 256)
     for (int s = 0; s < n; ++s) {
         Vector3r f = Vector3r::Zero(), t = Vector3r::Zero();
         char any = 0;
         for (int k = incStart_[s]; k < incStart_[s + 1]; ++k) {
             const int e = incEntry_[k];
-            const EngineContact& c = pairs_[e >> 1];
-            const bool side2 = e & 1;
-            if (side2) {  // every pair has exactly one body-2 entry: count it there
-                ++tested;
-                nonConverged += !c.geom.converged;
-                contacts += c.real;
-                created += c.real && c.created;
-            }
-            if (!c.real) continue;
-            any = 1;
-            if (side2) {
-                f += c.forces.force2;
-                t += c.forces.torque2;
+            const ContactForces& c = pairSum_[e >> 1];
+            any |= pairReal_[e >> 1];
+            if (e & 1) {
+                f += c.force2;
+                t += c.torque2;
             } else {
-                f -= c.forces.force2;
-                t += c.forces.torque1;
+                f -= c.force2;
+                t += c.torque1;
             }
         }
         force_[s] = f;
         torque_[s] = t;
         hit_[s] = any;
     }
-    counters_.pairsTested += tested;
-    counters_.nonConverged += nonConverged;
-    counters_.newContacts += created;
-    counters_.contacts = contacts;
     for (int i : facetPairs_) {
         const EngineContact& c = pairs_[i];
         if (c.real) addOnNodes(c.b1, c.geom.contactPoint, -c.forces.force2, hit_);
@@ -667,7 +661,13 @@ void PolyEllipsoidEngine::setThreads(int threads) {
     params_.threads = threads;
 }
 
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+} // namespace
+
 void PolyEllipsoidEngine::step(Real dt) {
+    const auto t0 = Clock::now();
     if (!(std::isfinite(dt) && dt > 0)) throw std::invalid_argument("dt = " + std::to_string(dt) + " must be > 0");
     const int n = bodies_.size();
     if (counters_.steps == 0 || int(inBroad_.size()) != n) {
@@ -689,26 +689,54 @@ void PolyEllipsoidEngine::step(Real dt) {
         pairsValid_ = false;
         incidenceValid_ = false;
     }
-    for (int s = 0; s < n; ++s) {
-        const BodyState& st = bodies_.state[s];
-        if (!(st.pos.allFinite() && st.vel.allFinite() && st.angVel.allFinite() && st.ori.coeffs().allFinite()))
-            throw std::invalid_argument("body " + std::to_string(bodies_.yadeId[s]) + ": state is not finite (NaN or inf)");
-    }
     threads_ = params_.threads > 0 ? params_.threads : omp_get_max_threads();
-    computePoses();
-    computeBoxes();
+    if (!computePosesAndBoxes()) {
+        for (int s = 0; s < n; ++s) {
+            const BodyState& st = bodies_.state[s];
+            if (!(st.pos.allFinite() && st.vel.allFinite() && st.angVel.allFinite() && st.ori.coeffs().allFinite()))
+                throw std::invalid_argument("body " + std::to_string(bodies_.yadeId[s]) + ": state is not finite (NaN or inf)");
+        }
+    }
+    const auto t1 = Clock::now();
     collectPairs();
+    const auto t2 = Clock::now();
     const int m = int(pairs_.size());
     if (params_.hasLawState() && lawState_.size() != pairs_.size())
         throw std::logic_error("engine: " + std::to_string(lawState_.size()) + " law states for " + std::to_string(m) + " pairs");
     const int threads = threads_;
     // Below a few hundred pairs a parallel region costs more than it saves (and far more on a
     // loaded machine, where waking threads waits for the scheduler).
-#pragma omp parallel for schedule(dynamic, 32) num_threads(threads) if (threads > 1 && m >= 512)
-    for (int i = 0; i < m; ++i) evaluate(pairs_[i], lawState_.empty() ? nullptr : &lawState_[i], dt);
+    // Each pair's forces also go to a compact array (pairSum_), which the per-body sums read: far
+    // fewer cache lines than the pair records.
+    pairSum_.resize(m);
+    pairReal_.resize(m);
+    long nonConverged = 0, contacts = 0, created = 0;
+#pragma omp parallel for schedule(dynamic, 32) num_threads(threads) if (threads > 1 && m >= 512) \
+    reduction(+ : nonConverged, contacts, created)
+    for (int i = 0; i < m; ++i) {
+        EngineContact& c = pairs_[i];
+        evaluate(c, lawState_.empty() ? nullptr : &lawState_[i], dt);
+        pairSum_[i] = c.forces;  // zero unless real
+        pairReal_[i] = c.real;
+        nonConverged += !c.geom.converged;
+        contacts += c.real;
+        created += c.real && c.created;
+    }
+    stepContacts_ = contacts;
+    stepCreated_ = created;
+    counters_.pairsTested += m;
+    counters_.nonConverged += nonConverged;
     if (hasFacets_) selectOnMeshes();
+    counters_.contacts = stepContacts_;
+    counters_.newContacts += stepCreated_;
+    const auto t3 = Clock::now();
     accumulate();
     ++counters_.steps;
+    const auto t4 = Clock::now();
+    counters_.posesSeconds += seconds(t0, t1);
+    counters_.broadSeconds += seconds(t1, t2);
+    counters_.pairsSeconds += seconds(t2, t3);
+    counters_.sumsSeconds += seconds(t3, t4);
 }
 
 } // namespace pe

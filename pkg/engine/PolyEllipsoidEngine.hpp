@@ -60,6 +60,9 @@ struct EngineCounters {
     long newContacts = 0;     // cumulative
     long nonConverged = 0;    // narrow-phase calls that reported no convergence, cumulative
     long broadRebuilds = 0;
+    // Wall time of step()'s phases, cumulative [s]: states checked, poses and boxes; broad phase and
+    // pair list; the pairs' geometry and laws (the parallel loop); the sums per body.
+    double posesSeconds = 0, broadSeconds = 0, pairsSeconds = 0, sumsSeconds = 0;
 };
 
 class PolyEllipsoidEngine {
@@ -124,8 +127,8 @@ class PolyEllipsoidEngine {
     void stateFromText(const std::string& text);
 
   private:
-    void computePoses();
-    void computeBoxes();
+    // Poses and tight boxes of this step's states; false if some state is not finite.
+    bool computePosesAndBoxes();
     void collectPairs();
     void evaluate(EngineContact& c, ContactLawState* ls, Real dt) const;
     void hertzRadii(const EngineContact& c, Real& r1, Real& r2) const;
@@ -158,6 +161,9 @@ class PolyEllipsoidEngine {
     std::vector<int> incStart_, incEntry_, facetPairs_;
     bool incidenceValid_ = false;
     std::vector<char> hit_;  // per slot: got a force this step
+    std::vector<ContactForces> pairSum_;  // per pair, this step: its forces (zero unless real)
+    std::vector<char> pairReal_;          // per pair, this step: in contact
+    long stepContacts_ = 0, stepCreated_ = 0;
     std::vector<int> loaded_;
     std::vector<int> walls_, particles_;
     std::vector<Facet> facetGlobal_;  // per slot: a facet's triangle in global coordinates

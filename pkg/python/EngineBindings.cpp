@@ -205,6 +205,10 @@ bp::dict counters(const PyEngine& e) {
     d["broadPhaseRebuilds"] = c.broadRebuilds;
     d["candidatePairs"] = (long)e.engine.broadPhase().stats().candidatePairs;
     d["bridgeSeconds"] = e.timing.bridge;
+    d["posesSeconds"] = c.posesSeconds;
+    d["broadPhaseSeconds"] = c.broadSeconds;
+    d["pairsSeconds"] = c.pairsSeconds;
+    d["sumsSeconds"] = c.sumsSeconds;
     d["computeSeconds"] = e.timing.compute;
     return d;
 }

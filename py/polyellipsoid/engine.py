@@ -368,7 +368,10 @@ def handle(label='polyEllipsoidEngine'):
 def counters(label='polyEllipsoidEngine'):
     """The engine's counters: steps, pairsTested, contacts, newContacts, nonConverged,
     broadPhaseRebuilds, candidatePairs, stepSeconds (the engine's wall time), computeSeconds (its
-    compiled work), bridgeSeconds (the rest: the exchange of states and forces with YADE).
+    compiled work), bridgeSeconds (the rest: the exchange of states and forces with YADE), and the
+    compiled work's phases: posesSeconds (states checked, poses, bounding boxes), broadPhaseSeconds
+    (broad phase and pair list), pairsSeconds (contact geometry and laws, the parallel loop),
+    sumsSeconds (forces summed per body). Times are wall-clock seconds since the engine was bound.
 
     >>> counters()['nonConverged']
     0
