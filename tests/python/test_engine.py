@@ -126,6 +126,11 @@ def test_thread_count_changes_nothing_but_speed(tmp_path):
         O.run(300, True)
         runs.append([tuple(O.bodies[i].state.pos) + tuple(O.bodies[i].state.vel) for i in ids])
     assert runs[0] == runs[1]
+    # The phases' times are parts of the compiled work's.
+    c = pe.counters()
+    phases = [c[k] for k in ('posesSeconds', 'broadPhaseSeconds', 'pairsSeconds', 'sumsSeconds')]
+    assert min(phases) >= 0 and c['pairsSeconds'] > 0
+    assert sum(phases) <= c['computeSeconds']
     with pytest.raises(ValueError, match='threads = -1'):
         pe.setThreads(-1)
     with pytest.raises(ValueError, match='threads = 1.5'):
