@@ -2,6 +2,11 @@
 next to the same scene made of YADE spheres of equal volume (YADE's own collider and
 InteractionLoop), timed in the same run.
 
+Each scene falls from a jittered lattice and settles for 0.16 s of simulated time (unbalanced force
+~1e-3, 5.4 contacts per pebble, 4.8 per sphere), then is timed over 200 steps in 4 chunks; the
+engine's chunks alternate between 1 and 2 threads on the same packing. Each timing is the fastest
+chunk's: on a shared machine the slower ones measure the other load, not this code.
+
 Run: make bench-engine   (or /usr/bin/python3 scripts/bench/bench_engine.py [--n 1000 4000 16000])
 Writes build/bench/engine.csv and build/bench/engine.png; prints the table.
 """
@@ -77,12 +82,12 @@ def unbalanced(spheres):
 
 
 def timed(n, spheres, steps):
+    """One chunk of `steps` steps: its row (us per particle-step, and for the engine its split)."""
     c0 = None if spheres else pe.counters()
     t = time.time()
     O.run(steps, True)
     wall = time.time() - t
-    row = dict(n=n, us_per_particle_step=1e6 * wall / (steps * n), contacts_per_particle=2. * contactsNow(spheres) / n,
-               unbalanced=unbalanced(spheres))
+    row = dict(n=n, us_per_particle_step=1e6 * wall / (steps * n))
     if not spheres:
         c1 = pe.counters()
         row['bridge_us'] = 1e6 * (c1['bridgeSeconds'] - c0['bridgeSeconds']) / (steps * n)
@@ -92,19 +97,43 @@ def timed(n, spheres, steps):
     return row
 
 
-def measure(n, spheres, settle, steps):
+def fastest(chunks):
+    """Each timing column's least value over the chunks (the one least disturbed by whatever else
+    ran on the machine), counts summed."""
+    row = dict(chunks[0])
+    for k in ('us_per_particle_step', 'bridge_us', 'compute_us'):
+        if k in row:
+            row[k] = min(c[k] for c in chunks)
+    if 'rebuilds' in row:
+        row['rebuilds'] = sum(c['rebuilds'] for c in chunks)
+    return row
+
+
+def measure(n, spheres, settle, steps, chunks=4):
     """Rows of one scene: settled for `settle` simulated seconds (dense, unbalanced force ~1e-3),
-    then timed; poly-ellipsoids on 1 then 2 threads, the same packing going on."""
+    then timed in `chunks` chunks of steps/chunks steps; for the engine, chunks on 1 and on 2
+    threads alternate on the same packing, so that both see the same state and the same machine."""
     scene(n, spheres)
     O.run(max(1, int(settle / O.dt)), True)
+    per = max(1, steps // chunks)
     if spheres:
-        return [dict(timed(n, True, steps), case='spheres', threads=1)]
-    rows = []
+        rows = [timed(n, True, per) for _ in range(chunks)]
+        row = fastest(rows)
+        row.update(case='spheres', threads=1, contacts_per_particle=2. * contactsNow(True) / n, unbalanced=unbalanced(True))
+        return [row]
+    got = {1: [], 2: []}
+    for k in range(chunks):
+        for threads in (1, 2):
+            pe.setThreads(threads)
+            O.run(2, True)  # the thread team made and warm outside the timing
+            got[threads].append(timed(n, False, per))
+    out = []
     for threads in (1, 2):
-        pe.setThreads(threads)
-        O.run(10, True)  # the thread team made and warmed up outside the timing
-        rows.append(dict(timed(n, False, steps), case='polyellipsoids', threads=threads))
-    return rows
+        row = fastest(got[threads])
+        row.update(case='polyellipsoids', threads=threads, contacts_per_particle=2. * contactsNow(False) / n,
+                   unbalanced=unbalanced(False))
+        out.append(row)
+    return out
 
 
 def main():
