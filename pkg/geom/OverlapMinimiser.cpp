@@ -107,21 +107,71 @@ OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const OverlapPoi
         const Real det = h00 * h11 - h01 * h01;
         // A symmetric 2x2 matrix is positive definite iff its determinant and a diagonal entry are.
         const bool pd = det > 0 && h00 > 0;
-        // Closed-form eigenvalues (for the step bound and the indefinite branch).
-        const Real mean = 0.5 * (h00 + h11);
-        const Real half = 0.5 * (h00 - h11);
-        const Real rad = std::sqrt(half * half + h01 * h01); // (std::hypot is slow)
-        const Real lMaxS = mean + rad, lMinS = mean - rad;
-        const Real lAbsMaxS = std::max(std::abs(lMaxS), std::abs(lMinS));
+        // Closed-form eigenvalues, for the indefinite branch and for the step bound where the cheap
+        // bracket below does not decide it.
+        const auto eigen = [&](Real& lMax, Real& lMin) {
+            const Real mean = 0.5 * (h00 + h11), half = 0.5 * (h00 - h11);
+            const Real rad = std::sqrt(half * half + h01 * h01); // (std::hypot is slow)
+            lMax = mean + rad, lMin = mean - rad;
+        };
         // Newton's step as adj(H) g: y = -adj/det.
         const Real a0 = h11 * gs0 - h01 * gs1, a1 = h00 * gs1 - h01 * gs0;
-        Real y0, y1;
+        const Real tol = prm.depthTolerance, hSum = lanes::sum(cur->h);
+        // Where the decrease Newton predicts is below what g's rounding resolves (ill-conditioned, e.g. a
+        // sharp rim in one direction), a line search on g cannot judge the step but the gradient, a
+        // difference of support points, is still exact enough for Newton: take the step unjudged.
+        const auto gScale = [&] { return hSum + std::abs(cur->n.dot(p.d)); };
+        Real y0, y1, xn2, stepTol2 = 0, lMinS = 0;
         if (pd) {
+            // Depth moves by at most (1/2) lambda_max |x|^2 in a step, and sqrt(tol/(h1+h2)) more caps the
+            // normal error (~ |x|^2 after a quadratic step) at the tolerance too. Tested on det y = -adj g,
+            // |x|^2 det^2 = an2, so that nothing waits for a division or a root: for positive definite H,
+            // lambda_max lies in [tr/2, tr], and only a step between those two bounds needs the root.
+            const Real an2 = rho * (a0 * a0 + a1 * a1), det2 = det * det, tr = h00 + h11;
+            const auto within = [&](Real f) { // |x|^2 <= f * (the bound)
+                const Real depthBudget = 2 * f * tol * rho * det2;
+                if (!(an2 * hSum <= f * tol * det2) || 0.5 * tr * an2 > depthBudget) return false;
+                if (tr * an2 <= depthBudget) return true;
+                Real lMax, lMin;
+                eigen(lMax, lMin);
+                return lMax * an2 <= depthBudget;
+            };
+            const bool last = within(1);
+            if (last) {
+                const Real id = 1 / det;
+                y0 = -a0 * id, y1 = -a1 * id;
+                if (finishLinearly(*cur, tm, y0, y1, rho * (y0 * y0 + y1 * y1), r)) {
+                    if (r.g < 0 && prm.stopWhenSeparated) r.status = OverlapStatus::Separated;
+                    return r;
+                }
+            }
+            // -g.y/2 = g.adj g/(2 det) against g's rounding
+            if (last || 0.5 * (gs0 * a0 + gs1 * a1) <= 64 * eps * gScale() * det) {
+                // Final step: taken without a line search, whose test would sit at rounding level here.
+                // (det n - adj g is the step scaled by det > 0: no division before the evaluation.)
+                retract(p, *cur, tm, det, -a0, -a1, *trial);
+                ++r.evaluations;
+                const bool sameOctants = trial->octs == cur->octs;
+                accept();
+                if (cur->g < 0 && prm.stopWhenSeparated) {
+                    r.status = OverlapStatus::Separated;
+                    break;
+                }
+                // Below 1e-3 of the bound the octant may flip at will: the minimum is on a principal plane.
+                if (last && (sameOctants || within(1e-6))) {
+                    r.status = signStatus(cur->g);
+                    break;
+                }
+                continue;
+            }
             const Real id = 1 / det;
-            y0 = -a0 * id;
-            y1 = -a1 * id;
+            y0 = -a0 * id, y1 = -a1 * id;
+            xn2 = rho * (y0 * y0 + y1 * y1);
         } else {
             // |eigenvalue| Newton: descends along negative curvature instead of climbing to the saddle.
+            Real lMaxS;
+            eigen(lMaxS, lMinS);
+            const Real lAbsMaxS = std::max(std::abs(lMaxS), std::abs(lMinS));
             const Real floorL = 1e-3 * lAbsMaxS + tiny;
             Real v0, v1;
             if (std::abs(h00 - lMaxS) > std::abs(h11 - lMaxS)) v0 = h01, v1 = lMaxS - h00;
@@ -135,39 +185,8 @@ OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const OverlapPoi
             const Real c2 = (-v1 * gs0 + v0 * gs1) / std::max(std::abs(lMinS), floorL);
             y0 = -v0 * c1 + v1 * c2;
             y1 = -v1 * c1 - v0 * c2;
-        }
-        // Squared lengths throughout: no square roots on the hot path.
-        Real xn2 = rho * (y0 * y0 + y1 * y1);
-        // Depth moves by at most (1/2) lambda |x|^2 in a step; sqrt(tol) more caps the normal error
-        // (~ |x|^2 after a quadratic step) at the tolerance too.
-        const Real stepTol2 = std::min(2 * prm.depthTolerance * rho / std::max(lAbsMaxS, tiny),
-                                       prm.depthTolerance / lanes::sum(cur->h));
-        // Where the decrease Newton predicts is below what g's rounding resolves (ill-conditioned, e.g. a
-        // sharp rim in one direction), a line search on g cannot judge the step but the gradient, a
-        // difference of support points, is still exact enough for Newton: take the step unjudged.
-        const Real gScale = lanes::sum(cur->h) + std::abs(cur->n.dot(p.d));
-        const bool roundingFloor = -0.5 * (gs0 * y0 + gs1 * y1) <= 64 * eps * gScale;
-        if (pd && xn2 <= stepTol2 && finishLinearly(*cur, tm, y0, y1, xn2, r)) {
-            if (r.g < 0 && prm.stopWhenSeparated) r.status = OverlapStatus::Separated;
-            return r;
-        }
-        if (pd && (xn2 <= stepTol2 || roundingFloor)) {
-            // Final step: taken without a line search, whose test would sit at rounding level here.
-            // (det n - adj g is the step scaled by det > 0: no division before the evaluation.)
-            retract(p, *cur, tm, det, -a0, -a1, *trial);
-            ++r.evaluations;
-            const bool sameOctants = trial->octs == cur->octs;
-            accept();
-            if (cur->g < 0 && prm.stopWhenSeparated) {
-                r.status = OverlapStatus::Separated;
-                break;
-            }
-            // Below 1e-3 of the bound the octant may flip at will: the minimum is on a principal plane.
-            if (xn2 <= stepTol2 && (sameOctants || xn2 <= 1e-6 * stepTol2)) {
-                r.status = signStatus(cur->g);
-                break;
-            }
-            continue;
+            xn2 = rho * (y0 * y0 + y1 * y1);
+            stepTol2 = std::min(2 * tol * rho / std::max(lAbsMaxS, tiny), tol / hSum);
         }
         if (!pd && xn2 <= 1e-6 * stepTol2) {
             // Stationary but not a minimum (a saddle or maximum of g): leave along negative curvature.
@@ -213,7 +232,7 @@ OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const OverlapPoi
         if (r.status == OverlapStatus::Separated) break;
         if (!accepted) {
             // No decrease found: fine if the predicted one is below what g's rounding can resolve.
-            r.status = -slope <= 64 * eps * gScale ? signStatus(cur->g) : OverlapStatus::NotConverged;
+            r.status = -slope <= 64 * eps * gScale() ? signStatus(cur->g) : OverlapStatus::NotConverged;
             break;
         }
         accept();
