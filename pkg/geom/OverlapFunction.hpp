@@ -96,6 +96,7 @@ struct OverlapPoint {
     lanes::D2 u[3];   // (u1, u2): n in body 1's frame, -n in body 2's (unit)
     lanes::D2 sig[3]; // D^2 u with u unnormalised as evaluated [length^2 * |u|]
     lanes::D2 is;     // 1/|D u| for the same u [1/(length * |u|)]
+    lanes::D2 is2;    // is^2 (to rounding), formed beside is rather than from it
     lanes::D2 D[3];   // squared octant semi-axes at the support points [length^2]
     lanes::D2 h;      // support functions (h1, h2) [length]
     lanes::D2 inv;    // 1/h [1/length]
@@ -167,8 +168,10 @@ struct RawOverlap {
 inline void evaluateRawTurned(const OverlapProblem& p, const Vector3r& m, OverlapPoint& pt, RawOverlap& raw) {
     pt.octs = detail::octants(p, raw.v, pt.D);
     // h = |D u| = sqrt(u^T D^2 u), s = D^2 u / h.
+    // q from D v^2 rather than sig . v: v^2 is formed while the octants are chosen, a multiplication
+    // less before the root.
     for (int k = 0; k < 3; ++k) pt.sig[k] = pt.D[k] * raw.v[k];
-    raw.q = pt.sig[0] * raw.v[0] + pt.sig[1] * raw.v[1] + pt.sig[2] * raw.v[2];
+    raw.q = pt.D[0] * (raw.v[0] * raw.v[0]) + pt.D[1] * (raw.v[1] * raw.v[1]) + pt.D[2] * (raw.v[2] * raw.v[2]);
     raw.hm = lanes::sqrt(raw.q);
     raw.gm = lanes::sum(raw.hm) - (m[0] * p.d[0] + m[1] * p.d[1] + m[2] * p.d[2]);
 }
@@ -183,6 +186,7 @@ inline void finishOverlap(const Vector3r& m, Real mm, const RawOverlap& raw, Ove
     const lanes::D2 iq = lanes::splat(1) / raw.q;
     const Real len = std::sqrt(mm), inl = len * (1 / mm);
     pt.is = raw.hm * iq;
+    pt.is2 = iq;
     const lanes::D2 L = lanes::splat(inl);
     for (int k = 0; k < 3; ++k) {
         pt.u[k] = raw.v[k] * L;
@@ -255,17 +259,20 @@ inline void tangentModel(const OverlapProblem& p, const OverlapPoint& pt, Tangen
     a2[2] = (u[0] * a1[1] - u[1] * a1[0]) * sgn;
     const D2* S = pt.sig;
     const D2* D = pt.D;
-    // s . a = (sig . a) is: the dot products wait for no division.
-    const D2 P1 = (S[0] * a1[0] + S[1] * a1[1] + S[2] * a1[2]) * pt.is;
-    const D2 P2 = (S[0] * a2[0] + S[1] * a2[1] + S[2] * a2[2]) * pt.is;
+    // s . a = (sig . a) is: the dot products wait for no division, and their products for no root
+    // ((sig . a)(sig . b) is^2, is^2 = 1/q).
+    const D2 Sa1 = S[0] * a1[0] + S[1] * a1[1] + S[2] * a1[2];
+    const D2 Sa2 = S[0] * a2[0] + S[1] * a2[1] + S[2] * a2[2];
+    const D2 P1 = Sa1 * pt.is;
+    const D2 P2 = Sa2 * pt.is;
     tm.p1 = P1;
     tm.p2 = P2;
     // t . (s1 - s2) globally: body 2's lane already carries the minus sign.
     tm.gt[0] = lanes::sum(P1) - p.d.dot(tm.t1);
     tm.gt[1] = lanes::sum(P2) - p.d.dot(tm.t2);
-    const D2 K00 = (D[0] * a1[0] * a1[0] + D[1] * a1[1] * a1[1] + D[2] * a1[2] * a1[2] - P1 * P1) * pt.inv;
-    const D2 K11 = (D[0] * a2[0] * a2[0] + D[1] * a2[1] * a2[1] + D[2] * a2[2] * a2[2] - P2 * P2) * pt.inv;
-    const D2 K01 = (D[0] * a1[0] * a2[0] + D[1] * a1[1] * a2[1] + D[2] * a1[2] * a2[2] - P1 * P2) * pt.inv;
+    const D2 K00 = (D[0] * a1[0] * a1[0] + D[1] * a1[1] * a1[1] + D[2] * a1[2] * a1[2] - Sa1 * Sa1 * pt.is2) * pt.inv;
+    const D2 K11 = (D[0] * a2[0] * a2[0] + D[1] * a2[1] * a2[1] + D[2] * a2[2] * a2[2] - Sa2 * Sa2 * pt.is2) * pt.inv;
+    const D2 K01 = (D[0] * a1[0] * a2[0] + D[1] * a1[1] * a2[1] + D[2] * a1[2] * a2[2] - Sa1 * Sa2 * pt.is2) * pt.inv;
     const Real gr = pt.g * tm.rho;
     tm.H00 = lanes::sum(K00) - gr;
     tm.H11 = lanes::sum(K11) - gr;

@@ -35,26 +35,31 @@ void retract(const OverlapProblem& p, const OverlapPoint& at, const TangentModel
 // (ds = (D^2 - s s^T)/h du), with the normal exact. It saves the evaluation that would otherwise
 // end every solve, and is refused (false) when the step crosses a principal plane of either
 // particle, where the model's Hessian does not hold.
-bool finishLinearly(const OverlapPoint& at, const TangentModel& tm, Real y0, Real y1, Real xn2,
+// The step comes as y = z/w with w > 0 (z = -adj(H) g, w = det H for Newton's): everything but one
+// factor is formed from z, so that the division by w runs beside the rest instead of before it (this
+// is the end of every solve, and the contact point waits for it).
+bool finishLinearly(const OverlapPoint& at, const TangentModel& tm, Real z0, Real z1, Real w, Real zn2,
                     OverlapMinimiserResult& r) {
     using lanes::D2;
-    const D2 Y0 = lanes::splat(y0), Y1 = lanes::splat(y1);
-    D2 du[3], nu[3];
+    const D2 Z0 = lanes::splat(z0), Z1 = lanes::splat(z1), W = lanes::splat(w);
+    D2 dz[3], nu[3];
     for (int k = 0; k < 3; ++k) {
-        du[k] = Y0 * tm.a1[k] + Y1 * tm.a2[k]; // (R1^T dn, -R2^T dn)
-        nu[k] = at.u[k] + du[k];
+        dz[k] = Z0 * tm.a1[k] + Z1 * tm.a2[k]; // w (R1^T dn, -R2^T dn)
+        nu[k] = W * at.u[k] + dz[k];            // w (u + du): the same signs
     }
     if (detail::octantKey(nu) != at.octs) return false;
-    const D2 sd = Y0 * tm.p1 + Y1 * tm.p2; // s . du per lane
+    const Real iw = 1 / w;
+    const Real il = 1 / std::sqrt(w * w + zn2); // 1/(w |n + x|)
+    const D2 sd = Z0 * tm.p1 + Z1 * tm.p2;      // w s . du per lane
+    const D2 f = at.inv * lanes::splat(iw);
     for (int k = 0; k < 3; ++k) {
         const D2 s = at.sig[k] * at.is;
-        const D2 sn = s + (at.D[k] * du[k] - s * sd) * at.inv;
+        const D2 sn = s + (at.D[k] * dz[k] - s * sd) * f;
         r.s1[k] = sn[0];
         r.s2[k] = sn[1];
     }
-    const Real il = 1 / std::sqrt(1 + xn2);
-    r.n = (at.n + y0 * tm.t1 + y1 * tm.t2) * il;
-    r.g = at.g + 0.5 * (tm.gt[0] * y0 + tm.gt[1] * y1);
+    r.n = (w * at.n + z0 * tm.t1 + z1 * tm.t2) * il;
+    r.g = at.g + 0.5 * (tm.gt[0] * z0 + tm.gt[1] * z1) * iw;
     r.status = signStatus(r.g);
     return true;
 }
@@ -137,13 +142,9 @@ OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const OverlapPoi
                 return lMax * an2 <= depthBudget;
             };
             const bool last = within(1);
-            if (last) {
-                const Real id = 1 / det;
-                y0 = -a0 * id, y1 = -a1 * id;
-                if (finishLinearly(*cur, tm, y0, y1, rho * (y0 * y0 + y1 * y1), r)) {
-                    if (r.g < 0 && prm.stopWhenSeparated) r.status = OverlapStatus::Separated;
-                    return r;
-                }
+            if (last && finishLinearly(*cur, tm, -a0, -a1, det, an2, r)) {
+                if (r.g < 0 && prm.stopWhenSeparated) r.status = OverlapStatus::Separated;
+                return r;
             }
             // -g.y/2 = g.adj g/(2 det) against g's rounding
             if (last || 0.5 * (gs0 * a0 + gs1 * a1) <= 64 * eps * gScale() * det) {
