@@ -157,7 +157,7 @@ bool Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom::go(const PolyEllipsoid& s1, const P
     out.penetrationDepth = best.g;
     if (best.status != OverlapStatus::Overlap) return false;
     // Midway between the touching points: for spheres exactly YADE's pos1 + (r1 - depth/2) n.
-    out.contactPoint = 0.5 * (p1.centre + p2.centre + turnedSum(pb, best.s1, best.s2));
+    out.contactPoint = 0.5 * (p1.centre + p2.centre + best.turned);
     fillBranches(p1, p2, out);
     if (prm.wantRadii) {
         curvatureRadii(s1, best.s1, out.radii1);

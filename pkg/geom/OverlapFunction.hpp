@@ -64,20 +64,22 @@ struct OverlapProblem {
             Am[i] = m * m;
         }
         const D2 w{q1.w(), q2.w()}, x{q1.x(), q2.x()}, y{q1.y(), q2.y()}, z{q1.z(), q2.z()};
-        const D2 tx = x + x, ty = y + y, tz = z + z;
+        // Body 2's minus sign rides on the doubled components (every product below has exactly one),
+        // and on the 1 of the diagonal: the same values, bit for bit, with no multiplication after.
+        const D2 two{2, -2}, sgn{1, -1};
+        const D2 tx = two * x, ty = two * y, tz = two * z;
         const D2 twx = tx * w, twy = ty * w, twz = tz * w;
         const D2 txx = tx * x, txy = ty * x, txz = tz * x;
         const D2 tyy = ty * y, tyz = tz * y, tzz = tz * z;
-        const D2 one = lanes::splat(1), sgn{1, -1};
-        RR[0][0] = (one - (tyy + tzz)) * sgn;
-        RR[0][1] = (txy - twz) * sgn;
-        RR[0][2] = (txz + twy) * sgn;
-        RR[1][0] = (txy + twz) * sgn;
-        RR[1][1] = (one - (txx + tzz)) * sgn;
-        RR[1][2] = (tyz - twx) * sgn;
-        RR[2][0] = (txz - twy) * sgn;
-        RR[2][1] = (tyz + twx) * sgn;
-        RR[2][2] = (one - (txx + tyy)) * sgn;
+        RR[0][0] = sgn - (tyy + tzz);
+        RR[0][1] = txy - twz;
+        RR[0][2] = txz + twy;
+        RR[1][0] = txy + twz;
+        RR[1][1] = sgn - (txx + tzz);
+        RR[1][2] = tyz - twx;
+        RR[2][0] = txz - twy;
+        RR[2][1] = tyz + twx;
+        RR[2][2] = sgn - (txx + tyy);
         d = offset;
     }
     // Column i of R1 (lane 0) or of R2 (lane 1): shape axis i in global coordinates.
@@ -110,6 +112,17 @@ inline Vector3r turnedSum(const OverlapProblem& p, const Vector3r& s1, const Vec
         lanes::D2 acc = lanes::splat(0);
         for (int i = 0; i < 3; ++i) acc += p.RR[j][i] * lanes::D2{s1[i], -s2[i]};
         r[j] = lanes::sum(acc);
+    }
+    return r;
+}
+
+// The same from the lanes' support points s = (s1, s2) as they are formed (no repacking): body 2's
+// lane of RR carries -R2, so R1 s1 + R2 s2 is the difference of the lanes.
+inline Vector3r turnedSum(const OverlapProblem& p, const lanes::D2* s) {
+    Vector3r r;
+    for (int j = 0; j < 3; ++j) {
+        const lanes::D2 acc = p.RR[j][0] * s[0] + p.RR[j][1] * s[1] + p.RR[j][2] * s[2];
+        r[j] = acc[0] - acc[1];
     }
     return r;
 }

@@ -38,8 +38,8 @@ void retract(const OverlapProblem& p, const OverlapPoint& at, const TangentModel
 // The step comes as y = z/w with w > 0 (z = -adj(H) g, w = det H for Newton's): everything but one
 // factor is formed from z, so that the division by w runs beside the rest instead of before it (this
 // is the end of every solve, and the contact point waits for it).
-bool finishLinearly(const OverlapPoint& at, const TangentModel& tm, Real z0, Real z1, Real w, Real zn2,
-                    OverlapMinimiserResult& r) {
+bool finishLinearly(const OverlapProblem& p, const OverlapPoint& at, const TangentModel& tm, Real z0, Real z1,
+                    Real w, Real zn2, OverlapMinimiserResult& r) {
     using lanes::D2;
     const D2 Z0 = lanes::splat(z0), Z1 = lanes::splat(z1), W = lanes::splat(w);
     D2 dz[3], nu[3];
@@ -52,22 +52,30 @@ bool finishLinearly(const OverlapPoint& at, const TangentModel& tm, Real z0, Rea
     const Real il = 1 / std::sqrt(w * w + zn2); // 1/(w |n + x|)
     const D2 sd = Z0 * tm.p1 + Z1 * tm.p2;      // w s . du per lane
     const D2 f = at.inv * lanes::splat(iw);
+    D2 sn[3];
     for (int k = 0; k < 3; ++k) {
         const D2 s = at.sig[k] * at.is;
-        const D2 sn = s + (at.D[k] * dz[k] - s * sd) * f;
-        r.s1[k] = sn[0];
-        r.s2[k] = sn[1];
+        sn[k] = s + (at.D[k] * dz[k] - s * sd) * f;
+        r.s1[k] = sn[k][0];
+        r.s2[k] = sn[k][1];
     }
+    r.turned = turnedSum(p, sn);
     r.n = (w * at.n + z0 * tm.t1 + z1 * tm.t2) * il;
     r.g = at.g + 0.5 * (tm.gt[0] * z0 + tm.gt[1] * z1) * iw;
     r.status = signStatus(r.g);
     return true;
 }
 
-void finish(const OverlapPoint& pt, OverlapMinimiserResult& r) {
+void finish(const OverlapProblem& p, const OverlapPoint& pt, OverlapMinimiserResult& r) {
     r.n = pt.n;
     r.g = pt.g;
-    supportPoints(pt, r.s1, r.s2);
+    lanes::D2 s[3];
+    for (int k = 0; k < 3; ++k) {
+        s[k] = pt.sig[k] * pt.is;
+        r.s1[k] = s[k][0];
+        r.s2[k] = s[k][1];
+    }
+    if (pt.g > 0) r.turned = turnedSum(p, s); // only a contact needs it
 }
 } // namespace
 
@@ -88,7 +96,7 @@ OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const OverlapPoi
     r.evaluations = 1;
     r.status = OverlapStatus::NotConverged;
     if (start.g < 0 && prm.stopWhenSeparated) {
-        finish(start, r);
+        finish(p, start, r);
         r.status = OverlapStatus::Separated;
         return r;
     }
@@ -142,7 +150,7 @@ OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const OverlapPoi
                 return lMax * an2 <= depthBudget;
             };
             const bool last = within(1);
-            if (last && finishLinearly(*cur, tm, -a0, -a1, det, an2, r)) {
+            if (last && finishLinearly(p, *cur, tm, -a0, -a1, det, an2, r)) {
                 if (r.g < 0 && prm.stopWhenSeparated) r.status = OverlapStatus::Separated;
                 return r;
             }
@@ -238,7 +246,7 @@ OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const OverlapPoi
         }
         accept();
     }
-    finish(*cur, r);
+    finish(p, *cur, r);
     return r;
 }
 

@@ -32,6 +32,7 @@ struct OverlapMinimiserResult {
     Vector3r n;                 // the last accepted direction (the minimiser when status == Overlap), global
     Real g;                     // g there [length]
     Vector3r s1, s2;            // its support points (supportPoints), shape frames [length]
+    Vector3r turned;            // R1 s1 + R2 s2, global (the contact point's part), where g > 0 [length]
     OverlapStatus status;
     int iterations;             // Newton iterations done
     int evaluations;            // evaluations of g (line search included)
