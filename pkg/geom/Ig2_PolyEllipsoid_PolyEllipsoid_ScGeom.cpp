@@ -66,6 +66,21 @@ bool Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom::go(const PolyEllipsoid& s1, const P
     const Real scale = std::min(s1.minSemiAxis(), s2.minSemiAxis());
     const OverlapMinimiserParams mp{prm.tolerance * scale, prm.maxIterations, true};
 
+    // A converged overlap into out.
+    const auto fill = [&](const OverlapMinimiserResult& r, int its) {
+        out.iterations = its;
+        out.converged = true;
+        out.normal = r.n;
+        out.penetrationDepth = r.g;
+        // Midway between the touching points: for spheres exactly YADE's pos1 + (r1 - depth/2) n.
+        out.contactPoint = 0.5 * (p1.centre + p2.centre + r.turned);
+        fillBranches(p1, p2, out);
+        if (prm.wantRadii) {
+            curvatureRadii(s1, r.s1, out.radii1);
+            curvatureRadii(s2, r.s2, out.radii2);
+        }
+        return true;
+    };
     OverlapMinimiserResult best;
     best.status = OverlapStatus::NotConverged;
     int iterations = 0;
@@ -87,15 +102,19 @@ bool Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom::go(const PolyEllipsoid& s1, const P
                 return false;
             }
             finishOverlap(*warmNormal, wn2, raw, start);
-            best = minimiseOverlap(pb, start, mp);
-            iterations += best.iterations;
-            if (best.status == OverlapStatus::Separated) {
-                out.normal = best.n;
-                out.penetrationDepth = best.g;
+            // The result is used where it lands (a copy into best would sit between the solve and
+            // the contact point on the common path).
+            const OverlapMinimiserResult w = minimiseOverlap(pb, start, mp);
+            if (w.status == OverlapStatus::Overlap) return fill(w, w.iterations);
+            if (w.status == OverlapStatus::Separated) {
+                out.normal = w.n;
+                out.penetrationDepth = w.g;
                 out.converged = true;
-                out.iterations = iterations;
+                out.iterations = w.iterations;
                 return false;
             }
+            best = w;
+            iterations += w.iterations;
         }
     }
     if (!haveWarm || best.status == OverlapStatus::NotConverged) {
@@ -151,19 +170,12 @@ bool Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom::go(const PolyEllipsoid& s1, const P
         }
     }
 
+    if (best.status == OverlapStatus::Overlap) return fill(best, iterations);
     out.iterations = iterations;
     out.converged = best.status != OverlapStatus::NotConverged;
     out.normal = best.n;
     out.penetrationDepth = best.g;
-    if (best.status != OverlapStatus::Overlap) return false;
-    // Midway between the touching points: for spheres exactly YADE's pos1 + (r1 - depth/2) n.
-    out.contactPoint = 0.5 * (p1.centre + p2.centre + best.turned);
-    fillBranches(p1, p2, out);
-    if (prm.wantRadii) {
-        curvatureRadii(s1, best.s1, out.radii1);
-        curvatureRadii(s2, best.s2, out.radii2);
-    }
-    return true;
+    return false;
 }
 
 } // namespace pe
