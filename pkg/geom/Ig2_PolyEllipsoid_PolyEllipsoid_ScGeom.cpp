@@ -10,10 +10,8 @@ namespace pe {
 
 namespace {
 
-bool isSphere(const PolyEllipsoid& s) {
-    const auto& a = s.semiAxes();
-    return a[0] == a[1] && a[0] == a[2] && a[0] == a[3] && a[0] == a[4] && a[0] == a[5];
-}
+// All six semi-axes equal: their extremes are (one comparison, not five).
+bool isSphere(const PolyEllipsoid& s) { return s.maxSemiAxis() == s.minSemiAxis(); }
 
 void fillBranches(const Pose& p1, const Pose& p2, ScGeom& out) {
     out.branch1 = out.contactPoint - p1.centroid;
