@@ -40,6 +40,14 @@ inline D2 sqrt(D2 x) {
 }
 inline D2 select(M2 mask, D2 a, D2 b) { return (D2)((mask & (M2)a) | (~mask & (M2)b)); }
 inline Real sum(D2 x) { return x[0] + x[1]; }
+// (sum(a), sum(b)) in one addition.
+inline D2 sums(D2 a, D2 b) {
+#if defined(__SSE2__)
+    return (D2)_mm_add_pd(_mm_unpacklo_pd((__m128d)a, (__m128d)b), _mm_unpackhi_pd((__m128d)a, (__m128d)b));
+#else
+    return D2{a[0] + a[1], b[0] + b[1]};
+#endif
+}
 } // namespace lanes
 
 // One contact problem: semi-axes, both rotations and the centre offset.
@@ -281,14 +289,15 @@ inline void tangentModel(const OverlapProblem& p, const OverlapPoint& pt, Tangen
     tm.p1 = P1;
     tm.p2 = P2;
     // t . (s1 - s2) globally: body 2's lane already carries the minus sign.
-    tm.gt[0] = lanes::sum(P1) - p.d.dot(tm.t1);
-    tm.gt[1] = lanes::sum(P2) - p.d.dot(tm.t2);
+    const D2 G = lanes::sums(P1, P2) - D2{p.d.dot(tm.t1), p.d.dot(tm.t2)};
+    tm.gt[0] = G[0];
+    tm.gt[1] = G[1];
     const D2 K00 = (D[0] * a1[0] * a1[0] + D[1] * a1[1] * a1[1] + D[2] * a1[2] * a1[2] - Sa1 * Sa1 * pt.is2) * pt.inv;
     const D2 K11 = (D[0] * a2[0] * a2[0] + D[1] * a2[1] * a2[1] + D[2] * a2[2] * a2[2] - Sa2 * Sa2 * pt.is2) * pt.inv;
     const D2 K01 = (D[0] * a1[0] * a2[0] + D[1] * a1[1] * a2[1] + D[2] * a1[2] * a2[2] - Sa1 * Sa2 * pt.is2) * pt.inv;
-    const Real gr = pt.g * tm.rho;
-    tm.H00 = lanes::sum(K00) - gr;
-    tm.H11 = lanes::sum(K11) - gr;
+    const D2 Hd = lanes::sums(K00, K11) - lanes::splat(pt.g * tm.rho);
+    tm.H00 = Hd[0];
+    tm.H11 = Hd[1];
     tm.H01 = lanes::sum(K01);
 }
 
