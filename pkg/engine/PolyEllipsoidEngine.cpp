@@ -707,11 +707,14 @@ void PolyEllipsoidEngine::step(Real dt) {
     // Below a few hundred pairs a parallel region costs more than it saves (and far more on a
     // loaded machine, where waking threads waits for the scheduler).
     // Each pair's forces also go to a compact array (pairSum_), which the per-body sums read: far
-    // fewer cache lines than the pair records.
+    // fewer cache lines than the pair records. Static halves, not dynamic chunks: pairs are sorted by
+    // their lower body, so each thread then sums mostly the forces it wrote itself (in its own cache;
+    // with dynamic chunks the sums did not speed up at all on 2 threads), and the pairs' costs are
+    // mixed evenly enough along the list in a packing.
     pairSum_.resize(m);
     pairReal_.resize(m);
     long nonConverged = 0, contacts = 0, created = 0;
-#pragma omp parallel for schedule(dynamic, 32) num_threads(threads) if (threads > 1 && m >= 512) \
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1 && m >= 512) \
     reduction(+ : nonConverged, contacts, created)
     for (int i = 0; i < m; ++i) {
         EngineContact& c = pairs_[i];
