@@ -5,7 +5,8 @@ InteractionLoop), timed in the same run.
 Each scene falls from a jittered lattice and settles for 0.16 s of simulated time (unbalanced force
 ~1e-3, 5.4 contacts per pebble, 4.8 per sphere), then is timed over 200 steps in 4 chunks; the
 engine's chunks alternate between 1 and 2 threads on the same packing. Each timing is the fastest
-chunk's: on a shared machine the slower ones measure the other load, not this code.
+chunk's: on a shared machine the slower ones measure the other load, not this code. A step's time
+is the sum of its engines' times (O.timingEnabled), for both scenes.
 
 Run: make bench-engine   (or /usr/bin/python3 scripts/bench/bench_engine.py [--n 1000 4000 16000])
 Writes build/bench/engine.csv and build/bench/engine.png; prints the table.
@@ -84,9 +85,12 @@ def unbalanced(spheres):
 def timed(n, spheres, steps):
     """One chunk of `steps` steps: its row (us per particle-step, and for the engine its split)."""
     c0 = None if spheres else pe.counters()
-    t = time.time()
+    # The engines' own clocks (O.timingEnabled), not the wall time around O.run: O.run(n, True)
+    # returns only at the next of its 20 ms polls, which made short chunks up to 20 ms too long.
+    O.timingEnabled = True
+    e0 = sum(e.execTime for e in O.engines)
     O.run(steps, True)
-    wall = time.time() - t
+    wall = 1e-9 * (sum(e.execTime for e in O.engines) - e0)
     row = dict(n=n, us_per_particle_step=1e6 * wall / (steps * n))
     if not spheres:
         c1 = pe.counters()
