@@ -2,6 +2,7 @@
 
 #include "bound/Bo1_PolyEllipsoid_Aabb.hpp"
 #include "engine/Membrane.hpp"
+#include "engine/WallClock.hpp"
 #include "geom/Ig2_Box_PolyEllipsoid_ScGeom.hpp"
 #include "geom/Ig2_Facet_PolyEllipsoid_ScGeom.hpp"
 #include "geom/Ig2_Sphere_PolyEllipsoid_ScGeom.hpp"
@@ -12,7 +13,6 @@
 #include "law/ReferenceRadii.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <omp.h>
@@ -30,7 +30,18 @@ const char* contactLawName(ContactLaw law) {
     return law == ContactLaw::Mindlin ? "Mindlin" : "CundallStrack";
 }
 
+namespace {
+void checkThreads(int threads) {
+    if (threads < 0) throw std::invalid_argument("threads = " + std::to_string(threads) + " must be >= 0");
+}
+
+bool isFinite(const BodyState& st) {
+    return st.pos.allFinite() && st.vel.allFinite() && st.angVel.allFinite() && st.ori.coeffs().allFinite();
+}
+} // namespace
+
 PolyEllipsoidEngine::PolyEllipsoidEngine(const EngineParams& p) : params_(p) {
+    checkThreads(p.threads);
     if (!(std::isfinite(p.verletFraction) && p.verletFraction >= 0))
         throw std::invalid_argument("verletFraction = " + std::to_string(p.verletFraction) + " must be >= 0");
     if (!(p.normalDampingRatio >= 0 && p.shearDampingRatio >= 0))
@@ -218,7 +229,7 @@ bool PolyEllipsoidEngine::computePosesAndBoxes() {
 #pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1 && n >= 256) reduction(| : bad)
     for (int s = 0; s < n; ++s) {
         const BodyState& st = bodies_.state[s];
-        if (!(st.pos.allFinite() && st.vel.allFinite() && st.angVel.allFinite() && st.ori.coeffs().allFinite())) {
+        if (!isFinite(st)) {
             bad = 1;  // named after the loop: nothing may be thrown out of a parallel region
             continue;
         }
@@ -526,7 +537,7 @@ BodyVelocity PolyEllipsoidEngine::velocityOf(int s, const Vector3r& point) const
                         Vector3r::Zero()};
 }
 
-void PolyEllipsoidEngine::selectOnMeshes() {
+void PolyEllipsoidEngine::selectOnMeshes(long& contacts, long& created) {
     // Facet contacts of each particle, grouped: where neighbouring facets of a mesh report the same
     // contact (a shared edge or vertex) only one is kept (geom/FacetContacts.hpp).
     std::vector<int> idx;
@@ -551,8 +562,8 @@ void PolyEllipsoidEngine::selectOnMeshes() {
             for (std::size_t k = g; k < e; ++k) {
                 if (keep[k - g]) continue;
                 EngineContact& c = pairs_[idx[k]];
-                --stepContacts_;
-                stepCreated_ -= c.created;
+                --contacts;
+                created -= c.created;
                 c.real = false;
                 c.created = false;
                 c.forces = ContactForces();
@@ -657,17 +668,12 @@ void PolyEllipsoidEngine::applyPressure(std::vector<char>& hit) {
 }
 
 void PolyEllipsoidEngine::setThreads(int threads) {
-    if (threads < 0) throw std::invalid_argument("threads = " + std::to_string(threads) + " must be >= 0");
+    checkThreads(threads);
     params_.threads = threads;
 }
 
-namespace {
-using Clock = std::chrono::steady_clock;
-double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
-} // namespace
-
 void PolyEllipsoidEngine::step(Real dt) {
-    const auto t0 = Clock::now();
+    const auto t0 = WallClock::now();
     if (!(std::isfinite(dt) && dt > 0)) throw std::invalid_argument("dt = " + std::to_string(dt) + " must be > 0");
     const int n = bodies_.size();
     if (counters_.steps == 0 || int(inBroad_.size()) != n) {
@@ -692,14 +698,13 @@ void PolyEllipsoidEngine::step(Real dt) {
     threads_ = params_.threads > 0 ? params_.threads : omp_get_max_threads();
     if (!computePosesAndBoxes()) {
         for (int s = 0; s < n; ++s) {
-            const BodyState& st = bodies_.state[s];
-            if (!(st.pos.allFinite() && st.vel.allFinite() && st.angVel.allFinite() && st.ori.coeffs().allFinite()))
+            if (!isFinite(bodies_.state[s]))
                 throw std::invalid_argument("body " + std::to_string(bodies_.yadeId[s]) + ": state is not finite (NaN or inf)");
         }
     }
-    const auto t1 = Clock::now();
+    const auto t1 = WallClock::now();
     collectPairs();
-    const auto t2 = Clock::now();
+    const auto t2 = WallClock::now();
     const int m = int(pairs_.size());
     if (params_.hasLawState() && lawState_.size() != pairs_.size())
         throw std::logic_error("engine: " + std::to_string(lawState_.size()) + " law states for " + std::to_string(m) + " pairs");
@@ -725,17 +730,15 @@ void PolyEllipsoidEngine::step(Real dt) {
         contacts += c.real;
         created += c.real && c.created;
     }
-    stepContacts_ = contacts;
-    stepCreated_ = created;
+    if (hasFacets_) selectOnMeshes(contacts, created);
     counters_.pairsTested += m;
     counters_.nonConverged += nonConverged;
-    if (hasFacets_) selectOnMeshes();
-    counters_.contacts = stepContacts_;
-    counters_.newContacts += stepCreated_;
-    const auto t3 = Clock::now();
+    counters_.contacts = contacts;
+    counters_.newContacts += created;
+    const auto t3 = WallClock::now();
     accumulate();
     ++counters_.steps;
-    const auto t4 = Clock::now();
+    const auto t4 = WallClock::now();
     counters_.posesSeconds += seconds(t0, t1);
     counters_.broadSeconds += seconds(t1, t2);
     counters_.pairsSeconds += seconds(t2, t3);

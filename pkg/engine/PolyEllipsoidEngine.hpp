@@ -98,7 +98,8 @@ class PolyEllipsoidEngine {
                  const Matrix3r* prevHSize = nullptr);
 
     void step(Real dt);
-    // OpenMP threads from the next step on; 0 = OpenMP's default (std::invalid_argument if < 0).
+    // OpenMP threads from the next step on; 0 = OpenMP's default (std::invalid_argument if < 0, as
+    // EngineParams::threads in the constructor).
     void setThreads(int threads);
 
     // Per slot, after step: the sums over this step's contacts [force], [force*length].
@@ -133,7 +134,8 @@ class PolyEllipsoidEngine {
     void evaluate(EngineContact& c, ContactLawState* ls, Real dt) const;
     void hertzRadii(const EngineContact& c, Real& r1, Real& r2) const;
     bool geometry(EngineContact& c) const;
-    void selectOnMeshes();
+    // Drops the duplicate facet contacts of a mesh; contacts and created (this step's counts) drop with them.
+    void selectOnMeshes(long& contacts, long& created);
     void accumulate();
     void buildIncidence();
     void addOnNodes(int pfacet, const Vector3r& point, const Vector3r& force, std::vector<char>& hit);
@@ -163,7 +165,6 @@ class PolyEllipsoidEngine {
     std::vector<char> hit_;  // per slot: got a force this step
     std::vector<ContactForces> pairSum_;  // per pair, this step: its forces (zero unless real)
     std::vector<char> pairReal_;          // per pair, this step: in contact
-    long stepContacts_ = 0, stepCreated_ = 0;
     std::vector<int> loaded_;
     std::vector<int> walls_, particles_;
     std::vector<Facet> facetGlobal_;  // per slot: a facet's triangle in global coordinates

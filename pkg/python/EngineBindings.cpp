@@ -4,12 +4,12 @@
 // here for the bodies that got any, with no Python loop in between.
 #include "engine/PolyEllipsoidEngine.hpp"
 #include "engine/Readouts.hpp"
+#include "engine/WallClock.hpp"
 #include "python/Checks.hpp"
 #include "python/Exports.hpp"
 #include "python/PyPolyEllipsoid.hpp"
 
 #include <boost/python.hpp>
-#include <chrono>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -46,8 +46,6 @@ struct PyEngine {
     explicit PyEngine(const EngineParams& p) : engine(p) {}
 };
 
-using Clock = std::chrono::steady_clock;
-double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
 std::shared_ptr<PyEngine> makeEngine(Real verletFraction, Real tolerance, Real normalDamping, Real shearDamping,
                                      bool neverErase, int threads, const std::string& law, Real betan, Real betas,
@@ -59,8 +57,7 @@ std::shared_ptr<PyEngine> makeEngine(Real verletFraction, Real tolerance, Real n
     p.normalDampingRatio = checkFinite(normalDamping, "normalDamping");
     p.shearDampingRatio = checkFinite(shearDamping, "shearDamping");
     p.neverErase = neverErase;
-    if (threads < 0) throw std::invalid_argument("threads = " + std::to_string(threads) + " must be >= 0");
-    p.threads = threads;
+    p.threads = threads;  // checked by the engine's constructor
     if (law == contactLawName(ContactLaw::CundallStrack))
         p.law = ContactLaw::CundallStrack;
     else if (law == contactLawName(ContactLaw::Mindlin))
@@ -157,7 +154,7 @@ void writeForces(PyEngine& e, const bp::object& forces) {
 // angVel(3), ori(4, as x y z w). forces: O.forces. cell: O.cell.hSize, velGrad, prevHSize, or None.
 void step(PyEngine& e, const bp::object& states, Real dt, bp::object forces, const bp::object& hSize,
           const bp::object& velGrad, const bp::object& prevHSize) {
-    const auto t0 = Clock::now();
+    const auto t0 = WallClock::now();
     PolyEllipsoidEngine& eng = e.engine;
     const std::vector<int>& slots = e.readSlots();
     const int n = int(slots.size());
@@ -185,11 +182,11 @@ void step(PyEngine& e, const bp::object& states, Real dt, bp::object forces, con
         const Matrix3r hp = bp::extract<Matrix3r>(prevHSize)();
         eng.setCell(&h, g, &hp);
     }
-    const auto t1 = Clock::now();
+    const auto t1 = WallClock::now();
     eng.step(dt);
-    const auto t2 = Clock::now();
+    const auto t2 = WallClock::now();
     writeForces(e, forces);
-    const auto t3 = Clock::now();
+    const auto t3 = WallClock::now();
     e.timing.bridge += seconds(t0, t1) + seconds(t2, t3);
     e.timing.compute += seconds(t1, t2);
 }
