@@ -4,7 +4,7 @@
 #include "geom/Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom.hpp"
 #include "law/Ip2_FrictMat_FrictMat_MindlinPhys.hpp"
 #include "law/Law2_ScGeom_MindlinPhys_Mindlin.hpp"
-#include "support/RandomShapes.hpp"
+#include "support/PebbleLattice.hpp"
 
 #include <gtest/gtest.h>
 #include <cmath>
@@ -116,22 +116,7 @@ TEST(EngineLaws, MindlinTakesTheCurvatureRadiiAtTheContact) {
 namespace {
 PolyEllipsoidEngine pebbles(const EngineParams& p, int n = 120) {
     PolyEllipsoidEngine e(p);
-    const int mat = e.addMaterial(material());
-    std::mt19937_64 rng(5);
-    std::uniform_real_distribution<double> u(-1, 1);
-    const int side = 6;
-    for (int k = 0; k < n; ++k) {
-        const int slot = e.addPolyEllipsoid(k, test::randomShape(rng, 0.5, 1.0), mat, 1.0);
-        BodyState st;
-        st.pos = Vector3r(1.6 * (k % side), 1.6 * ((k / side) % side), 0.9 + 1.6 * (k / (side * side))) +
-                 0.1 * Vector3r(u(rng), u(rng), u(rng));
-        st.ori = test::randomRotation(rng);
-        st.vel = Vector3r(u(rng), u(rng), u(rng));
-        st.angVel = Vector3r(u(rng), u(rng), u(rng));
-        e.setState(slot, st);
-    }
-    const int w = e.addWall(n, 2, 1, mat);
-    e.setState(w, BodyState());
+    test::addPebbleLattice(e, e.addMaterial(material()), n, 6, 5);
     return e;
 }
 } // namespace

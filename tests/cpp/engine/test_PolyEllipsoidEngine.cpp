@@ -1,13 +1,12 @@
 #include "engine/PolyEllipsoidEngine.hpp"
 #include "engine/Readouts.hpp"
-#include "support/RandomShapes.hpp"
+#include "support/PebbleLattice.hpp"
 
 #include <gtest/gtest.h>
 
 using namespace pe;
 
 namespace {
-// A jittered lattice of random pebbles, close enough that many touch, above a wall at z = 0.
 PolyEllipsoidEngine makeScene(int threads, int n = 400) {
     EngineParams p;
     p.threads = threads;
@@ -16,23 +15,7 @@ PolyEllipsoidEngine makeScene(int threads, int n = 400) {
     m.young = 1e7;
     m.poisson = 0.3;
     m.frictionAngle = 0.5;
-    const int mat = e.addMaterial(m);
-    std::mt19937_64 rng(3);
-    std::uniform_real_distribution<double> u(-1, 1);
-    const int side = 8;
-    for (int k = 0; k < n; ++k) {
-        const PolyEllipsoid s = test::randomShape(rng, 0.5, 1.0);
-        const int slot = e.addPolyEllipsoid(k, s, mat, 1.0);
-        BodyState st;
-        st.pos = Vector3r(1.6 * (k % side), 1.6 * ((k / side) % side), 0.9 + 1.6 * (k / (side * side))) +
-                 0.1 * Vector3r(u(rng), u(rng), u(rng));
-        st.ori = test::randomRotation(rng);
-        st.vel = Vector3r(u(rng), u(rng), u(rng));
-        st.angVel = Vector3r(u(rng), u(rng), u(rng));
-        e.setState(slot, st);
-    }
-    const int w = e.addWall(n, 2, 1, mat);
-    e.setState(w, BodyState());
+    test::addPebbleLattice(e, e.addMaterial(m), n, 8, 3);
     return e;
 }
 } // namespace
