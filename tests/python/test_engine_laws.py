@@ -12,6 +12,8 @@ import polyellipsoid as pe
 from yade import wrapper as W, utils
 from yade.minieigenHP import Vector3, Quaternion
 
+import sphere_runs  # noqa: E402
+
 O = W.Omega()
 
 
@@ -32,24 +34,8 @@ def ours(krot=0., ktwist=0., eta=0., betan=None):
 
 
 def run(spheres, engines, dt, steps, usePE, every=10):
-    """spheres: [(pos, radius, vel, angVel)]. Returns (samples, bodies, 9): pos, vel, angVel."""
-    O.reset()
-    mat = O.materials.append(W.FrictMat(young=1e7, poisson=0.3, frictionAngle=0.5, density=2600))
-    ids = []
-    for pos, r, vel, angVel in spheres:
-        b = pe.body(pe.PolyEllipsoid((r,) * 6), mat, pos=Vector3(*pos)) if usePE else utils.sphere(pos, r, material=mat)
-        b.state.vel = Vector3(*vel)
-        pe.setAngularVelocity(b, Vector3(*angVel))
-        ids.append(O.bodies.append(b))
-    O.engines = engines
-    O.dt = dt
-    out = []
-    for _ in range(steps // every):
-        for _ in range(every):
-            O.step()
-        out.append([list(O.bodies[i].state.pos) + list(O.bodies[i].state.vel) + list(O.bodies[i].state.angVel)
-                    for i in ids])
-    return np.array(out)
+    """spheres: [(pos, radius, vel, angVel)], no boundaries. Returns (samples, bodies, 9): pos, vel, angVel."""
+    return sphere_runs.run(spheres, [], engines, dt, steps, every, usePE)[0]
 
 
 def relErr(a, b, block):
