@@ -171,11 +171,15 @@ class _Handle:
         self.ids = core.ids()
         self.stateIds = core.stateIds()
         self.nBodies = len(O.bodies)
-        O.tags[_TAG + '.' + self.label + '.params'] = json.dumps(self.params)
+        self.storeParams()
         # Marks the scene this handle serves: a reset scene lacks it, and a loaded one comes back at
         # another step than the handle expects next.
         self.token = '%016x' % random.getrandbits(64)
         O.tags[_TAG + '.' + self.label + '.token'] = self.token
+
+    def storeParams(self):
+        """Writes the engine's parameters into O.tags, where a loaded checkpoint finds them."""
+        wrapper.Omega().tags[_TAG + '.' + self.label + '.params'] = json.dumps(self.params)
 
     def _applyMembrane(self):
         """Hands the membrane pressure of O.tags (set by setMembranePressure) to the bound core."""
@@ -394,13 +398,12 @@ def setThreads(threads, label='polyEllipsoidEngine'):
 
     >>> setThreads(2)
     """
-    t = int(threads)
-    if t < 0 or t != threads:
+    if int(threads) != threads:
         raise ValueError('setThreads: threads = %r must be an integer >= 0' % (threads,))
     h = handle(label)
-    h.core.setThreads(t)
-    h.params['threads'] = t
-    wrapper.Omega().tags[_TAG + '.' + label + '.params'] = json.dumps(h.params)
+    h.core.setThreads(int(threads))  # refuses a negative count, naming it
+    h.params['threads'] = int(threads)
+    h.storeParams()
 
 
 def criticalTimeStep():
