@@ -101,15 +101,18 @@ def timed(n, spheres, steps):
     return row
 
 
-def fastest(chunks):
-    """Each timing column's least value over the chunks (the one least disturbed by whatever else
-    ran on the machine), counts summed."""
+def fastest(n, spheres, threads, chunks):
+    """The row of a scene's chunks on `threads` threads: each timing column's least value over the
+    chunks (the one least disturbed by whatever else ran on the machine), counts summed, and the
+    packing's state now."""
     row = dict(chunks[0])
     for k in ('us_per_particle_step', 'bridge_us', 'compute_us'):
         if k in row:
             row[k] = min(c[k] for c in chunks)
     if 'rebuilds' in row:
         row['rebuilds'] = sum(c['rebuilds'] for c in chunks)
+    row.update(case='spheres' if spheres else 'polyellipsoids', threads=threads,
+               contacts_per_particle=2. * contactsNow(spheres) / n, unbalanced=unbalanced(spheres))
     return row
 
 
@@ -121,23 +124,14 @@ def measure(n, spheres, settle, steps, chunks=4):
     O.run(max(1, int(settle / O.dt)), True)
     per = max(1, steps // chunks)
     if spheres:
-        rows = [timed(n, True, per) for _ in range(chunks)]
-        row = fastest(rows)
-        row.update(case='spheres', threads=1, contacts_per_particle=2. * contactsNow(True) / n, unbalanced=unbalanced(True))
-        return [row]
+        return [fastest(n, True, 1, [timed(n, True, per) for _ in range(chunks)])]
     got = {1: [], 2: []}
     for k in range(chunks):
         for threads in (1, 2):
             pe.setThreads(threads)
             O.run(2, True)  # the thread team made and warm outside the timing
             got[threads].append(timed(n, False, per))
-    out = []
-    for threads in (1, 2):
-        row = fastest(got[threads])
-        row.update(case='polyellipsoids', threads=threads, contacts_per_particle=2. * contactsNow(False) / n,
-                   unbalanced=unbalanced(False))
-        out.append(row)
-    return out
+    return [fastest(n, False, threads, got[threads]) for threads in (1, 2)]
 
 
 def main():
