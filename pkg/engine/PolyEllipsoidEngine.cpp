@@ -223,15 +223,23 @@ bool PolyEllipsoidEngine::computePosesAndBoxes() {
     pose_.resize(n);
     boxes_.resize(n);
     facetGlobal_.resize(n);
-    int bad = 0;
-    const int threads = threads_;
-    // One parallel pass: a few hundred bodies already pay for waking the threads.
-#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1 && n >= 256) reduction(| : bad)
-    for (int s = 0; s < n; ++s) {
+    // One parallel pass: a few hundred bodies already pay for the workers.
+    std::vector<PerThread>& bad = perThread_;
+    bad.assign(pool_ ? pool_->size() : 1, PerThread{});
+    forChunks(n, 256, [&](int lo, int hi, int t) {
+        for (int s = lo; s < hi; ++s) poseAndBox(s, bad[t].count);
+    });
+    for (const PerThread& b : bad)
+        if (b.count) return false;
+    return true;
+}
+
+void PolyEllipsoidEngine::poseAndBox(int s, long& bad) {
+    {
         const BodyState& st = bodies_.state[s];
         if (!isFinite(st)) {
-            bad = 1;  // named after the loop: nothing may be thrown out of a parallel region
-            continue;
+            bad = 1;  // named after the loop: nothing may be thrown out of a worker
+            return;
         }
         Aabb& b = boxes_[s];
         switch (bodies_.kind[s]) {
@@ -274,7 +282,6 @@ bool PolyEllipsoidEngine::computePosesAndBoxes() {
             break;
         }
     }
-    return !bad;
 }
 
 void PolyEllipsoidEngine::collectPairs() {
@@ -609,27 +616,27 @@ void PolyEllipsoidEngine::accumulate() {
     force_.resize(n);
     torque_.resize(n);
     hit_.resize(n);
-    const int threads = threads_;
-#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1 && n >= 256)
-    for (int s = 0; s < n; ++s) {
-        Vector3r f = Vector3r::Zero(), t = Vector3r::Zero();
-        char any = 0;
-        for (int k = incStart_[s]; k < incStart_[s + 1]; ++k) {
-            const int e = incEntry_[k];
-            const ContactForces& c = pairSum_[e >> 1];
-            any |= pairReal_[e >> 1];
-            if (e & 1) {
-                f += c.force2;
-                t += c.torque2;
-            } else {
-                f -= c.force2;
-                t += c.torque1;
+    forChunks(n, 256, [&](int lo, int hi, int) {
+        for (int s = lo; s < hi; ++s) {
+            Vector3r f = Vector3r::Zero(), t = Vector3r::Zero();
+            char any = 0;
+            for (int k = incStart_[s]; k < incStart_[s + 1]; ++k) {
+                const int e = incEntry_[k];
+                const ContactForces& c = pairSum_[e >> 1];
+                any |= pairReal_[e >> 1];
+                if (e & 1) {
+                    f += c.force2;
+                    t += c.torque2;
+                } else {
+                    f -= c.force2;
+                    t += c.torque1;
+                }
             }
+            force_[s] = f;
+            torque_[s] = t;
+            hit_[s] = any;
         }
-        force_[s] = f;
-        torque_[s] = t;
-        hit_[s] = any;
-    }
+    });
     for (int i : facetPairs_) {
         const EngineContact& c = pairs_[i];
         if (c.real) addOnNodes(c.b1, c.geom.contactPoint, -c.forces.force2, hit_);
@@ -695,7 +702,9 @@ void PolyEllipsoidEngine::step(Real dt) {
         pairsValid_ = false;
         incidenceValid_ = false;
     }
-    threads_ = params_.threads > 0 ? params_.threads : omp_get_max_threads();
+    const int threads = params_.threads > 0 ? params_.threads : omp_get_max_threads();
+    if (threads == 1) pool_.reset();
+    else if (!pool_ || pool_->size() != threads) pool_ = std::make_unique<WorkerPool>(threads);
     if (!computePosesAndBoxes()) {
         for (int s = 0; s < n; ++s) {
             if (!isFinite(bodies_.state[s]))
@@ -708,27 +717,37 @@ void PolyEllipsoidEngine::step(Real dt) {
     const int m = int(pairs_.size());
     if (params_.hasLawState() && lawState_.size() != pairs_.size())
         throw std::logic_error("engine: " + std::to_string(lawState_.size()) + " law states for " + std::to_string(m) + " pairs");
-    const int threads = threads_;
-    // Below a few hundred pairs a parallel region costs more than it saves (and far more on a
-    // loaded machine, where waking threads waits for the scheduler).
+    // Below a few hundred pairs the workers cost more than they save (and far more on a loaded
+    // machine, where a worker's turn waits for the scheduler).
     // Each pair's forces also go to a compact array (pairSum_), which the per-body sums read: far
-    // fewer cache lines than the pair records. Static halves, not dynamic chunks: pairs are sorted by
-    // their lower body, so each thread then sums mostly the forces it wrote itself (in its own cache;
-    // with dynamic chunks the sums did not speed up at all on 2 threads), and the pairs' costs are
-    // mixed evenly enough along the list in a packing.
+    // fewer cache lines than the pair records. Each thread starts on its own contiguous block (pairs
+    // are sorted by their lower body, so it then sums mostly the forces it wrote itself, in its own
+    // cache; with OpenMP's interleaved dynamic chunks the sums did not speed up at all on 2 threads)
+    // and takes the others' leftovers only once its block is done.
     pairSum_.resize(m);
     pairReal_.resize(m);
+    std::vector<PerThread>& count = perThread_;
+    count.assign(pool_ ? pool_->size() : 1, PerThread{});
+    forChunks(m, 512, [&](int lo, int hi, int t) {
+        long nonConverged = 0, contacts = 0, created = 0;
+        for (int i = lo; i < hi; ++i) {
+            EngineContact& c = pairs_[i];
+            evaluate(c, lawState_.empty() ? nullptr : &lawState_[i], dt);
+            pairSum_[i] = c.forces;  // zero unless real
+            pairReal_[i] = c.real;
+            nonConverged += !c.geom.converged;
+            contacts += c.real;
+            created += c.real && c.created;
+        }
+        count[t].count += nonConverged;
+        count[t].contacts += contacts;
+        count[t].created += created;
+    });
     long nonConverged = 0, contacts = 0, created = 0;
-#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1 && m >= 512) \
-    reduction(+ : nonConverged, contacts, created)
-    for (int i = 0; i < m; ++i) {
-        EngineContact& c = pairs_[i];
-        evaluate(c, lawState_.empty() ? nullptr : &lawState_[i], dt);
-        pairSum_[i] = c.forces;  // zero unless real
-        pairReal_[i] = c.real;
-        nonConverged += !c.geom.converged;
-        contacts += c.real;
-        created += c.real && c.created;
+    for (const PerThread& c : count) {
+        nonConverged += c.count;
+        contacts += c.contacts;
+        created += c.created;
     }
     if (hasFacets_) selectOnMeshes(contacts, created);
     counters_.pairsTested += m;

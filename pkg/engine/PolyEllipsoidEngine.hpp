@@ -6,17 +6,20 @@
 // Each step: shape-frame poses -> exact tight AABBs -> broad phase (Verlet margin, periodic cell) ->
 // narrow phase per pair, warm-started from the pair's last normal -> Ip2 for new contacts -> Law2
 // (EngineParams.law; optional rolling resistance).
-// The pair loop runs under OpenMP; each pair writes only its own record, and forces are summed over
-// the sorted pair list afterwards, so results depend on the inputs alone, not on thread scheduling.
+// The loops over bodies and pairs run on the engine's worker threads (engine/WorkerPool.hpp) in
+// fixed contiguous blocks; each pair writes only its own record, and each body sums its pairs' forces
+// in pair order afterwards, so results depend on the inputs alone, not on the thread count.
 // Boundaries (YADE spheres, boxes, facets, walls) only meet poly-ellipsoids here: pairs of two
 // boundaries are YADE's business and skipped.
 #include "engine/BroadPhase.hpp"
 #include "engine/EngineBodies.hpp"
 #include "engine/EngineContact.hpp"
 #include "engine/PeriodicCell.hpp"
+#include "engine/WorkerPool.hpp"
 #include "geom/Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom.hpp"
 #include "law/Law2_ScGeom_FrictPhys_CundallStrack.hpp"
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -49,7 +52,7 @@ struct EngineParams {
     bool hasRolling() const { return krot > 0 || ktwist > 0; }
     // Whether contacts carry a ContactLawState.
     bool hasLawState() const { return law != ContactLaw::CundallStrack || hasRolling(); }
-    // Threads for the pair loop; 0 = OpenMP's default.
+    // Threads for the loops over bodies and pairs; 0 = OpenMP's default (YADE's -j, OMP_NUM_THREADS).
     int threads = 0;
 };
 
@@ -98,7 +101,7 @@ class PolyEllipsoidEngine {
                  const Matrix3r* prevHSize = nullptr);
 
     void step(Real dt);
-    // OpenMP threads from the next step on; 0 = OpenMP's default (std::invalid_argument if < 0, as
+    // Threads from the next step on; 0 = OpenMP's default (std::invalid_argument if < 0, as
     // EngineParams::threads in the constructor).
     void setThreads(int threads);
 
@@ -130,6 +133,14 @@ class PolyEllipsoidEngine {
   private:
     // Poses and tight boxes of this step's states; false if some state is not finite.
     bool computePosesAndBoxes();
+    void poseAndBox(int slot, long& bad);
+    // f(lo, hi, t) over chunks of [0, n) on the engine's threads (WorkerPool::forChunks); on the
+    // calling thread alone when there is no pool or fewer than `least` items (then the workers cost
+    // more than they save).
+    template <class F> void forChunks(int n, int least, F&& f) {
+        if (!pool_ || n < least) f(0, n, 0);
+        else pool_->forChunks(n, 64, f);
+    }
     void collectPairs();
     void evaluate(EngineContact& c, ContactLawState* ls, Real dt) const;
     void hertzRadii(const EngineContact& c, Real& r1, Real& r2) const;
@@ -175,7 +186,12 @@ class PolyEllipsoidEngine {
     Real pressure_ = 0;
     Vector3r pressureAxisPoint_ = Vector3r::Zero(), pressureAxisDir_ = Vector3r::UnitZ();
     EngineCounters counters_;
-    int threads_ = 1;  // this step's OpenMP threads
+    std::unique_ptr<WorkerPool> pool_;  // threads > 1 only
+    // One thread's counts in a loop, a cache line each (no line written by two threads).
+    struct alignas(64) PerThread {
+        long count = 0, contacts = 0, created = 0;
+    };
+    std::vector<PerThread> perThread_;
     Law2_ScGeom_FrictPhys_CundallStrack lawSpheres_, lawShapes_;
 };
 

@@ -13,12 +13,6 @@ if 'yade' not in sys.modules:
     # OpenMP's default (all cores) made NewtonIntegrator 500x slower on a loaded 2-core machine
     # (8 ms against 16 us per step for 100 bodies), and it cannot be changed once YADE is loaded.
     os.environ.setdefault('OMP_NUM_THREADS', '1')
-    # Idle OpenMP threads sleep instead of spinning. Between the engine's parallel loops YADE runs
-    # serial work (NewtonIntegrator, the exchange); a spinning idle thread then takes a core from it,
-    # and on a busy machine every later barrier waits for a descheduled thread: measured, the engine's
-    # 2-thread step at N = 1000 took 20 us per particle spinning against 0.8 us sleeping. libgomp
-    # reads this once, when YADE loads it: under the yade launcher, export it before starting.
-    os.environ.setdefault('OMP_WAIT_POLICY', 'passive')
 try:
     import yade  # noqa: F401  (inside `yade script.py` this is already loaded)
 except ImportError:

@@ -61,7 +61,8 @@ def Engine(label='polyEllipsoidEngine', verletFraction=0.1, tolerance=1e-12, nor
     :param normalDamping: viscous normal damping as a fraction of critical [-], 0 = off.
     :param shearDamping: viscous tangential damping as a fraction of critical [-], 0 = off.
     :param neverErase: keep contacts that opened (zero force), as YADE's Law2.neverErase.
-    :param threads: OpenMP threads for the pair loop, 0 = OpenMP's default.
+    :param threads: threads for the compiled loops (poses, pairs, sums per body), 0 = OpenMP's
+        default (YADE's -j, OMP_NUM_THREADS); see setThreads.
     :param law: 'CundallStrack' or 'Mindlin'.
     :param betan: Mindlin only: normal viscous damping ratio [-] of the tangent stiffness, 0 = off
         (YADE's Ip2_FrictMat_FrictMat_MindlinPhys.betan; restitution en/es is not offered).
@@ -390,9 +391,11 @@ def counters(label='polyEllipsoidEngine'):
 
 
 def setThreads(threads, label='polyEllipsoidEngine'):
-    """OpenMP threads of the engine's compiled work from the next step on (0 = OpenMP's default,
-    i.e. OMP_NUM_THREADS). Each pair is computed on its own and the forces are summed in pair order,
-    so every thread count gives the same bits. Kept in the engine's parameters (and in checkpoints).
+    """Threads of the engine's compiled work from the next step on (0 = OpenMP's default, i.e.
+    YADE's -j or OMP_NUM_THREADS). Each pair is computed on its own and the forces are summed in pair
+    order, so every thread count gives the same bits. The engine's worker threads wait for the next
+    step spinning (yielding to any other runnable thread) for 50 ms, then sleep. Kept in the engine's
+    parameters (and in checkpoints).
 
     :param threads: number of threads [-], >= 0.
 

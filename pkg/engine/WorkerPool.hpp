@@ -1,0 +1,100 @@
+#pragma once
+// WorkerPool: the engine's own worker threads for its parallel loops.
+//
+// Why not OpenMP's team: libgomp decides how its idle threads wait once per process, when it is
+// loaded (OMP_WAIT_POLICY, GOMP_SPINCOUNT), and YADE loads it before us. Both of its choices failed
+// the engine on this project's 2-core VMs, measured inside YADE's loop at N = 4000:
+//   - sleeping workers (passive): 2 threads no faster than one (0.94x). Each thread's CPU time per
+//     pair rose from 85 ns to 150-250 ns: a virtual CPU that halts between steps comes back slow.
+//   - spinning workers (active, or the default spin count): 1.6-1.7x on an idle machine, but on a
+//     loaded one 20x slower than one thread, because every barrier waited for a descheduled spinner.
+// These workers wait for the next job spinning, but yield the core at every turn to any other
+// runnable thread, and sleep after spinSeconds without a job.
+//
+// run(job) calls job(t) once for each t in [0, size()), t = 0 on the calling thread, and returns
+// when every call has returned. forChunks(n, chunk, f) covers [0, n) with calls f(lo, hi, t): thread
+// t starts on its own contiguous block and, once done, takes chunks left in the others' blocks, so
+// a thread the machine slows does not hold the rest up. Who runs an item must not change its result.
+// Neither may throw (as in an OpenMP region): record and rethrow after.
+#include <atomic>
+#include <algorithm>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <utility>
+#include <vector>
+
+namespace pe {
+
+class WorkerPool {
+  public:
+    // threads >= 1 (1: run() calls the job on the calling thread, no worker exists). spinSeconds:
+    // how long an idle worker polls before it sleeps [s]; longer than the host's serial work between
+    // two steps keeps the workers' cores warm.
+    explicit WorkerPool(int threads, double spinSeconds = 0.05);
+    ~WorkerPool();
+    WorkerPool(const WorkerPool&) = delete;
+    WorkerPool& operator=(const WorkerPool&) = delete;
+
+    int size() const { return int(workers_.size()) + 1; }
+
+    template <class Job> void run(Job&& job) {
+        if (workers_.empty()) {
+            job(0);
+            return;
+        }
+        using J = std::remove_reference_t<Job>;
+        dispatch([](void* j, int t) { (*static_cast<J*>(j))(t); }, &job);
+    }
+
+    template <class F> void forChunks(int n, int chunk, F&& f) {
+        const int T = size();
+        for (int t = 0; t < T; ++t) {
+            const std::pair<int, int> b = block(n, t, T);
+            cursor_[t].next.store(b.first, std::memory_order_relaxed);
+            cursor_[t].end = b.second;
+        }
+        run([&](int t) {
+            for (int k = 0; k < T; ++k) {
+                Cursor& c = cursor_[(t + k) % T];
+                for (;;) {
+                    const int lo = c.next.fetch_add(chunk, std::memory_order_relaxed);
+                    if (lo >= c.end) break;
+                    f(lo, std::min(lo + chunk, c.end), t);
+                }
+            }
+        });
+    }
+
+    // The t-th of T contiguous blocks of [0, n), sizes differing by at most one (OpenMP's
+    // schedule(static) without a chunk size).
+    static std::pair<int, int> block(int n, int t, int T) {
+        const long long q = n / T, r = n % T;
+        const long long lo = t * q + std::min<long long>(t, r);
+        return {int(lo), int(lo + q + (t < r ? 1 : 0))};
+    }
+
+  private:
+    using Call = void (*)(void*, int);
+    void dispatch(Call call, void* job);
+    void work(int t);
+
+    struct alignas(64) Cursor {
+        std::atomic<int> next{0};  // first item of the block not yet taken
+        int end = 0;
+    };
+    std::vector<std::thread> workers_;
+    std::unique_ptr<Cursor[]> cursor_;  // one per thread
+    const double spinSeconds_;
+    Call call_ = nullptr;
+    void* job_ = nullptr;
+    std::atomic<unsigned long> generation_{0};  // one more per job; workers start a job when it changes
+    std::atomic<int> pending_{0};               // workers still running the current job
+    std::atomic<int> sleepers_{0};              // workers asleep on wake_ (or about to be)
+    std::atomic<bool> stop_{false};
+    std::mutex mutex_;
+    std::condition_variable wake_;
+};
+
+} // namespace pe
