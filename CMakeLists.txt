@@ -41,7 +41,8 @@ add_executable(pe_tests ${TEST_SOURCES})
 target_include_directories(pe_tests PRIVATE tests/cpp)
 target_link_libraries(pe_tests PRIVATE pe_core GTest::gtest GTest::gtest_main)
 include(GoogleTest)
-gtest_discover_tests(pe_tests DISCOVERY_TIMEOUT 60)
+# A hung test (a lost worker wake-up, say) fails after 5 minutes instead of stalling CI.
+gtest_discover_tests(pe_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS scripts/bench/*.cpp)
 foreach(src ${BENCH_SOURCES})

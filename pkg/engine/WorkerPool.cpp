@@ -3,12 +3,13 @@
 #include "engine/WallClock.hpp"
 
 #include <sched.h>
+#include <unistd.h>
 #include <stdexcept>
 #include <string>
 
 namespace pe {
 
-WorkerPool::WorkerPool(int threads, double spinSeconds) : spinSeconds_(spinSeconds) {
+WorkerPool::WorkerPool(int threads, double spinSeconds) : spinSeconds_(spinSeconds), pid_(getpid()) {
     if (threads < 1) throw std::invalid_argument("WorkerPool: threads = " + std::to_string(threads) + " must be >= 1");
     cursor_.reset(new Cursor[threads]);
     workers_.reserve(threads - 1);
@@ -23,6 +24,8 @@ WorkerPool::~WorkerPool() {
     wake_.notify_all();
     for (std::thread& w : workers_) w.join();
 }
+
+bool WorkerPool::inThisProcess() const { return getpid() == pid_; }
 
 void WorkerPool::dispatch(Call call, void* job) {
     call_ = call;

@@ -38,6 +38,9 @@ class WorkerPool {
     WorkerPool& operator=(const WorkerPool&) = delete;
 
     int size() const { return int(workers_.size()) + 1; }
+    // False in a child forked after the pool was made: the child has none of its workers, so the
+    // pool can neither run a job nor be destroyed there (joining them is undefined).
+    bool inThisProcess() const;
 
     template <class Job> void run(Job&& job) {
         if (workers_.empty()) {
@@ -87,6 +90,7 @@ class WorkerPool {
     std::vector<std::thread> workers_;
     std::unique_ptr<Cursor[]> cursor_;  // one per thread
     const double spinSeconds_;
+    const long pid_;
     Call call_ = nullptr;
     void* job_ = nullptr;
     std::atomic<unsigned long> generation_{0};  // one more per job; workers start a job when it changes

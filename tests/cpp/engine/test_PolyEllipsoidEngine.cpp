@@ -4,6 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
 using namespace pe;
 
 namespace {
@@ -66,6 +71,37 @@ TEST(PolyEllipsoidEngine, BodySumsAreThePairSumsInPairOrderOnAnyThreadCount) {
         EXPECT_EQ(a.torque(s), b.torque(s)) << s;
     }
     EXPECT_THROW(a.setThreads(-1), std::invalid_argument);
+}
+
+TEST(PolyEllipsoidEngine, AForkedChildStepsOnItsOwnThreads) {
+    // The parent's worker threads do not exist in a child forked after they were made (Python's
+    // multiprocessing does that): the child's next steps must neither hang nor change a bit.
+    PolyEllipsoidEngine e = makeScene(2, 1600);
+    e.step(1e-4);
+    const std::string path = ::testing::TempDir() + "forked_forces_" + std::to_string(getpid()) + ".bin";
+    const pid_t child = fork();
+    if (child == 0) {
+        e.step(1e-4);
+        e.step(1e-4);
+        std::FILE* out = std::fopen(path.c_str(), "wb");
+        for (int s = 0; s < e.bodies().size(); ++s) std::fwrite(e.force(s).data(), sizeof(Real), 3, out);
+        std::fclose(out);
+        _exit(0);
+    }
+    int status = -1;
+    ASSERT_EQ(waitpid(child, &status, 0), child);
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    e.step(1e-4);
+    e.step(1e-4);
+    std::FILE* in = std::fopen(path.c_str(), "rb");
+    ASSERT_NE(in, nullptr);
+    for (int s = 0; s < e.bodies().size(); ++s) {
+        Vector3r f;
+        ASSERT_EQ(std::fread(f.data(), sizeof(Real), 3, in), 3u);
+        EXPECT_EQ(f, e.force(s)) << s;
+    }
+    std::fclose(in);
+    std::remove(path.c_str());
 }
 
 TEST(PolyEllipsoidEngine, ForcesBalanceAndStressIsSymmetricOnAverage) {

@@ -8,6 +8,9 @@
 #include <thread>
 #include <vector>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 using namespace pe;
 
 TEST(WorkerPool, EveryThreadRunsEachJobExactlyOnce) {
@@ -94,4 +97,14 @@ TEST(WorkerPool, ChunksCoverEveryItemOnceAndAFastThreadTakesASlowOnesShare) {
         EXPECT_EQ(byThread[0] + byThread[1], n);
         if (n >= 1000) EXPECT_LE(byThread[1], 64) << n << " items: the held-up thread should have done one chunk";
     }
+}
+
+TEST(WorkerPool, KnowsWhenItWasMadeInAnotherProcess) {
+    WorkerPool pool(2);
+    EXPECT_TRUE(pool.inThisProcess());
+    const pid_t child = fork();
+    if (child == 0) _exit(pool.inThisProcess() ? 1 : 0);  // the child: no workers of its own
+    int status = -1;
+    ASSERT_EQ(waitpid(child, &status, 0), child);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the forked child took the pool for its own";
 }
