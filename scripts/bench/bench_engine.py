@@ -8,6 +8,9 @@ engine's chunks alternate between 1 and 2 threads on the same packing. Each timi
 chunk's: on a shared machine the slower ones measure the other load, not this code. A step's time
 is the sum of its engines' times (O.timingEnabled), for both scenes.
 
+Then the engine at N = 4000 is timed again the same way while another process keeps one core busy
+(case polyellipsoids-loaded): its workers must give way, not make a step slower than one thread.
+
 Run: make bench-engine   (or /usr/bin/python3 scripts/bench/bench_engine.py [--n 1000 4000 16000])
 Writes build/bench/engine.csv and build/bench/engine.png; prints the table.
 """
@@ -134,11 +137,42 @@ def measure(n, spheres, settle, steps, chunks=4):
     return [fastest(n, False, threads, got[threads]) for threads in (1, 2)]
 
 
+def busyCompetitor():
+    """Another process that keeps one core busy (a loaded machine), until it is killed."""
+    import subprocess
+    return subprocess.Popen([sys.executable, '-c', 'while True: pass'])
+
+
+def measureLoaded(n, settle, steps, chunks=4):
+    """The engine's rows of one scene while another process keeps one core busy: the engine's
+    workers must then give way, not make the step slower than on one thread."""
+    scene(n, False)
+    O.run(max(1, int(settle / O.dt)), True)
+    per = max(1, steps // chunks)
+    got = {1: [], 2: []}
+    other = busyCompetitor()
+    try:
+        for k in range(chunks):
+            for threads in (1, 2):
+                pe.setThreads(threads)
+                O.run(2, True)
+                got[threads].append(timed(n, False, per))
+    finally:
+        other.kill()
+        other.wait()
+    rows = [fastest(n, False, threads, got[threads]) for threads in (1, 2)]
+    for r in rows:
+        r['case'] = 'polyellipsoids-loaded'
+    return rows
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument('--n', type=int, nargs='+', default=[1000, 4000, 16000])
     ap.add_argument('--steps', type=int, default=200)
     ap.add_argument('--settle', type=float, default=0.16, help='simulated settling time [s]')
+    ap.add_argument('--loaded-n', type=int, default=4000,
+                    help='also time the engine at this N beside a process that keeps one core busy (0: skip)')
     ap.add_argument('--out', default='build/bench')
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
@@ -152,6 +186,11 @@ def main():
             r['ratio_to_spheres'] = r['us_per_particle_step'] / ref['us_per_particle_step']
             rows.append(r)
         print('N=%d measured in %.0f s' % (n, time.time() - t0), flush=True)
+    if a.loaded_n:
+        ref = [r for r in rows if r['case'] == 'spheres' and r['n'] == a.loaded_n]
+        for r in measureLoaded(a.loaded_n, a.settle, a.steps):
+            r['ratio_to_spheres'] = r['us_per_particle_step'] / ref[0]['us_per_particle_step'] if ref else float('nan')
+            rows.append(r)
     cols = ['case', 'n', 'threads', 'us_per_particle_step', 'contacts_per_particle', 'ratio_to_spheres',
             'bridge_us', 'compute_us', 'unbalanced', 'rebuilds']
     path = os.path.join(a.out, 'engine.csv')
@@ -161,17 +200,21 @@ def main():
         for r in rows:
             w.writerow({k: r.get(k, '') for k in cols})
     os.replace(path + '.tmp', path)
-    print('%-15s %6s %7s %10s %9s %8s %9s %10s %10s %8s' % tuple(c[:10] for c in cols))
+    print('%-22s %6s %7s %10s %9s %8s %9s %10s %10s %8s' % tuple(c[:10] for c in cols))
     for r in rows:
-        print('%-15s %6d %7d %10.3f %9.2f %8.2f %9s %10s %10.1e %8s' % (
+        print('%-22s %6d %7d %10.3f %9.2f %8.2f %9s %10s %10.1e %8s' % (
             r['case'], r['n'], r['threads'], r['us_per_particle_step'], r['contacts_per_particle'],
             r['ratio_to_spheres'], '%.3f' % r['bridge_us'] if 'bridge_us' in r else '-',
             '%.3f' % r['compute_us'] if 'compute_us' in r else '-', r['unbalanced'], r.get('rebuilds', '-')))
+    for case in ('polyellipsoids', 'polyellipsoids-loaded'):
+        pes = [r for r in rows if r['case'] == case]
+        for n in sorted(set(r['n'] for r in pes)):
+            one = [r for r in pes if r['n'] == n and r['threads'] == 1][0]
+            two = [r for r in pes if r['n'] == n and r['threads'] == 2][0]
+            print('%s N=%d: compiled work 2 threads vs 1: %.2fx faster%s' % (
+                case, n, one['compute_us'] / two['compute_us'],
+                ' (one core taken by another process)' if case.endswith('loaded') else ''))
     pes = [r for r in rows if r['case'] == 'polyellipsoids']
-    for n in a.n:
-        one = [r for r in pes if r['n'] == n and r['threads'] == 1][0]
-        two = [r for r in pes if r['n'] == n and r['threads'] == 2][0]
-        print('N=%d: compiled work 2 threads vs 1: %.2fx faster' % (n, one['compute_us'] / two['compute_us']))
     one = {r['n']: r['us_per_particle_step'] for r in pes if r['threads'] == 1}
     print('cost per particle-step at N=%d vs N=%d (1 thread): %+.0f%%' % (max(a.n), min(a.n), 100 * (one[max(a.n)] / one[min(a.n)] - 1)))
     try:
