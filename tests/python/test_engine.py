@@ -137,6 +137,33 @@ def test_thread_count_changes_nothing_but_speed(tmp_path):
         pe.setThreads(1.5)
 
 
+def test_two_threads_inside_yade_give_the_bits_of_one():
+    """Enough bodies and pairs that the engine's workers share the loops (>= 256 bodies, >= 512
+    pairs), inside YADE's own simulation thread, with the count changed between steps."""
+    runs = []
+    for threads in ((1, 1), (2, 1), (2, 2)):
+        O.reset()
+        mat = O.materials.append(W.FrictMat(young=5e6, poisson=0.3, frictionAngle=0.4, density=2600))
+        rng = random.Random(5)
+        shapes = [pe.PolyEllipsoid(tuple(a * rng.uniform(0.8, 1.2) for a in SHAPE)) for _ in range(8)]
+        pitch, side = 0.012, 9  # boxes of neighbours overlap: many pairs, some contacts
+        ids = []
+        for k in range(side ** 3):
+            i, j, l = k % side, (k // side) % side, k // side ** 2
+            q = Quaternion(Vector3(rng.gauss(0, 1), rng.gauss(0, 1), rng.gauss(0, 1)).normalized(), rng.uniform(0, 6.28))
+            ids.append(O.bodies.append(pe.body(shapes[k % 8], mat, pos=Vector3(pitch * i, pitch * j, 0.012 + pitch * l), ori=q)))
+        O.bodies.append(utils.wall(0, axis=2, sense=1, material=mat))
+        O.engines = [W.ForceResetter(), pe.Engine(threads=threads[0]), W.NewtonIntegrator(damping=0.4, gravity=(0, 0, -9.81))]
+        O.dt = 0.5 * pe.criticalTimeStep()
+        O.run(20, True)
+        pe.setThreads(threads[1])
+        O.run(20, True)
+        c = pe.counters()
+        assert c['pairsTested'] / c['steps'] >= 512 and c['contacts'] > 50 and c['nonConverged'] == 0
+        runs.append([tuple(O.bodies[i].state.pos) + tuple(O.bodies[i].state.angVel) for i in ids])
+    assert runs[1] == runs[0] and runs[2] == runs[0]
+
+
 def test_checkpoint_saved_with_plain_O_save_is_refused(tmp_path):
     deposit(8, steps=500)
     path = str(tmp_path / 'plain.yade.gz')
