@@ -3,9 +3,9 @@
 #include "engine/WallClock.hpp"
 
 #include <sched.h>
-#include <unistd.h>
 #include <stdexcept>
 #include <string>
+#include <unistd.h>
 
 namespace pe {
 
@@ -27,19 +27,34 @@ WorkerPool::~WorkerPool() {
 
 bool WorkerPool::inThisProcess() const { return getpid() == pid_; }
 
-void WorkerPool::dispatch(Call call, void* job) {
+void WorkerPool::takeChunks(int t) {
+    const int T = size();
+    for (int k = 0; k < T; ++k) {
+        Cursor& c = cursor_[(t + k) % T];
+        for (;;) {
+            const int lo = c.next.fetch_add(chunk_, std::memory_order_relaxed);
+            if (lo >= c.end) break;
+            call_(f_, lo, std::min(lo + chunk_, c.end), t);
+        }
+    }
+}
+
+void WorkerPool::dispatch(Call call, void* f) {
     call_ = call;
-    job_ = job;
-    pending_.store(int(workers_.size()));
-    // Sequentially consistent: a worker that counted itself a sleeper before this increment is
-    // woken below; one that counts itself later sees the new generation before it sleeps.
+    f_ = f;
+    open_.store(true);
+    // Sequentially consistent throughout: a worker that counted itself a sleeper before this
+    // increment is woken below; one that counts itself later sees the new generation first.
     generation_.fetch_add(1);
     if (sleepers_.load() > 0) {
         { std::lock_guard<std::mutex> lock(mutex_); }
         wake_.notify_all();
     }
-    call(job, 0);
-    while (pending_.load(std::memory_order_acquire) > 0) sched_yield();
+    takeChunks(0);
+    // Every chunk is taken. Close the job: a worker that enters after this sees it closed and leaves
+    // without touching it; one that entered before is waited for (it may be inside a chunk).
+    open_.store(false);
+    while (inside_.load() > 0) sched_yield();
 }
 
 void WorkerPool::work(int t) {
@@ -48,7 +63,7 @@ void WorkerPool::work(int t) {
         const auto idleSince = WallClock::now();
         unsigned long g;
         for (;;) {
-            g = generation_.load(std::memory_order_acquire);
+            g = generation_.load();
             if (g != seen || stop_.load()) break;
             // Yield, not a bare spin: on a loaded machine the core goes to whoever can use it.
             sched_yield();
@@ -61,8 +76,11 @@ void WorkerPool::work(int t) {
         }
         if (stop_.load()) return;
         seen = g;
-        call_(job_, t);
-        pending_.fetch_sub(1, std::memory_order_release);
+        inside_.fetch_add(1);
+        // Still the job of generation g, and still open: then the caller waits for us. (A job
+        // closed, or already followed by another, is none of ours: the next turn sees the new one.)
+        if (open_.load() && generation_.load() == g) takeChunks(t);
+        inside_.fetch_sub(1);
     }
 }
 

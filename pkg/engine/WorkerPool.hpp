@@ -2,22 +2,24 @@
 // WorkerPool: the engine's own worker threads for its parallel loops.
 //
 // Why not OpenMP's team: libgomp decides how its idle threads wait once per process, when it is
-// loaded (OMP_WAIT_POLICY, GOMP_SPINCOUNT), and YADE loads it before us. Both of its choices failed
-// the engine on this project's 2-core VMs, measured inside YADE's loop at N = 4000:
+// loaded (OMP_WAIT_POLICY, GOMP_SPINCOUNT), and YADE loads it before us; and an OpenMP loop waits
+// for every thread of the team. Both failed the engine on this project's 2-core VMs, measured
+// inside YADE's loop at N = 4000:
 //   - sleeping workers (passive): 2 threads no faster than one (0.94x). Each thread's CPU time per
 //     pair rose from 85 ns to 150-250 ns: a virtual CPU that halts between steps comes back slow.
 //   - spinning workers (active, or the default spin count): 1.6-1.7x on an idle machine, but on a
-//     loaded one 20x slower than one thread, because every barrier waited for a descheduled spinner.
+//     loaded one 20x slower than one thread: every loop waited for a descheduled thread.
 // These workers wait for the next job spinning, but yield the core at every turn to any other
-// runnable thread, and sleep after spinSeconds without a job.
+// runnable thread, and sleep after spinSeconds without a job. And a worker is help, never a
+// dependency: the calling thread takes chunks of the range until none is left, a worker joins in
+// when it gets a core, and the caller waits only for chunks a worker has already begun.
 //
-// run(job) calls job(t) once for each t in [0, size()), t = 0 on the calling thread, and returns
-// when every call has returned. forChunks(n, chunk, f) covers [0, n) with calls f(lo, hi, t): thread
-// t starts on its own contiguous block and, once done, takes chunks left in the others' blocks, so
-// a thread the machine slows does not hold the rest up. Who runs an item must not change its result.
-// Neither may throw (as in an OpenMP region): record and rethrow after.
-#include <atomic>
+// forChunks(n, chunk, f) covers [0, n) with calls f(lo, hi, t), t the thread (0 = the caller):
+// each thread starts on its own contiguous block (so on an idle machine thread t gets block t, in
+// its cache from the last step) and then takes chunks left in the others' blocks. Who runs an item
+// must not change its result, and f must not throw (record and rethrow after).
 #include <algorithm>
+#include <atomic>
 #include <condition_variable>
 #include <memory>
 #include <mutex>
@@ -29,9 +31,9 @@ namespace pe {
 
 class WorkerPool {
   public:
-    // threads >= 1 (1: run() calls the job on the calling thread, no worker exists). spinSeconds:
-    // how long an idle worker polls before it sleeps [s]; longer than the host's serial work between
-    // two steps keeps the workers' cores warm.
+    // threads >= 1 (1: no worker, the caller does everything). spinSeconds: how long an idle
+    // worker polls before it sleeps [s]; longer than the host's serial work between two steps
+    // keeps the workers' cores warm.
     explicit WorkerPool(int threads, double spinSeconds = 0.05);
     ~WorkerPool();
     WorkerPool(const WorkerPool&) = delete;
@@ -42,15 +44,6 @@ class WorkerPool {
     // pool can neither run a job nor be destroyed there (joining them is undefined).
     bool inThisProcess() const;
 
-    template <class Job> void run(Job&& job) {
-        if (workers_.empty()) {
-            job(0);
-            return;
-        }
-        using J = std::remove_reference_t<Job>;
-        dispatch([](void* j, int t) { (*static_cast<J*>(j))(t); }, &job);
-    }
-
     template <class F> void forChunks(int n, int chunk, F&& f) {
         const int T = size();
         for (int t = 0; t < T; ++t) {
@@ -58,16 +51,9 @@ class WorkerPool {
             cursor_[t].next.store(b.first, std::memory_order_relaxed);
             cursor_[t].end = b.second;
         }
-        run([&](int t) {
-            for (int k = 0; k < T; ++k) {
-                Cursor& c = cursor_[(t + k) % T];
-                for (;;) {
-                    const int lo = c.next.fetch_add(chunk, std::memory_order_relaxed);
-                    if (lo >= c.end) break;
-                    f(lo, std::min(lo + chunk, c.end), t);
-                }
-            }
-        });
+        chunk_ = std::max(1, chunk);
+        using G = std::remove_reference_t<F>;
+        dispatch([](void* g, int lo, int hi, int t) { (*static_cast<G*>(g))(lo, hi, t); }, &f);
     }
 
     // The t-th of T contiguous blocks of [0, n), sizes differing by at most one (OpenMP's
@@ -79,8 +65,9 @@ class WorkerPool {
     }
 
   private:
-    using Call = void (*)(void*, int);
-    void dispatch(Call call, void* job);
+    using Call = void (*)(void*, int, int, int);
+    void dispatch(Call call, void* f);
+    void takeChunks(int t);
     void work(int t);
 
     struct alignas(64) Cursor {
@@ -92,9 +79,11 @@ class WorkerPool {
     const double spinSeconds_;
     const long pid_;
     Call call_ = nullptr;
-    void* job_ = nullptr;
-    std::atomic<unsigned long> generation_{0};  // one more per job; workers start a job when it changes
-    std::atomic<int> pending_{0};               // workers still running the current job
+    void* f_ = nullptr;
+    int chunk_ = 1;
+    std::atomic<unsigned long> generation_{0};  // one more per job; workers look at a job when it changes
+    std::atomic<bool> open_{false};             // the current job still takes workers in
+    std::atomic<int> inside_{0};                // workers in the current job (or checking whether to enter)
     std::atomic<int> sleepers_{0};              // workers asleep on wake_ (or about to be)
     std::atomic<bool> stop_{false};
     std::mutex mutex_;

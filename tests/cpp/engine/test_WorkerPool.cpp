@@ -13,40 +13,46 @@
 
 using namespace pe;
 
-TEST(WorkerPool, EveryThreadRunsEachJobExactlyOnce) {
+TEST(WorkerPool, EveryItemOnceOnAnyThreadCountAndTheCallerSeesTheWrites) {
     for (int threads = 1; threads <= 4; ++threads) {
         WorkerPool pool(threads);
         ASSERT_EQ(pool.size(), threads);
-        std::vector<long> runs(threads, 0);
-        const int jobs = 20000;
-        for (int j = 0; j < jobs; ++j) pool.run([&](int t) { ++runs[t]; });
-        for (int t = 0; t < threads; ++t) EXPECT_EQ(runs[t], jobs) << "thread " << t << " of " << threads;
+        std::vector<int> x(10007, 0);
+        for (int round = 1; round <= 300; ++round) {
+            pool.forChunks(int(x.size()), 64, [&](int lo, int hi, int t) {
+                ASSERT_TRUE(t >= 0 && t < threads);
+                for (int i = lo; i < hi; ++i) x[i] += 1;
+            });
+            for (int i = 0; i < int(x.size()); ++i) ASSERT_EQ(x[i], round) << "item " << i << ", round " << round;
+        }
     }
 }
 
-TEST(WorkerPool, TheCallerSeesWhatTheWorkersWrote) {
-    WorkerPool pool(3);
-    std::vector<int> x(30001);
-    for (int round = 1; round <= 200; ++round) {
-        pool.run([&](int t) {
-            const std::pair<int, int> b = WorkerPool::block(int(x.size()), t, pool.size());
-            for (int i = b.first; i < b.second; ++i) x[i] = round;
-        });
-        for (int i = 0; i < int(x.size()); ++i) ASSERT_EQ(x[i], round) << "item " << i << ", round " << round;
-    }
+TEST(WorkerPool, WorkersTakePart) {
+    // The caller is slow at every chunk: a worker must take a share, or the test runs 400 ms.
+    WorkerPool pool(2);
+    long byThread[2] = {0, 0};
+    pool.forChunks(400, 1, [&](int lo, int hi, int t) {
+        if (t == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        byThread[t] += hi - lo;
+    });
+    EXPECT_EQ(byThread[0] + byThread[1], 400);
+    EXPECT_GT(byThread[1], 200);
 }
 
 TEST(WorkerPool, SleepingWorkersWakeForTheNextJob) {
-    // Workers that stopped spinning (1e-4 s) must still get every job: a lost wake-up would hang
-    // here or skip a count.
+    // Workers that stopped spinning (1e-4 s) must still take part: the caller is slow, so a worker
+    // that was not woken would leave it every chunk.
     WorkerPool pool(2, 1e-4);
-    long runs[2] = {0, 0};
-    for (int j = 0; j < 300; ++j) {
-        if (j % 3 == 0) std::this_thread::sleep_for(std::chrono::microseconds(j % 2 ? 2000 : 150));
-        pool.run([&](int t) { ++runs[t]; });
+    long byWorker = 0;
+    for (int j = 0; j < 60; ++j) {
+        std::this_thread::sleep_for(std::chrono::microseconds(j % 2 ? 2000 : 300));
+        pool.forChunks(40, 1, [&](int, int, int t) {
+            if (t == 0) std::this_thread::sleep_for(std::chrono::microseconds(200));
+            else ++byWorker;
+        });
     }
-    EXPECT_EQ(runs[0], 300);
-    EXPECT_EQ(runs[1], 300);
+    EXPECT_GT(byWorker, 60 * 10);
 }
 
 TEST(WorkerPool, BlocksPartitionTheRangeInOrderAsEvenlyAsPossible) {
@@ -70,10 +76,10 @@ TEST(WorkerPool, BlocksPartitionTheRangeInOrderAsEvenlyAsPossible) {
 TEST(WorkerPool, ClosesWhetherItsWorkersSpinOrSleep) {
     {
         WorkerPool spinning(2, 10.0);
-        spinning.run([](int) {});
+        spinning.forChunks(10, 1, [](int, int, int) {});
     }  // joined while spinning: must not wait the 10 s out
     WorkerPool sleeping(2, 1e-4);
-    sleeping.run([](int) {});
+    sleeping.forChunks(10, 1, [](int, int, int) {});
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
 }
 
