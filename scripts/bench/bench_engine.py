@@ -3,10 +3,12 @@ next to the same scene made of YADE spheres of equal volume (YADE's own collider
 InteractionLoop), timed in the same run.
 
 Each scene falls from a jittered lattice and settles for 0.16 s of simulated time (unbalanced force
-~1e-3, 5.4 contacts per pebble, 4.8 per sphere), then is timed over 200 steps in 4 chunks; the
-engine's chunks alternate between 1 and 2 threads on the same packing. Each timing is the fastest
-chunk's: on a shared machine the slower ones measure the other load, not this code. A step's time
-is the sum of its engines' times (O.timingEnabled), for both scenes.
+~1e-3, 5.4 contacts per pebble, 4.8 per sphere), then is timed over 240 steps in 6 chunks; each of
+the engine's chunks runs twice from the same saved state, on 1 and on 2 threads (the same steps, as
+any thread count gives the same bits). Each timing is the fastest chunk's: on a shared machine the
+slower ones measure the other load, not this code. The 2-thread speed-up is also given chunk by
+chunk, on the same steps. A step's time is the sum of its engines' times (O.timingEnabled), for
+both scenes.
 
 Then the engine at N = 4000 is timed again the same way while another process keeps one core busy
 (case polyellipsoids-loaded): its workers must give way, not make a step slower than one thread.
@@ -119,22 +121,51 @@ def fastest(n, spheres, threads, chunks):
     return row
 
 
+def pairedChunks(n, steps, chunks):
+    """The engine's chunks on 1 and on 2 threads over the very same steps: before each chunk the
+    scene is saved (pe.save), then the chunk runs from that state on each thread count in turn
+    (the order alternating from chunk to chunk). Any thread count gives the same bits, so both do
+    the same work, broad-phase rebuilds included. Returns {threads: [row per chunk]}."""
+    import shutil
+    import tempfile
+    per = max(1, steps // chunks)
+    got = {1: [], 2: []}
+    where = tempfile.mkdtemp(prefix='bench_engine_')
+    try:
+        path = os.path.join(where, 'chunk.yade.gz')
+        for k in range(chunks):
+            pe.save(path)
+            for threads in ((1, 2) if k % 2 == 0 else (2, 1)):
+                # Forget the live engine, so that both runs restore it from the checkpoint and do
+                # the same work (the same broad-phase rebuilds): a scene loaded at the step the live
+                # engine is at would otherwise go on with it.
+                pe.engine._engines.clear()
+                O.load(path)
+                pe.setThreads(threads)
+                O.run(2, True)  # the workers made and warm outside the timing
+                got[threads].append(timed(n, False, per))
+    finally:
+        shutil.rmtree(where, ignore_errors=True)
+    return got
+
+
+def speedups(got):
+    """Per chunk, the compiled work's time on 1 thread over that on 2 (the same steps)."""
+    return [a['compute_us'] / b['compute_us'] for a, b in zip(got[1], got[2])]
+
+
 def measure(n, spheres, settle, steps, chunks=4):
     """Rows of one scene: settled for `settle` simulated seconds (dense, unbalanced force ~1e-3),
-    then timed in `chunks` chunks of steps/chunks steps; for the engine, chunks on 1 and on 2
-    threads alternate on the same packing, so that both see the same state and the same machine."""
+    then timed in `chunks` chunks of steps/chunks steps (for the engine: pairedChunks)."""
     scene(n, spheres)
     O.run(max(1, int(settle / O.dt)), True)
-    per = max(1, steps // chunks)
     if spheres:
+        per = max(1, steps // chunks)
         return [fastest(n, True, 1, [timed(n, True, per) for _ in range(chunks)])]
-    got = {1: [], 2: []}
-    for k in range(chunks):
-        for threads in (1, 2):
-            pe.setThreads(threads)
-            O.run(2, True)  # the thread team made and warm outside the timing
-            got[threads].append(timed(n, False, per))
-    return [fastest(n, False, threads, got[threads]) for threads in (1, 2)]
+    got = pairedChunks(n, steps, chunks)
+    rows = [fastest(n, False, threads, got[threads]) for threads in (1, 2)]
+    rows[1]['speedups'] = speedups(got)
+    return rows
 
 
 def busyCompetitor():
@@ -148,19 +179,14 @@ def measureLoaded(n, settle, steps, chunks=4):
     workers must then give way, not make the step slower than on one thread."""
     scene(n, False)
     O.run(max(1, int(settle / O.dt)), True)
-    per = max(1, steps // chunks)
-    got = {1: [], 2: []}
     other = busyCompetitor()
     try:
-        for k in range(chunks):
-            for threads in (1, 2):
-                pe.setThreads(threads)
-                O.run(2, True)
-                got[threads].append(timed(n, False, per))
+        got = pairedChunks(n, steps, chunks)
     finally:
         other.kill()
         other.wait()
     rows = [fastest(n, False, threads, got[threads]) for threads in (1, 2)]
+    rows[1]['speedups'] = speedups(got)
     for r in rows:
         r['case'] = 'polyellipsoids-loaded'
     return rows
@@ -169,7 +195,8 @@ def measureLoaded(n, settle, steps, chunks=4):
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument('--n', type=int, nargs='+', default=[1000, 4000, 16000])
-    ap.add_argument('--steps', type=int, default=200)
+    ap.add_argument('--steps', type=int, default=240, help='timed steps per scene and thread count')
+    ap.add_argument('--chunks', type=int, default=6, help='the timed steps come in this many chunks')
     ap.add_argument('--settle', type=float, default=0.16, help='simulated settling time [s]')
     ap.add_argument('--loaded-n', type=int, default=4000,
                     help='also time the engine at this N beside a process that keeps one core busy (0: skip)')
@@ -179,16 +206,16 @@ def main():
     rows = []
     for n in a.n:
         t0 = time.time()
-        ref = measure(n, True, a.settle, a.steps)[0]
+        ref = measure(n, True, a.settle, a.steps, a.chunks)[0]
         ref['ratio_to_spheres'] = 1.0
         rows.append(ref)
-        for r in measure(n, False, a.settle, a.steps):
+        for r in measure(n, False, a.settle, a.steps, a.chunks):
             r['ratio_to_spheres'] = r['us_per_particle_step'] / ref['us_per_particle_step']
             rows.append(r)
         print('N=%d measured in %.0f s' % (n, time.time() - t0), flush=True)
     if a.loaded_n:
         ref = [r for r in rows if r['case'] == 'spheres' and r['n'] == a.loaded_n]
-        for r in measureLoaded(a.loaded_n, a.settle, a.steps):
+        for r in measureLoaded(a.loaded_n, a.settle, a.steps, a.chunks):
             r['ratio_to_spheres'] = r['us_per_particle_step'] / ref[0]['us_per_particle_step'] if ref else float('nan')
             rows.append(r)
     cols = ['case', 'n', 'threads', 'us_per_particle_step', 'contacts_per_particle', 'ratio_to_spheres',
@@ -211,9 +238,12 @@ def main():
         for n in sorted(set(r['n'] for r in pes)):
             one = [r for r in pes if r['n'] == n and r['threads'] == 1][0]
             two = [r for r in pes if r['n'] == n and r['threads'] == 2][0]
-            print('%s N=%d: compiled work 2 threads vs 1: %.2fx faster%s' % (
-                case, n, one['compute_us'] / two['compute_us'],
-                ' (one core taken by another process)' if case.endswith('loaded') else ''))
+            sp = sorted(two['speedups'])
+            print('%s N=%d: compiled work 2 threads vs 1: %.2fx faster (fastest chunks); on the same steps, '
+                  'chunk by chunk: %s, median %.2fx%s' % (
+                      case, n, one['compute_us'] / two['compute_us'], ' '.join('%.2f' % x for x in two['speedups']),
+                      0.5 * (sp[(len(sp) - 1) // 2] + sp[len(sp) // 2]),
+                      ' (one core taken by another process)' if case.endswith('loaded') else ''))
     pes = [r for r in rows if r['case'] == 'polyellipsoids']
     one = {r['n']: r['us_per_particle_step'] for r in pes if r['threads'] == 1}
     print('cost per particle-step at N=%d vs N=%d (1 thread): %+.0f%%' % (max(a.n), min(a.n), 100 * (one[max(a.n)] / one[min(a.n)] - 1)))
