@@ -339,26 +339,31 @@ void PolyEllipsoidEngine::collectPairs() {
         next_.push_back(c);
     }
     pushWallsBefore(std::numeric_limits<long long>::max());
-    // Carry each pair's history over from the last step (both lists sorted by key).
-    std::size_t io = 0;
+    // Carry each pair's history over from the last step (both lists sorted by key), in chunks on
+    // the engine's threads: each chunk finds where it starts in the old list.
     if (lawState) nextLawState_.assign(next_.size(), ContactLawState());
-    for (std::size_t i = 0; i < next_.size(); ++i) {
-        EngineContact& c = next_[i];
-        const long long k = c.key();
-        while (io < pairs_.size() && pairs_[io].key() < k) ++io;
-        if (io < pairs_.size() && pairs_[io].key() == k) {
-            const EngineContact& o = pairs_[io];
-            c.real = o.real;
-            c.hasNormal = o.hasNormal;
-            c.geom = o.geom;
-            c.phys = o.phys;
-            if (lawState) nextLawState_[i] = lawState_[io];
+    forChunks(int(next_.size()), 512, [&](int lo, int hi, int) {
+        if (lo == hi) return;
+        const auto byKey = [](const EngineContact& a, long long k) { return a.key() < k; };
+        std::size_t io = std::lower_bound(pairs_.begin(), pairs_.end(), next_[lo].key(), byKey) - pairs_.begin();
+        for (int i = lo; i < hi; ++i) {
+            EngineContact& c = next_[i];
+            const long long k = c.key();
+            while (io < pairs_.size() && pairs_[io].key() < k) ++io;
+            if (io < pairs_.size() && pairs_[io].key() == k) {
+                const EngineContact& o = pairs_[io];
+                c.real = o.real;
+                c.hasNormal = o.hasNormal;
+                c.geom = o.geom;
+                c.phys = o.phys;
+                if (lawState) nextLawState_[i] = lawState_[io];
+            }
+            const BodyKind k1 = kind[c.b1], k2 = kind[c.b2];
+            const bool s1 = k1 != BodyKind::PolyEllipsoid || bodies_.shapes[bodies_.shape[c.b1]].isSphere;
+            const bool s2 = k2 != BodyKind::PolyEllipsoid || bodies_.shapes[bodies_.shape[c.b2]].isSphere;
+            c.sphereLike = s1 && s2;
         }
-        const BodyKind k1 = kind[c.b1], k2 = kind[c.b2];
-        const bool s1 = k1 != BodyKind::PolyEllipsoid || bodies_.shapes[bodies_.shape[c.b1]].isSphere;
-        const bool s2 = k2 != BodyKind::PolyEllipsoid || bodies_.shapes[bodies_.shape[c.b2]].isSphere;
-        c.sphereLike = s1 && s2;
-    }
+    });
     std::swap(pairs_, next_);
     incidenceValid_ = false;
     if (lawState) std::swap(lawState_, nextLawState_);
