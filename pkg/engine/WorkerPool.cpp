@@ -42,6 +42,12 @@ void WorkerPool::takeChunks(int t) {
 void WorkerPool::dispatch(Call call, void* f) {
     call_ = call;
     f_ = f;
+    if (skip_ > 0) {
+        --skip_;
+        takeChunks(0);
+        return;
+    }
+    const auto t0 = WallClock::now();
     open_.store(true);
     // Sequentially consistent throughout: a worker that counted itself a sleeper before this
     // increment is woken below; one that counts itself later sees the new generation first.
@@ -54,7 +60,18 @@ void WorkerPool::dispatch(Call call, void* f) {
     // Every chunk is taken. Close the job: a worker that enters after this sees it closed and leaves
     // without touching it; one that entered before is waited for (it may be inside a chunk).
     open_.store(false);
+    const auto t1 = WallClock::now();
     while (inside_.load() > 0) sched_yield();
+    // A worker the machine took off its core in the middle of a chunk holds the caller until it
+    // is back (a time slice). When that cost more than half the caller's own work, the next jobs
+    // run on the caller alone, for twice as many jobs each time it happens again in a row.
+    const double own = seconds(t0, t1), waited = seconds(t1, WallClock::now());
+    if (waited > 0.5 * own && waited > 20e-6) {
+        skip_ = backoff_;
+        backoff_ = std::min(2 * backoff_, 256);
+    } else {
+        backoff_ = 1;
+    }
 }
 
 void WorkerPool::work(int t) {

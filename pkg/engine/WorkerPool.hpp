@@ -12,7 +12,9 @@
 // These workers wait for the next job spinning, but yield the core at every turn to any other
 // runnable thread, and sleep after spinSeconds without a job. And a worker is help, never a
 // dependency: the calling thread takes chunks of the range until none is left, a worker joins in
-// when it gets a core, and the caller waits only for chunks a worker has already begun.
+// when it gets a core, and the caller waits only for chunks a worker has already begun. When such
+// a wait costs more than half the job (a loaded machine took the worker's core), the next jobs run
+// on the caller alone: 1, 2, 4 ... up to 256 jobs, doubling while it keeps happening.
 //
 // forChunks(n, chunk, f) covers [0, n) with calls f(lo, hi, t), t the thread (0 = the caller):
 // each thread starts on its own contiguous block (so on an idle machine thread t gets block t, in
@@ -81,6 +83,8 @@ class WorkerPool {
     Call call_ = nullptr;
     void* f_ = nullptr;
     int chunk_ = 1;
+    int skip_ = 0;     // jobs still to run on the caller alone
+    int backoff_ = 1;  // how many the next costly wait for a worker makes it
     std::atomic<unsigned long> generation_{0};  // one more per job; workers look at a job when it changes
     std::atomic<bool> open_{false};             // the current job still takes workers in
     std::atomic<int> inside_{0};                // workers in the current job (or checking whether to enter)

@@ -114,3 +114,24 @@ TEST(WorkerPool, KnowsWhenItWasMadeInAnotherProcess) {
     ASSERT_EQ(waitpid(child, &status, 0), child);
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the forked child took the pool for its own";
 }
+
+TEST(WorkerPool, AfterALongWaitForAWorkerTheCallerGoesOnAlone) {
+    // The worker is held up 50 ms inside a chunk: the caller waits, and then runs the next job
+    // alone instead of waiting again; with no more waits, the worker is back in the one after.
+    WorkerPool pool(2);
+    std::atomic<bool> holdUp{true};
+    long byWorker = 0;
+    pool.forChunks(100, 1, [&](int, int, int t) {
+        if (t == 0) std::this_thread::sleep_for(std::chrono::microseconds(100));  // the worker gets in
+        else if (holdUp.exchange(false)) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    });
+    ASSERT_FALSE(holdUp.load()) << "the worker never took part";
+    pool.forChunks(100, 1, [&](int, int, int t) { byWorker += t; });
+    EXPECT_EQ(byWorker, 0) << "the job after a long wait runs on the caller alone";
+    long later = 0;
+    pool.forChunks(200, 1, [&](int, int, int t) {
+        if (t == 0) std::this_thread::sleep_for(std::chrono::microseconds(100));
+        else ++later;
+    });
+    EXPECT_GT(later, 0) << "the worker is asked again";
+}
