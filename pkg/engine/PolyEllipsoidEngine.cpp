@@ -224,8 +224,7 @@ bool PolyEllipsoidEngine::computePosesAndBoxes() {
     boxes_.resize(n);
     facetGlobal_.resize(n);
     // One parallel pass: a few hundred bodies already pay for the workers.
-    std::vector<PerThread>& bad = perThread_;
-    bad.assign(pool_ ? pool_->size() : 1, PerThread{});
+    std::vector<PerThread>& bad = clearedPerThread();
     forChunks(n, 256, [&](int lo, int hi, int t) {
         for (int s = lo; s < hi; ++s) poseAndBox(s, bad[t].count);
     });
@@ -235,52 +234,50 @@ bool PolyEllipsoidEngine::computePosesAndBoxes() {
 }
 
 void PolyEllipsoidEngine::poseAndBox(int s, long& bad) {
-    {
-        const BodyState& st = bodies_.state[s];
-        if (!isFinite(st)) {
-            bad = 1;  // named after the loop: nothing may be thrown out of a worker
-            return;
+    const BodyState& st = bodies_.state[s];
+    if (!isFinite(st)) {
+        bad = 1;  // named after the loop: nothing may be thrown out of a worker
+        return;
+    }
+    Aabb& b = boxes_[s];
+    switch (bodies_.kind[s]) {
+    case BodyKind::PolyEllipsoid:
+        pose_[s] = poseOf(s);
+        b = Bo1_PolyEllipsoid_Aabb::go(bodies_.shapes[bodies_.shape[s]].shape, pose_[s].centre, pose_[s].ori);
+        break;
+    case BodyKind::Sphere:
+        b.min = st.pos.array() - bodies_.radius[s];
+        b.max = st.pos.array() + bodies_.radius[s];
+        break;
+    case BodyKind::Box: {
+        const Vector3r h = st.ori.toRotationMatrix().cwiseAbs() * bodies_.extents[s];
+        b.min = st.pos - h;
+        b.max = st.pos + h;
+        break;
+    }
+    case BodyKind::Facet: {
+        b.min = Vector3r::Constant(std::numeric_limits<Real>::infinity());
+        b.max = -b.min;
+        Facet& f = facetGlobal_[s];
+        f.radius = bodies_.radius[s];
+        const std::array<int, 3>& nodes = bodies_.facetNodes[s];
+        for (int k = 0; k < 3; ++k) {
+            // A PFacet's triangle is where its nodes are now.
+            const Vector3r x = nodes[0] >= 0 ? bodies_.state[nodes[k]].pos
+                                             : Vector3r(st.pos + st.ori * bodies_.facetVertices[s][k]);
+            f.v[k] = x;
+            b.min = b.min.cwiseMin(x);
+            b.max = b.max.cwiseMax(x);
         }
-        Aabb& b = boxes_[s];
-        switch (bodies_.kind[s]) {
-        case BodyKind::PolyEllipsoid:
-            pose_[s] = poseOf(s);
-            b = Bo1_PolyEllipsoid_Aabb::go(bodies_.shapes[bodies_.shape[s]].shape, pose_[s].centre, pose_[s].ori);
-            break;
-        case BodyKind::Sphere:
-            b.min = st.pos.array() - bodies_.radius[s];
-            b.max = st.pos.array() + bodies_.radius[s];
-            break;
-        case BodyKind::Box: {
-            const Vector3r h = st.ori.toRotationMatrix().cwiseAbs() * bodies_.extents[s];
-            b.min = st.pos - h;
-            b.max = st.pos + h;
-            break;
-        }
-        case BodyKind::Facet: {
-            b.min = Vector3r::Constant(std::numeric_limits<Real>::infinity());
-            b.max = -b.min;
-            Facet& f = facetGlobal_[s];
-            f.radius = bodies_.radius[s];
-            const std::array<int, 3>& nodes = bodies_.facetNodes[s];
-            for (int k = 0; k < 3; ++k) {
-                // A PFacet's triangle is where its nodes are now.
-                const Vector3r x = nodes[0] >= 0 ? bodies_.state[nodes[k]].pos
-                                                 : Vector3r(st.pos + st.ori * bodies_.facetVertices[s][k]);
-                f.v[k] = x;
-                b.min = b.min.cwiseMin(x);
-                b.max = b.max.cwiseMax(x);
-            }
-            b.min.array() -= bodies_.radius[s];
-            b.max.array() += bodies_.radius[s];
-            break;
-        }
-        case BodyKind::Wall:
-        case BodyKind::Node:
-            // Not in the broad phase; a finite stand-in keeps the box array valid.
-            b.min = b.max = st.pos;
-            break;
-        }
+        b.min.array() -= bodies_.radius[s];
+        b.max.array() += bodies_.radius[s];
+        break;
+    }
+    case BodyKind::Wall:
+    case BodyKind::Node:
+        // Not in the broad phase; a finite stand-in keeps the box array valid.
+        b.min = b.max = st.pos;
+        break;
     }
 }
 
@@ -734,8 +731,7 @@ void PolyEllipsoidEngine::step(Real dt) {
     // and takes the others' leftovers only once its block is done.
     pairSum_.resize(m);
     pairReal_.resize(m);
-    std::vector<PerThread>& count = perThread_;
-    count.assign(pool_ ? pool_->size() : 1, PerThread{});
+    std::vector<PerThread>& count = clearedPerThread();
     forChunks(m, 512, [&](int lo, int hi, int t) {
         long nonConverged = 0, contacts = 0, created = 0;
         for (int i = lo; i < hi; ++i) {

@@ -6,9 +6,10 @@
 // Each step: shape-frame poses -> exact tight AABBs -> broad phase (Verlet margin, periodic cell) ->
 // narrow phase per pair, warm-started from the pair's last normal -> Ip2 for new contacts -> Law2
 // (EngineParams.law; optional rolling resistance).
-// The loops over bodies and pairs run on the engine's worker threads (engine/WorkerPool.hpp) in
-// fixed contiguous blocks; each pair writes only its own record, and each body sums its pairs' forces
-// in pair order afterwards, so results depend on the inputs alone, not on the thread count.
+// The loops over bodies and pairs run on the engine's worker threads (engine/WorkerPool.hpp), in
+// chunks that any thread may take; each pair writes only its own record, and each body sums its
+// pairs' forces in pair order afterwards, so results depend on the inputs alone, not on the thread
+// count.
 // Boundaries (YADE spheres, boxes, facets, walls) only meet poly-ellipsoids here: pairs of two
 // boundaries are YADE's business and skipped.
 #include "engine/BroadPhase.hpp"
@@ -192,6 +193,11 @@ class PolyEllipsoidEngine {
         long count = 0, contacts = 0, created = 0;
     };
     std::vector<PerThread> perThread_;
+    // perThread_ zeroed, one entry per thread of this step.
+    std::vector<PerThread>& clearedPerThread() {
+        perThread_.assign(pool_ ? pool_->size() : 1, PerThread{});
+        return perThread_;
+    }
     Law2_ScGeom_FrictPhys_CundallStrack lawSpheres_, lawShapes_;
 };
 
