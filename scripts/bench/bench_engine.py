@@ -154,41 +154,34 @@ def speedups(got):
     return [a['compute_us'] / b['compute_us'] for a, b in zip(got[1], got[2])]
 
 
-def measure(n, spheres, settle, steps, chunks=4):
-    """Rows of one scene: settled for `settle` simulated seconds (dense, unbalanced force ~1e-3),
-    then timed in `chunks` chunks of steps/chunks steps (for the engine: pairedChunks)."""
-    scene(n, spheres)
-    O.run(max(1, int(settle / O.dt)), True)
-    if spheres:
-        per = max(1, steps // chunks)
-        return [fastest(n, True, 1, [timed(n, True, per) for _ in range(chunks)])]
-    got = pairedChunks(n, steps, chunks)
-    rows = [fastest(n, False, threads, got[threads]) for threads in (1, 2)]
-    rows[1]['speedups'] = speedups(got)
-    return rows
-
-
 def busyCompetitor():
     """Another process that keeps one core busy (a loaded machine), until it is killed."""
     import subprocess
     return subprocess.Popen([sys.executable, '-c', 'while True: pass'])
 
 
-def measureLoaded(n, settle, steps, chunks=4):
-    """The engine's rows of one scene while another process keeps one core busy: the engine's
-    workers must then give way, not make the step slower than on one thread."""
-    scene(n, False)
+def measure(n, spheres, settle, steps, chunks=4, loaded=False):
+    """Rows of one scene: settled for `settle` simulated seconds (dense, unbalanced force ~1e-3),
+    then timed in `chunks` chunks of steps/chunks steps (for the engine: pairedChunks). loaded (the
+    engine only): while another process keeps one core busy, under case polyellipsoids-loaded; the
+    engine's workers must then give way, not make the step slower than on one thread."""
+    scene(n, spheres)
     O.run(max(1, int(settle / O.dt)), True)
-    other = busyCompetitor()
+    if spheres:
+        per = max(1, steps // chunks)
+        return [fastest(n, True, 1, [timed(n, True, per) for _ in range(chunks)])]
+    other = busyCompetitor() if loaded else None
     try:
         got = pairedChunks(n, steps, chunks)
     finally:
-        other.kill()
-        other.wait()
+        if other:
+            other.kill()
+            other.wait()
     rows = [fastest(n, False, threads, got[threads]) for threads in (1, 2)]
     rows[1]['speedups'] = speedups(got)
-    for r in rows:
-        r['case'] = 'polyellipsoids-loaded'
+    if loaded:
+        for r in rows:
+            r['case'] = 'polyellipsoids-loaded'
     return rows
 
 
@@ -215,7 +208,7 @@ def main():
         print('N=%d measured in %.0f s' % (n, time.time() - t0), flush=True)
     if a.loaded_n:
         ref = [r for r in rows if r['case'] == 'spheres' and r['n'] == a.loaded_n]
-        for r in measureLoaded(a.loaded_n, a.settle, a.steps, a.chunks):
+        for r in measure(a.loaded_n, False, a.settle, a.steps, a.chunks, loaded=True):
             r['ratio_to_spheres'] = r['us_per_particle_step'] / ref[0]['us_per_particle_step'] if ref else float('nan')
             rows.append(r)
     cols = ['case', 'n', 'threads', 'us_per_particle_step', 'contacts_per_particle', 'ratio_to_spheres',
