@@ -284,11 +284,10 @@ void PolyEllipsoidEngine::poseAndBox(int s, long& bad) {
 void PolyEllipsoidEngine::collectPairs() {
     const std::vector<CandidatePair>& cand = broad_.update(boxes_, inBroad_);
     if (broad_.rebuiltLastStep()) ++counters_.broadRebuilds;
-    next_.clear();
     const auto& kind = bodies_.kind;
     // Particles near a wall (box within the Verlet margin of the plane, on an interacting side).
-    std::vector<EngineContact>& wallPairs = wallPairs_;
-    wallPairs.clear();
+    std::vector<PairIdentity>& wallIds = wallIds_;
+    wallIds.clear();
     const Real margin = broad_.params().verletDist;
     for (int w : walls_) {
         const int ax = bodies_.wallAxis[w], sense = bodies_.wallSense[w];
@@ -297,64 +296,66 @@ void PolyEllipsoidEngine::collectPairs() {
             const Aabb& b = boxes_[p];
             const bool reachesFromAbove = b.min[ax] - margin <= x && sense >= 0;
             const bool reachesFromBelow = b.max[ax] + margin >= x && sense <= 0;
-            if (!(reachesFromAbove || reachesFromBelow)) continue;
-            EngineContact c;
-            c.b1 = w;
-            c.b2 = p;
-            wallPairs.push_back(c);
+            if (reachesFromAbove || reachesFromBelow) wallIds.push_back({w, p, Eigen::Vector3i::Zero()});
         }
     }
-    std::sort(wallPairs.begin(), wallPairs.end(),
-              [](const EngineContact& a, const EngineContact& b) { return a.key() < b.key(); });
+    std::sort(wallIds.begin(), wallIds.end(),
+              [](const PairIdentity& a, const PairIdentity& b) { return a.key() < b.key(); });
     // Between broad-phase rebuilds the candidates are the same list; if the particles near walls are
     // too, the pair records are already right and merging them again would only copy them.
     wallKeys_.clear();
-    for (const EngineContact& c : wallPairs) wallKeys_.push_back(c.key());
+    for (const PairIdentity& c : wallIds) wallKeys_.push_back(c.key());
     if (!broad_.rebuiltLastStep() && pairsValid_ && wallKeys_ == lastWallKeys_) return;
     const bool lawState = params_.hasLawState();
     std::swap(wallKeys_, lastWallKeys_);
     pairsValid_ = true;
-    // Merge broad-phase candidates (sorted by (id1, id2), i.e. by key) with the wall pairs.
+    // Merge broad-phase candidates (sorted by (id1, id2), i.e. by key) with the wall pairs: only the
+    // identities here, on one thread (20 bytes a pair); the records (400 bytes) are filled below.
+    nextIds_.clear();
     std::size_t iw = 0;
     auto pushWallsBefore = [&](long long key) {
-        while (iw < wallPairs.size() && wallPairs[iw].key() < key) next_.push_back(wallPairs[iw++]);
+        while (iw < wallIds.size() && wallIds[iw].key() < key) nextIds_.push_back(wallIds[iw++]);
     };
     for (const CandidatePair& cp : cand) {
         const bool bd1 = isBoundary(kind[cp.id1]), bd2 = isBoundary(kind[cp.id2]);
         if (bd1 && bd2) continue;
-        EngineContact c;
-        if (bd2) {  // boundary first, as YADE's functors; body 2 is then seen from body 1's image
-            c.b1 = cp.id2;
-            c.b2 = cp.id1;
-            c.cellDist = -cp.cellDist;
-        } else {
-            c.b1 = cp.id1;
-            c.b2 = cp.id2;
-            c.cellDist = cp.cellDist;
-        }
+        // Boundary first, as YADE's functors; body 2 is then seen from body 1's image.
+        const PairIdentity c = bd2 ? PairIdentity{cp.id2, cp.id1, -cp.cellDist} : PairIdentity{cp.id1, cp.id2, cp.cellDist};
         pushWallsBefore(c.key());
-        next_.push_back(c);
+        nextIds_.push_back(c);
     }
     pushWallsBefore(std::numeric_limits<long long>::max());
-    // Carry each pair's history over from the last step (both lists sorted by key), in chunks on
-    // the engine's threads: each chunk finds where it starts in the old list.
-    if (lawState) nextLawState_.assign(next_.size(), ContactLawState());
-    forChunks(int(next_.size()), 512, [&](int lo, int hi, int) {
+    // Each record takes over its pair's history from the last step (both lists sorted by key), in
+    // chunks on the engine's threads: each chunk finds where it starts in the old list. A record is
+    // written once, whole: the old one copied, or a new one. (Resizing keeps the records already
+    // there; only a longer list constructs some.)
+    const int m = int(nextIds_.size());
+    next_.resize(m);
+    if (lawState) nextLawState_.resize(m);
+    forChunks(m, 512, [&](int lo, int hi, int) {
         if (lo == hi) return;
         const auto byKey = [](const EngineContact& a, long long k) { return a.key() < k; };
-        std::size_t io = std::lower_bound(pairs_.begin(), pairs_.end(), next_[lo].key(), byKey) - pairs_.begin();
+        std::size_t io = std::lower_bound(pairs_.begin(), pairs_.end(), nextIds_[lo].key(), byKey) - pairs_.begin();
         for (int i = lo; i < hi; ++i) {
+            const PairIdentity& id = nextIds_[i];
             EngineContact& c = next_[i];
-            const long long k = c.key();
+            const long long k = id.key();
             while (io < pairs_.size() && pairs_[io].key() < k) ++io;
-            if (io < pairs_.size() && pairs_[io].key() == k) {
-                const EngineContact& o = pairs_[io];
-                c.real = o.real;
-                c.hasNormal = o.hasNormal;
-                c.geom = o.geom;
-                c.phys = o.phys;
-                if (lawState) nextLawState_[i] = lawState_[io];
+            const bool old = io < pairs_.size() && pairs_[io].key() == k;
+            if (old) {
+                // What a pair carries: whether it touched, its normal (warm start), geometry and
+                // stiffnesses with the shear history; the rest is this step's.
+                c = pairs_[io];
+                c.created = false;
+                c.feature = FacetFeature();
+                c.forces = ContactForces();
+            } else {
+                c = EngineContact();
             }
+            if (lawState) nextLawState_[i] = old ? lawState_[io] : ContactLawState();
+            c.b1 = id.b1;
+            c.b2 = id.b2;
+            c.cellDist = id.cellDist;
             const BodyKind k1 = kind[c.b1], k2 = kind[c.b2];
             const bool s1 = k1 != BodyKind::PolyEllipsoid || bodies_.shapes[bodies_.shape[c.b1]].isSphere;
             const bool s2 = k2 != BodyKind::PolyEllipsoid || bodies_.shapes[bodies_.shape[c.b2]].isSphere;
@@ -611,8 +612,9 @@ void PolyEllipsoidEngine::buildIncidence() {
 void PolyEllipsoidEngine::accumulate() {
     // Each body sums its own pairs' forces in pair order: the same additions in the same order as a
     // serial sweep over the pairs, so the bits do not depend on the thread count, and the bodies are
-    // shared out between threads with nothing written twice. (A pair that is not a contact adds
-    // zeros, which change no sum: a sum that starts at +0 never becomes -0.)
+    // shared out between threads with nothing written twice. A pair that is not a contact (about
+    // half the candidates) is skipped without reading its forces: they are zeros, which would change
+    // no sum (a sum that starts at +0 never becomes -0), so skipping them gives the same bits.
     if (!incidenceValid_) buildIncidence();
     const int n = bodies_.size();
     force_.resize(n);
@@ -624,8 +626,9 @@ void PolyEllipsoidEngine::accumulate() {
             char any = 0;
             for (int k = incStart_[s]; k < incStart_[s + 1]; ++k) {
                 const int e = incEntry_[k];
+                if (!pairReal_[e >> 1]) continue;
                 const ContactForces& c = pairSum_[e >> 1];
-                any |= pairReal_[e >> 1];
+                any = 1;
                 if (e & 1) {
                     f += c.force2;
                     t += c.torque2;

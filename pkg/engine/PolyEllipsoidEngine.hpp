@@ -164,7 +164,14 @@ class PolyEllipsoidEngine {
     std::vector<Pose> pose_;        // per slot (poly-ellipsoids only)
     std::vector<Aabb> boxes_;       // per slot, tight
     std::vector<char> inBroad_;     // per slot: takes part in the broad phase
-    std::vector<EngineContact> pairs_, next_, wallPairs_;
+    std::vector<EngineContact> pairs_, next_;
+    // A pair's identity in functor order (EngineContact's first fields): the merge of a rebuild.
+    struct PairIdentity {
+        int b1, b2;
+        Eigen::Vector3i cellDist;
+        long long key() const { return (long long)std::min(b1, b2) << 32 | (unsigned)std::max(b1, b2); }
+    };
+    std::vector<PairIdentity> wallIds_, nextIds_;
     std::vector<ContactLawState> lawState_, nextLawState_;  // beside pairs_, next_ (hasLawState only)
     Ig2Params ig2Radii_;  // params_.ig2 with wantRadii: for pairs that may become Mindlin contacts
     std::vector<long long> wallKeys_, lastWallKeys_;
