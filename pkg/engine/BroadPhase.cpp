@@ -1,7 +1,10 @@
 #include "engine/BroadPhase.hpp"
+#include "engine/WorkerPool.hpp"
 
 #include <Eigen/LU>
 #include <algorithm>
+#include <atomic>
+#include <new>
 #include <cassert>
 #include <climits>
 #include <cmath>
@@ -48,6 +51,26 @@ BroadPhase::BroadPhase(const Params& params) : params_(params) {
 
 BroadPhase::BroadPhase() : BroadPhase(Params()) {}
 
+template <class F> void BroadPhase::forChunks(int n, int chunk, F&& f) const {
+    // Fewer than 4 chunks: on the calling thread, as the workers would cost more than they save.
+    if (!pool_ || n < 4 * chunk) {
+        f(0, n, 0);
+        return;
+    }
+    // A worker must not throw (WorkerPool): an allocation failure is kept and thrown here.
+    std::atomic<bool> failed{false};
+    pool_->forChunks(n, chunk, [&](int lo, int hi, int t) {
+        try {
+            f(lo, hi, t);
+        } catch (...) {
+            failed = true;
+        }
+    });
+    if (failed) throw std::bad_alloc();
+}
+
+int BroadPhase::threads() const { return pool_ ? pool_->size() : 1; }
+
 void BroadPhase::setPeriodic(const PeriodicCell* cell) {
     cell_ = cell;
     valid_ = false;
@@ -76,29 +99,34 @@ const std::vector<CandidatePair>& BroadPhase::update(const std::vector<Aabb>& ti
 
 bool BroadPhase::needsRebuild(const std::vector<Aabb>& boxes, const std::vector<char>& active) const {
     if (!valid_ || boxes.size() != slotsAtBuild_ || (cell_ != nullptr) != periodicAtBuild_) return true;
-    const std::size_t n = boxes.size();
+    const int n = int(boxes.size());
     const bool all = active.empty();
+    // Set by any chunk that finds a body out of its stored box; the others then stop early.
+    std::atomic<bool> out{false};
     if (!cell_) {
-        for (std::size_t i = 0; i < n; ++i) {
-            const char a = all ? 1 : std::min<char>(active[i], 2);
-            if (a != activeAtBuild_[i]) return true;
-            if (a && !inside(boxes[i].min, boxes[i].max, stored_[i])) return true;
-        }
-        return false;
+        forChunks(n, 512, [&](int lo, int hi, int) {
+            for (int i = lo; i < hi && !out.load(std::memory_order_relaxed); ++i) {
+                const char a = all ? 1 : std::min<char>(active[i], 2);
+                if (a != activeAtBuild_[i] || (a && !inside(boxes[i].min, boxes[i].max, stored_[i]))) out = true;
+            }
+        });
+        return out;
     }
     const Matrix3r& h = cell_->hSize;
     const Matrix3r dH = h - hBuild_;
     if (!((hBuildInv_ * dH).cwiseAbs().rowwise().sum().maxCoeff() <= maxCellChange)) return true;
     // Bound on |dH * shift| for shift in {-1, 0, 1}^3: how far the cell's change moved images.
     const Vector3r delta = dH.cwiseAbs().rowwise().sum();
-    for (std::size_t i = 0; i < n; ++i) {
-        const char a = all ? 1 : std::min<char>(active[i], 2);
-        if (a != activeAtBuild_[i]) return true;
-        if (!a) continue;
-        const Vector3r shift = h * period_[i].cast<Real>();
-        if (!inside(boxes[i].min - shift - delta, boxes[i].max - shift + delta, stored_[i])) return true;
-    }
-    return false;
+    forChunks(n, 512, [&](int lo, int hi, int) {
+        for (int i = lo; i < hi && !out.load(std::memory_order_relaxed); ++i) {
+            const char a = all ? 1 : std::min<char>(active[i], 2);
+            if (a != activeAtBuild_[i]) out = true;
+            if (!a) continue;
+            const Vector3r shift = h * period_[i].cast<Real>();
+            if (!inside(boxes[i].min - shift - delta, boxes[i].max - shift + delta, stored_[i])) out = true;
+        }
+    });
+    return out;
 }
 
 void BroadPhase::rebuild(const std::vector<Aabb>& boxes, const std::vector<char>& active) {
@@ -113,6 +141,7 @@ void BroadPhase::rebuild(const std::vector<Aabb>& boxes, const std::vector<char>
     }
     const Matrix3r absInv = hBuildInv_.cwiseAbs();
     periodicAtBuild_ = periodic;
+    dense_ = false;
     slotsAtBuild_ = boxes.size();
     activeAtBuild_.assign(n, 0);
     stored_.resize(n);
@@ -173,7 +202,8 @@ void BroadPhase::rebuild(const std::vector<Aabb>& boxes, const std::vector<char>
         lo = lo.cwiseMin(s.min);
         hi = hi.cwiseMax(s.max);
     }
-    found_.clear();
+    found_.resize(threads());
+    for (FoundList& f : found_) f.pairs.clear();
     largeList_.clear();
     stats_.gridEntries = 0;
     const int count = static_cast<int>(activeList_.size());
@@ -192,7 +222,7 @@ void BroadPhase::rebuild(const std::vector<Aabb>& boxes, const std::vector<char>
         lo_.resize(n);
         hi_.resize(n);
         isLarge_.assign(n, 0);
-        const std::int64_t largeLimit = std::max<std::int64_t>(64, count);
+        const std::int64_t largeLimit = std::max<std::int64_t>(64, count / 8);
         const std::int64_t budget = std::int64_t(32) * count + 1024;
         std::int64_t total = 0;
         for (int attempt = 0;; ++attempt, h *= 2) {
@@ -229,11 +259,32 @@ void BroadPhase::rebuild(const std::vector<Aabb>& boxes, const std::vector<char>
             if (total <= budget || coarsest || attempt == 10) break;
         }
         if (!periodic) {
-            int bits = 4;
-            while ((std::int64_t(1) << bits) < 2 * total)
-                ++bits;
-            hashShift_ = 64 - bits;
-            nBuckets_ = std::uint32_t(1) << bits;
+            // Bodies that fill their bounding box (a packing) get a dense grid over it, if it has
+            // no more cells than the hash would have buckets (2 entries, or 4 N + 64): cells next to
+            // each other are next to each other in memory, so a rebuild after other work evicted
+            // the grid from the cache misses far less than with hashed buckets (measured in the
+            // engine at N = 4000: the counting sort took 1-5 ms with hashing). A sparse cloud, or
+            // one far-out body, gets the hash. (Large bodies are not in the grid and do not count.)
+            Eigen::Vector3i gLo = Eigen::Vector3i::Constant(maxGridCoord), gHi = Eigen::Vector3i::Zero();
+            for (int i : activeList_)
+                if (!isLarge_[i]) {
+                    gLo = gLo.cwiseMin(lo_[i]);
+                    gHi = gHi.cwiseMax(hi_[i]);
+                }
+            const Eigen::Vector3i dims = (gHi - gLo).cwiseMax(0) + Eigen::Vector3i::Ones();
+            const std::int64_t cells = std::int64_t(dims[0]) * dims[1] * dims[2];
+            dense_ = cells <= std::max(4 * std::int64_t(count) + 64, 2 * total);
+            if (dense_) {
+                denseLo_ = gLo;
+                nCells_ = dims;
+                nBuckets_ = std::uint32_t(cells);
+            } else {
+                int bits = 4;
+                while ((std::int64_t(1) << bits) < 2 * total)
+                    ++bits;
+                hashShift_ = 64 - bits;
+                nBuckets_ = std::uint32_t(1) << bits;
+            }
         }
 
         // Counting sort of (body, cell) entries by bucket: count, prefix sum, place.
@@ -268,6 +319,7 @@ void BroadPhase::rebuild(const std::vector<Aabb>& boxes, const std::vector<char>
         findLargeBodyPairs();
     }
     stats_.largeBodies = static_cast<int>(largeList_.size());
+    stats_.denseGrid = dense_;
     sortPairs(n);
 }
 
@@ -290,15 +342,24 @@ std::uint32_t BroadPhase::bucketOf(const Eigen::Vector3i& g) const {
         return std::uint32_t(wrapIndex(g[0], nCells_[0]) +
                              nCells_[0] *
                                  (wrapIndex(g[1], nCells_[1]) + nCells_[1] * wrapIndex(g[2], nCells_[2])));
+    if (dense_) {
+        const Eigen::Vector3i d = g - denseLo_;
+        return std::uint32_t(d[0] + nCells_[0] * (d[1] + nCells_[1] * d[2]));
+    }
     // Fibonacci hashing of the packed coordinates (each in [0, 2^21)).
     const std::uint64_t key = std::uint64_t(g[0]) | std::uint64_t(g[1]) << 21 | std::uint64_t(g[2]) << 42;
     return std::uint32_t((key * 0x9E3779B97F4A7C15ull) >> hashShift_);
 }
 
 void BroadPhase::findGridPairs() {
+    // Buckets in chunks on the threads, each into its own list (sortPairs orders them all).
+    forChunks(int(nBuckets_), 64, [&](int lo, int hi, int t) { findGridPairs(lo, hi, found_[t].pairs); });
+}
+
+void BroadPhase::findGridPairs(std::uint32_t first, std::uint32_t last, std::vector<FoundPair>& found) const {
     const bool periodic = periodicAtBuild_;
-    std::uint32_t begin = 0;
-    for (std::uint32_t b = 0; b < nBuckets_; begin = bucketStart_[b], ++b) {
+    std::uint32_t begin = first == 0 ? 0 : bucketStart_[first - 1];
+    for (std::uint32_t b = first; b < last; begin = bucketStart_[b], ++b) {
         const std::uint32_t end = bucketStart_[b];
         for (std::uint32_t a = begin; a < end; ++a) {
             const Entry& A = entries_[a];
@@ -321,48 +382,62 @@ void BroadPhase::findGridPairs() {
                 if (!overlap(stored_[A.body], stored_[B.body], d)) continue;
                 // Entries of a bucket are in body order, so A.body < B.body.
                 assert(A.body < B.body);
-                found_.push_back({A.body, B.body, shift});
+                found.push_back({A.body, B.body, shift});
             }
         }
     }
 }
 
 void BroadPhase::findLargeBodyPairs() {
+    std::vector<FoundPair>& found = found_[0].pairs;
     for (int L : largeList_) {
         for (int j : activeList_) {
             if (j == L || (isLarge_[j] && j < L)) continue; // a pair of large bodies is tested once
             if (activeAtBuild_[L] == 2 && activeAtBuild_[j] == 2) continue;
             if (!overlap(stored_[L], stored_[j], Vector3r::Zero())) continue;
             if (L < j)
-                found_.push_back({L, j, Eigen::Vector3i::Zero()});
+                found.push_back({L, j, Eigen::Vector3i::Zero()});
             else
-                found_.push_back({j, L, Eigen::Vector3i::Zero()});
+                found.push_back({j, L, Eigen::Vector3i::Zero()});
         }
     }
 }
 
 void BroadPhase::sortPairs(std::size_t nSlots) {
-    // Counting sort on id1, then each id1 group by id2 (groups are small but for large bodies).
+    // Counting sort on id1, then each id1 group by id2 (groups are small but for large bodies). A
+    // pair is found once (see the header), so the result does not depend on the order of the lists,
+    // i.e. on which thread found what; the shift breaks ties all the same.
     byId1_.assign(nSlots + 1, 0);
-    for (const FoundPair& p : found_)
-        ++byId1_[p.id1 + 1];
+    std::size_t total = 0;
+    for (const FoundList& found : found_) {
+        total += found.pairs.size();
+        for (const FoundPair& p : found.pairs)
+            ++byId1_[p.id1 + 1];
+    }
     for (std::size_t i = 1; i <= nSlots; ++i)
         byId1_[i] += byId1_[i - 1];
-    pairs_.resize(found_.size());
-    for (const FoundPair& p : found_)
-        pairs_[byId1_[p.id1]++] = {p.id1, p.id2, period_[p.id1] - period_[p.id2] + p.shift};
-    const auto byId2 = [](const CandidatePair& a, const CandidatePair& b) { return a.id2 < b.id2; };
-    std::uint32_t begin = 0;
-    for (std::size_t i = 0; i < nSlots; begin = byId1_[i], ++i) {
-        const auto first = pairs_.begin() + begin, last = pairs_.begin() + byId1_[i];
-        if (last - first <= 16) {
-            for (auto it = first + (first != last); it < last; ++it)
-                for (auto jt = it; jt > first && byId2(*jt, *(jt - 1)); --jt)
-                    std::iter_swap(jt, jt - 1);
-        } else {
-            std::sort(first, last, byId2);
+    pairs_.resize(total);
+    for (const FoundList& found : found_)
+        for (const FoundPair& p : found.pairs)
+            pairs_[byId1_[p.id1]++] = {p.id1, p.id2, period_[p.id1] - period_[p.id2] + p.shift};
+    // byId1_[i] is now the end of group i.
+    const auto before = [](const CandidatePair& a, const CandidatePair& b) {
+        if (a.id2 != b.id2) return a.id2 < b.id2;
+        return std::lexicographical_compare(a.cellDist.data(), a.cellDist.data() + 3, b.cellDist.data(),
+                                            b.cellDist.data() + 3);
+    };
+    forChunks(int(nSlots), 256, [&](int lo, int hi, int) {
+        for (int i = lo; i < hi; ++i) {
+            const auto first = pairs_.begin() + (i == 0 ? 0 : byId1_[i - 1]), last = pairs_.begin() + byId1_[i];
+            if (last - first <= 16) {
+                for (auto it = first + (first != last); it < last; ++it)
+                    for (auto jt = it; jt > first && before(*jt, *(jt - 1)); --jt)
+                        std::iter_swap(jt, jt - 1);
+            } else {
+                std::sort(first, last, before);
+            }
         }
-    }
+    });
     stats_.candidatePairs = pairs_.size();
 }
 

@@ -14,6 +14,9 @@
 //     touches, and a pair is tested only in the first cell of the overlap of their cell ranges (the
 //     cell where, along each axis, one of the two is in its own first cell), so it is found once
 //     without a pair set.
+//   - In open space the grid is dense over the cells of all but the large bodies (below) when they
+//     are no more than the hash would have buckets, 2 entries or 4 N + 64 (a packing; neighbouring
+//     cells are then neighbours in memory), hashed otherwise.
 //   - In open space, bodies that would enter more grid cells than there are bodies ("large" bodies,
 //     e.g. a few much bigger than the rest) are tested against every body instead: O(N) each. In a
 //     cell the grid is capped at 4 N + 64 cells and a body spans less than half of it.
@@ -45,7 +48,9 @@
 //     pair is the whole truth. Bodies spanning the cell boundary, or several grid cells, are fine.
 //   - boxes must be finite with min <= max; verletDist >= 0 and finite.
 // Memory: buffers keep their capacity, so a warmed-up update allocates nothing (bench_broadphase
-// counts allocations in its timed loops). Not thread-safe: one BroadPhase per scene, one thread.
+// counts allocations in its timed loops). Not thread-safe: one BroadPhase per scene, one thread
+// calling it. Given a WorkerPool (setPool), the containment test, the search of the grid's buckets and
+// the per-body sorts run in chunks on its threads; the list is the same on any number of threads.
 #include "bound/Bo1_PolyEllipsoid_Aabb.hpp"
 #include "engine/PeriodicCell.hpp"
 
@@ -55,6 +60,8 @@
 #include <vector>
 
 namespace pe {
+
+class WorkerPool;
 
 struct CandidatePair {
     int id1, id2;             // body slots (indices into the boxes given to update), id1 < id2
@@ -79,6 +86,7 @@ class BroadPhase {
         std::size_t candidatePairs = 0; // size of the current list
         std::size_t gridEntries = 0;    // (body, grid cell) entries at the last rebuild
         int largeBodies = 0;            // bodies tested against all others at the last rebuild (open space)
+        bool denseGrid = false;         // the last rebuild's grid was dense (open space), not hashed
     };
 
     // Throws std::invalid_argument naming verletDist if it is negative or not finite.
@@ -89,6 +97,9 @@ class BroadPhase {
     // between steps) and must outlive its use here. Forces a rebuild at the next update.
     void setPeriodic(const PeriodicCell* cell);
     const PeriodicCell* periodic() const { return cell_; }
+    // Threads for the next updates: nullptr (the default) runs everything on the calling thread.
+    // The pool must outlive its use here; the results do not depend on it.
+    void setPool(WorkerPool* pool) { pool_ = pool; }
 
     // One step. tightBoxes[i]: the current tight box of body slot i, in global coordinates, not
     // wrapped into the cell [length]. active[i] != 0: slot i takes part (2: as a passive body, never
@@ -122,11 +133,17 @@ class BroadPhase {
     void gridRange(int slot, Eigen::Vector3i& lo, Eigen::Vector3i& hi) const;
     std::uint32_t bucketOf(const Eigen::Vector3i& g) const;
     void findGridPairs();
+    void findGridPairs(std::uint32_t firstBucket, std::uint32_t lastBucket, std::vector<FoundPair>& found) const;
+    // f(lo, hi, thread) over [0, n) in chunks of `chunk` items on the pool's threads (on this one
+    // alone below 4 chunks).
+    template <class F> void forChunks(int n, int chunk, F&& f) const;
+    int threads() const;
     void findLargeBodyPairs();
     void sortPairs(std::size_t nSlots);
 
     Params params_;
     const PeriodicCell* cell_ = nullptr;
+    WorkerPool* pool_ = nullptr;
     Stats stats_;
     bool rebuilt_ = false;
     bool valid_ = false;
@@ -140,10 +157,12 @@ class BroadPhase {
     Matrix3r hBuild_ = Matrix3r::Identity(), hBuildInv_ = Matrix3r::Identity();
 
     // Grid of the last rebuild.
-    Eigen::Vector3i nCells_ = Eigen::Vector3i::Ones(); // periodic: slices along each base vector
+    Eigen::Vector3i nCells_ = Eigen::Vector3i::Ones(); // periodic: slices along each base vector; open, dense: cells
     Vector3r origin_ = Vector3r::Zero();               // open space: corner of cell (0, 0, 0) [length]
     Real invCellSize_ = 1;                             // open space: 1 / h [1/length]
-    int hashShift_ = 0;                                // open space: 64 - log2(bucket count)
+    bool dense_ = false;                               // open space: nCells_ cells from denseLo_, not hashed
+    Eigen::Vector3i denseLo_ = Eigen::Vector3i::Zero();
+    int hashShift_ = 0;                                // open space, hashed: 64 - log2(bucket count)
     std::uint32_t nBuckets_ = 0;
 
     // Buffers reused from rebuild to rebuild, so that a warmed-up step allocates nothing.
@@ -153,7 +172,12 @@ class BroadPhase {
     std::vector<Vector3r> fracLo_, fracHi_; // per slot, periodic: padded fractional bounding box
     std::vector<std::uint32_t> bucketStart_;
     std::vector<Entry> entries_; // sorted by bucket
-    std::vector<FoundPair> found_;
+    // One thread's pairs, on cache lines of its own: two lists' ends on one line, written at every
+    // pair found, made 2 threads slower than one.
+    struct alignas(64) FoundList {
+        std::vector<FoundPair> pairs;
+    };
+    std::vector<FoundList> found_;  // per thread
     std::vector<std::uint32_t> byId1_;
     std::vector<CandidatePair> pairs_;
 };

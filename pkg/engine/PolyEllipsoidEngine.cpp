@@ -713,6 +713,7 @@ void PolyEllipsoidEngine::step(Real dt) {
     if (pool_ && !pool_->inThisProcess()) (void)pool_.release();
     if (threads == 1) pool_.reset();
     else if (!pool_ || pool_->size() != threads) pool_ = std::make_unique<WorkerPool>(threads);
+    broad_.setPool(pool_.get());
     if (!computePosesAndBoxes()) {
         for (int s = 0; s < n; ++s) {
             if (!isFinite(bodies_.state[s]))

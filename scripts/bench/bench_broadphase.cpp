@@ -3,11 +3,15 @@
 // neighbours as in a packing), in open space and in an orthogonal periodic cell, for
 //   rebuild: the margin is used up every step (forced with invalidate()), the full grid build;
 //   check:   bodies moved less than the margin, only the containment test runs.
-// Also counts heap allocations inside the timed loops (must be 0 once warmed up).
+// Also counts heap allocations inside the timed loops (must be 0 once warmed up), and times the
+// rebuild on 2 threads (a WorkerPool) against 1 in wall time, alternating, as the speed-up of the
+// fastest repetitions.
 // Usage: bench_broadphase [csv path, default bench_broadphase.csv]
 #include "engine/BroadPhase.hpp"
+#include "engine/WorkerPool.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -85,6 +89,34 @@ template <class F> Timing time(int n, int reps, F&& f) {
     return {*std::min_element(t.begin(), t.end()) / n, a};
 }
 
+// Wall time [us]: threads working together are timed as a whole.
+double wallMicroseconds() {
+    return 1e-3 * double(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                             std::chrono::steady_clock::now().time_since_epoch())
+                             .count());
+}
+
+// Speed-up of a rebuild on 2 threads over 1 (fastest wall times, the runs alternating).
+double rebuildSpeedup(const std::vector<Aabb>& boxes, const PeriodicCell* cell, Real margin, int reps) {
+    WorkerPool pool(2);
+    BroadPhase one(BroadPhase::Params{margin}), two(BroadPhase::Params{margin});
+    one.setPeriodic(cell);
+    two.setPeriodic(cell);
+    two.setPool(&pool);
+    double best1 = 1e300, best2 = 1e300;
+    for (int r = 0; r <= reps; ++r) {
+        for (BroadPhase* bp : {&one, &two}) {
+            bp->invalidate();
+            const double t0 = wallMicroseconds();
+            bp->update(boxes);
+            const double t = wallMicroseconds() - t0;
+            if (r == 0) continue; // warm-up
+            (bp == &one ? best1 : best2) = std::min(bp == &one ? best1 : best2, t);
+        }
+    }
+    return best1 / best2;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -94,9 +126,10 @@ int main(int argc, char** argv) {
         std::perror(csvPath);
         return 1;
     }
-    std::fprintf(csv, "N,space,verletDist,us_per_body_rebuild,us_per_body_check,pairs_per_body,allocs\n");
-    std::printf("%8s %-9s %10s %16s %14s %12s %7s\n", "N", "space", "verletDist", "rebuild[us/body]",
-                "check[us/body]", "pairs/body", "allocs");
+    std::fprintf(csv, "N,space,verletDist,us_per_body_rebuild,us_per_body_check,pairs_per_body,allocs,"
+                      "rebuild_speedup_2_threads\n");
+    std::printf("%8s %-9s %10s %16s %14s %12s %7s %17s\n", "N", "space", "verletDist", "rebuild[us/body]",
+                "check[us/body]", "pairs/body", "allocs", "rebuild 2 threads");
     const Real margin = 0.05; // [length], 5 % of the body size
     std::mt19937_64 rng(42);
     for (const int n : {1000, 4000, 16000, 100000}) {
@@ -118,11 +151,12 @@ int main(int argc, char** argv) {
                 std::fprintf(stderr, "check loop rebuilt: the motion exceeds the margin\n");
                 return 1;
             }
+            const double speedup = rebuildSpeedup(s.boxes, periodic ? &cell : nullptr, margin, reps);
             const char* space = periodic ? "periodic" : "open";
-            std::printf("%8d %-9s %10.3g %16.3f %14.4f %12.2f %7ld\n", n, space, margin, rebuild.usPerBody,
-                        check.usPerBody, pairsPerBody, rebuild.allocs + check.allocs);
-            std::fprintf(csv, "%d,%s,%g,%.5f,%.6f,%.3f,%ld\n", n, space, margin, rebuild.usPerBody,
-                         check.usPerBody, pairsPerBody, rebuild.allocs + check.allocs);
+            std::printf("%8d %-9s %10.3g %16.3f %14.4f %12.2f %7ld %16.2fx\n", n, space, margin,
+                        rebuild.usPerBody, check.usPerBody, pairsPerBody, rebuild.allocs + check.allocs, speedup);
+            std::fprintf(csv, "%d,%s,%g,%.5f,%.6f,%.3f,%ld,%.3f\n", n, space, margin, rebuild.usPerBody,
+                         check.usPerBody, pairsPerBody, rebuild.allocs + check.allocs, speedup);
         }
     }
     std::fclose(csv);

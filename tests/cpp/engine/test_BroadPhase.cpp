@@ -146,8 +146,10 @@ TEST(BroadPhase, OpenSpaceMatchesBruteForce) {
     const auto ref = bruteForce(boxes, {}, margin, nullptr);
     EXPECT_GT(ref.size(), std::size_t(3 * n)); // a dense set: the test means something
     EXPECT_EQ(keys(pairs), ref);
-    // Both paths ran: the 40 d boxes fill more grid cells than there are bodies.
+    // Both paths ran: the 40 d boxes fill more grid cells than there are bodies; the others fill
+    // their bounding box, so their grid is dense.
     EXPECT_EQ(bp.stats().largeBodies, 3);
+    EXPECT_TRUE(bp.stats().denseGrid);
     EXPECT_EQ(bp.stats().candidatePairs, pairs.size());
 }
 
@@ -171,16 +173,19 @@ TEST(BroadPhase, SameAnswerAtAnyScaleAndWithAFarOutlier) {
     auto expected = ref;
     expected.emplace_back(n, n + 1, 0, 0, 0);
     EXPECT_EQ(keys(bo.update(boxes)), expected);
+    EXPECT_TRUE(bp.stats().denseGrid);
+    EXPECT_FALSE(bo.stats().denseGrid) << "a dense grid up to the far bodies would have 1e20 cells";
 }
 
 TEST(BroadPhase, WideSizeDistributionCoarsensTheGrid) {
-    // 3 % of the bodies 20 times the others: each fills ~1500 mean-sized cells, too few to be
-    // "large" but too many together; the grid coarsens to keep entries within 32 per body.
+    // 11 % of the bodies 20 times the others: each fills a few hundred mean-sized cells, too few to
+    // be "large" (N / 8 = 625) but too many together; the grid coarsens to keep entries within 32
+    // per body.
     std::mt19937_64 rng(3);
     std::uniform_real_distribution<double> u(0, 1);
     const int n = 5000;
     auto boxes = randomBoxesInCube(rng, n, std::cbrt(8.0 * n), 1, 1);
-    for (int i = 0; i < n; i += 33) {
+    for (int i = 0; i < n; i += 9) {
         const Vector3r c = 0.5 * (boxes[i].min + boxes[i].max);
         boxes[i] = boxAt(c, Vector3r::Constant(10 * (0.8 + 0.2 * u(rng))));
     }
