@@ -26,7 +26,8 @@ struct EngineContact {
     FacetFeature feature;    // facet contacts: the triangle feature touched (face, edge, vertex)
     ScGeom geom;             // this step's geometry (normal 1 -> 2)
     FrictPhys phys;          // stiffnesses and shear history; meaningful while real
-    ContactForces forces;    // this step's forces and torques
+    // This step's forces and torques are the engine's pairForces(), not kept here: a record is read
+    // and written at every step, and 72 bytes less of it is that much less memory traffic.
 
     // The pair's identity, independent of functor order.
     long long key() const { return (long long)std::min(b1, b2) << 32 | (unsigned)std::max(b1, b2); }

@@ -177,6 +177,7 @@ void PolyEllipsoidEngine::stateFromText(const std::string& text) {
     // All read and checked: only now is anything replaced.
     pairs_ = std::move(pairs);
     lawState_ = std::move(lawState);
+    pairSum_.clear();  // no forces until the next step (pairForces() reads zero)
     counters_.steps = steps;
     inBroad_.clear();  // the next step sets up the broad phase afresh
     pairsValid_ = false;

@@ -348,7 +348,6 @@ void PolyEllipsoidEngine::collectPairs() {
                 c = pairs_[io];
                 c.created = false;
                 c.feature = FacetFeature();
-                c.forces = ContactForces();
             } else {
                 c = EngineContact();
             }
@@ -442,7 +441,7 @@ void PolyEllipsoidEngine::hertzRadii(const EngineContact& c, Real& r1, Real& r2)
     }
 }
 
-void PolyEllipsoidEngine::evaluate(EngineContact& c, ContactLawState* ls, Real dt) const {
+void PolyEllipsoidEngine::evaluate(EngineContact& c, ContactLawState* ls, Real dt, ContactForces& forces) const {
     c.created = false;
     bool touching = geometry(c);
     if (touching && !c.real && c.hasNormal) {
@@ -466,7 +465,7 @@ void PolyEllipsoidEngine::evaluate(EngineContact& c, ContactLawState* ls, Real d
             }
         }
         c.real = c.real && params_.neverErase;
-        c.forces = ContactForces();
+        forces = ContactForces();
         return;
     }
     const bool isNew = !c.real;
@@ -518,14 +517,14 @@ void PolyEllipsoidEngine::evaluate(EngineContact& c, ContactLawState* ls, Real d
     RollingResistance* rolling = params_.hasRolling() ? &ls->rolling : nullptr;
     if (params_.law == ContactLaw::CundallStrack) {
         const Law2_ScGeom_FrictPhys_CundallStrack& law = c.sphereLike ? lawSpheres_ : lawShapes_;
-        c.real = law.go(c.geom, c.phys, v1, v2, shiftVel, dt, isNew, kin, c.forces, rolling);
+        c.real = law.go(c.geom, c.phys, v1, v2, shiftVel, dt, isNew, kin, forces, rolling);
     } else {
         Law2_ScGeom_MindlinPhys_Mindlin law;
         law.neverErase = params_.neverErase;
         // YADE's Mindlin takes the branch vectors as lever arms, but the sphere arms in a periodic cell.
         law.sphericalBodies = c.sphereLike && hasCell_;
         MindlinPhys& m = ls->mindlin;
-        c.real = law.go(c.geom, m, v1, v2, shiftVel, dt, isNew, kin, c.forces, rolling);
+        c.real = law.go(c.geom, m, v1, v2, shiftVel, dt, isNew, kin, forces, rolling);
         // The read-outs (contacts(), stress) read FrictPhys.
         c.phys.normalForce = m.normalForce;
         c.phys.shearForce = m.shearForce;
@@ -533,7 +532,7 @@ void PolyEllipsoidEngine::evaluate(EngineContact& c, ContactLawState* ls, Real d
         c.phys.ks = m.ks;
         c.phys.normal = m.normal;
     }
-    if (!c.real) c.forces = ContactForces();
+    if (!c.real) forces = ContactForces();
 }
 
 BodyVelocity PolyEllipsoidEngine::velocityOf(int s, const Vector3r& point) const {
@@ -576,7 +575,6 @@ void PolyEllipsoidEngine::selectOnMeshes(long& contacts, long& created) {
                 created -= c.created;
                 c.real = false;
                 c.created = false;
-                c.forces = ContactForces();
                 pairSum_[idx[k]] = ContactForces();
                 pairReal_[idx[k]] = 0;
             }
@@ -644,7 +642,7 @@ void PolyEllipsoidEngine::accumulate() {
     });
     for (int i : facetPairs_) {
         const EngineContact& c = pairs_[i];
-        if (c.real) addOnNodes(c.b1, c.geom.contactPoint, -c.forces.force2, hit_);
+        if (c.real) addOnNodes(c.b1, c.geom.contactPoint, -pairSum_[i].force2, hit_);
     }
     if (!pressureFacets_.empty()) applyPressure(hit_);
     loaded_.clear();
@@ -740,8 +738,7 @@ void PolyEllipsoidEngine::step(Real dt) {
         long nonConverged = 0, contacts = 0, created = 0;
         for (int i = lo; i < hi; ++i) {
             EngineContact& c = pairs_[i];
-            evaluate(c, lawState_.empty() ? nullptr : &lawState_[i], dt);
-            pairSum_[i] = c.forces;  // zero unless real
+            evaluate(c, lawState_.empty() ? nullptr : &lawState_[i], dt, pairSum_[i]);  // zero unless real
             pairReal_[i] = c.real;
             nonConverged += !c.geom.converged;
             contacts += c.real;

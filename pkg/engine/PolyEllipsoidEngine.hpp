@@ -114,6 +114,12 @@ class PolyEllipsoidEngine {
 
     const EngineBodies& bodies() const { return bodies_; }
     const std::vector<EngineContact>& pairs() const { return pairs_; }
+    // Pair i's forces and torques of the last step (zero unless real, and before the first step
+    // after a rebuild or a restored state).
+    const ContactForces& pairForces(std::size_t i) const {
+        static const ContactForces zero;
+        return i < pairSum_.size() && pairSum_.size() == pairs_.size() ? pairSum_[i] : zero;
+    }
     // Per pair, in the order of pairs(), when params().hasLawState(); empty otherwise.
     const std::vector<ContactLawState>& lawStates() const { return lawState_; }
     const EngineCounters& counters() const { return counters_; }
@@ -143,7 +149,7 @@ class PolyEllipsoidEngine {
         else pool_->forChunks(n, 64, f);
     }
     void collectPairs();
-    void evaluate(EngineContact& c, ContactLawState* ls, Real dt) const;
+    void evaluate(EngineContact& c, ContactLawState* ls, Real dt, ContactForces& forces) const;
     void hertzRadii(const EngineContact& c, Real& r1, Real& r2) const;
     bool geometry(EngineContact& c) const;
     // Drops the duplicate facet contacts of a mesh; contacts and created (this step's counts) drop with them.

@@ -8,9 +8,10 @@ namespace pe {
 Matrix3r loveWeberStress(const PolyEllipsoidEngine& e, Real volume) {
     Matrix3r s = Matrix3r::Zero();
     const auto& kind = e.bodies().kind;
-    for (const EngineContact& c : e.pairs()) {
+    for (std::size_t i = 0; i < e.pairs().size(); ++i) {
+        const EngineContact& c = e.pairs()[i];
         if (!c.real) continue;
-        const Vector3r& f2 = c.forces.force2;
+        const Vector3r& f2 = e.pairForces(i).force2;
         if (kind[c.b1] == BodyKind::PolyEllipsoid) s -= c.geom.branch1 * f2.transpose();
         if (kind[c.b2] == BodyKind::PolyEllipsoid) s += c.geom.branch2 * f2.transpose();
     }
@@ -39,9 +40,9 @@ Real unbalancedForce(const PolyEllipsoidEngine& e, const Vector3r& gravity) {
         sumF += (e.force(s) + b.mass[s] * gravity).norm();
         ++nP;
     }
-    for (const EngineContact& c : e.pairs()) {
-        if (!c.real) continue;
-        sumC += c.forces.force2.norm();
+    for (std::size_t i = 0; i < e.pairs().size(); ++i) {
+        if (!e.pairs()[i].real) continue;
+        sumC += e.pairForces(i).force2.norm();
         ++nC;
     }
     if (nP == 0 || nC == 0 || sumC == 0) return std::numeric_limits<Real>::quiet_NaN();

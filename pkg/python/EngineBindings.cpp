@@ -165,8 +165,13 @@ void step(PyEngine& e, const bp::object& states, Real dt, bp::object forces, con
     for (int i = 0; i < n; ++i) {
         const int s = slots[i];
         double v[13];
-        for (int k = 0; k < 13; ++k) v[k] = PyFloat_AsDouble(PyList_GET_ITEM(list, 13 * i + k));
-        if (PyErr_Occurred()) bp::throw_error_already_set();
+        bool plain = true;  // all Python floats: read directly (the general conversion costs 2-3x)
+        for (int k = 0; k < 13; ++k) {
+            PyObject* x = PyList_GET_ITEM(list, 13 * i + k);
+            plain = plain && PyFloat_CheckExact(x);
+            v[k] = plain ? PyFloat_AS_DOUBLE(x) : PyFloat_AsDouble(x);
+        }
+        if (!plain && PyErr_Occurred()) bp::throw_error_already_set();
         BodyState st;
         st.pos = Vector3r(v[0], v[1], v[2]);
         st.vel = Vector3r(v[3], v[4], v[5]);
@@ -216,7 +221,8 @@ bp::dict contacts(const PyEngine& e) {
     const PolyEllipsoidEngine& eng = e.engine;
     bp::list id1, id2, point, normal, depth, fn, fs, force, branch;
     const auto& yid = eng.bodies().yadeId;
-    for (const EngineContact& c : eng.pairs()) {
+    for (std::size_t i = 0; i < eng.pairs().size(); ++i) {
+        const EngineContact& c = eng.pairs()[i];
         if (!c.real) continue;
         id1.append(yid[c.b1]);
         id2.append(yid[c.b2]);
@@ -225,7 +231,7 @@ bp::dict contacts(const PyEngine& e) {
         depth.append(c.geom.penetrationDepth);
         fn.append(c.phys.normalForce);
         fs.append(c.phys.shearForce);
-        force.append(c.forces.force2);
+        force.append(eng.pairForces(i).force2);
         branch.append(Vector3r(c.geom.branch1 - c.geom.branch2));
     }
     bp::dict d;

@@ -52,13 +52,15 @@ TEST(PolyEllipsoidEngine, BodySumsAreThePairSumsInPairOrderOnAnyThreadCount) {
     const int n = a.bodies().size();
     std::vector<Vector3r> f(n, Vector3r::Zero()), t(n, Vector3r::Zero());
     long contacts = 0;
-    for (const EngineContact& c : a.pairs()) {
+    for (std::size_t i = 0; i < a.pairs().size(); ++i) {
+        const EngineContact& c = a.pairs()[i];
         if (!c.real) continue;
         ++contacts;
-        f[c.b1] -= c.forces.force2;
-        t[c.b1] += c.forces.torque1;
-        f[c.b2] += c.forces.force2;
-        t[c.b2] += c.forces.torque2;
+        const ContactForces& cf = a.pairForces(i);
+        f[c.b1] -= cf.force2;
+        t[c.b1] += cf.torque1;
+        f[c.b2] += cf.force2;
+        t[c.b2] += cf.torque2;
     }
     ASSERT_GT(contacts, 300);
     EXPECT_EQ(a.counters().contacts, contacts);
