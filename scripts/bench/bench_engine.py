@@ -3,12 +3,15 @@ next to the same scene made of YADE spheres of equal volume (YADE's own collider
 InteractionLoop), timed in the same run.
 
 Each scene falls from a jittered lattice and settles for 0.16 s of simulated time (unbalanced force
-~1e-3, 5.4 contacts per pebble, 4.8 per sphere), then is timed over 240 steps in 6 chunks; each of
-the engine's chunks runs twice from the same saved state, on 1 and on 2 threads (the same steps, as
-any thread count gives the same bits). Each timing is the fastest chunk's: on a shared machine the
-slower ones measure the other load, not this code. The 2-thread speed-up is also given chunk by
-chunk, on the same steps. A step's time is the sum of its engines' times (O.timingEnabled), for
-both scenes.
+~1e-3, 5.4 contacts per pebble, 4.8 per sphere), then is timed over 480 steps in 12 chunks of 40;
+each of the engine's chunks runs twice from the same saved state, on 1 and on 2 threads (the same
+steps, as any thread count gives the same bits). Each timing is the fastest chunk's: on a shared
+machine the slower ones measure the other load, not this code. The 2-thread speed-up is also given
+chunk by chunk, on the same steps. A step's time is the sum of its engines' times (O.timingEnabled),
+for both scenes. (A restored engine rebuilds its pair list at its first step, which is not timed, so
+a 40-step chunk has fewer broad-phase rebuilds than 40 steps of a continuous run, which rebuilds
+about once in 35 steps here, together ~5 % of its compiled work on one thread. Shorter chunks would
+leave them out.)
 
 Then the engine at N = 4000 is timed again the same way while another process keeps one core busy
 (case polyellipsoids-loaded): its workers must give way, not make a step slower than one thread.
@@ -188,8 +191,8 @@ def measure(n, spheres, settle, steps, chunks=4, loaded=False):
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument('--n', type=int, nargs='+', default=[1000, 4000, 16000])
-    ap.add_argument('--steps', type=int, default=240, help='timed steps per scene and thread count')
-    ap.add_argument('--chunks', type=int, default=6, help='the timed steps come in this many chunks')
+    ap.add_argument('--steps', type=int, default=480, help='timed steps per scene and thread count')
+    ap.add_argument('--chunks', type=int, default=12, help='the timed steps come in this many chunks')
     ap.add_argument('--settle', type=float, default=0.16, help='simulated settling time [s]')
     ap.add_argument('--loaded-n', type=int, default=4000,
                     help='also time the engine at this N beside a process that keeps one core busy (0: skip)')
