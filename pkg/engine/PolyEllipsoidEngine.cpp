@@ -586,24 +586,50 @@ void PolyEllipsoidEngine::selectOnMeshes(long& contacts, long& created) {
 void PolyEllipsoidEngine::buildIncidence() {
     // Per body, its pairs in pair order (a counting sort): entry 2 i + side, side 0 for body 1 (which
     // takes -force2 and torque1), 1 for body 2. A PFacet's side goes to its nodes instead (facetPairs_).
+    // The pairs come in B contiguous blocks, counted and placed on the engine's threads: block b's
+    // entries go after those of blocks 0 .. b-1 in every body's list, so each list is in pair order
+    // for any B (the same incidence on any thread count).
     const int n = bodies_.size();
     const int m = int(pairs_.size());
-    incStart_.assign(n + 1, 0);
+    const int B = pool_ && m >= 4096 ? pool_->size() : 1;
     facetPairs_.clear();
-    for (int i = 0; i < m; ++i) {
-        const EngineContact& c = pairs_[i];
-        if (bodies_.isPFacet(c.b1)) facetPairs_.push_back(i);
-        else ++incStart_[c.b1 + 1];
-        ++incStart_[c.b2 + 1];
+    if (hasFacets_)
+        for (int i = 0; i < m; ++i)
+            if (bodies_.isPFacet(pairs_[i].b1)) facetPairs_.push_back(i);
+    // blockAt_[b * n + s]: first the count of block b's entries of body s, then where the next goes.
+    blockAt_.assign(std::size_t(B) * n, 0);
+    const auto blocks = [&](auto&& perPair) {
+        auto run = [&](int lo, int hi, int) {
+            for (int b = lo; b < hi; ++b) {
+                int* at = blockAt_.data() + std::size_t(b) * n;
+                const std::pair<int, int> r = WorkerPool::block(m, b, B);
+                for (int i = r.first; i < r.second; ++i) perPair(at, i, pairs_[i]);
+            }
+        };
+        if (B == 1) run(0, 1, 0);
+        else pool_->forChunks(B, 1, run);
+    };
+    blocks([&](int* at, int, const EngineContact& c) {
+        if (!bodies_.isPFacet(c.b1)) ++at[c.b1];
+        ++at[c.b2];
+    });
+    incStart_.resize(n + 1);
+    int next = 0;
+    for (int s = 0; s < n; ++s) {
+        incStart_[s] = next;
+        for (int b = 0; b < B; ++b) {
+            int& at = blockAt_[std::size_t(b) * n + s];
+            const int count = at;
+            at = next;
+            next += count;
+        }
     }
-    for (int s = 0; s < n; ++s) incStart_[s + 1] += incStart_[s];
-    incEntry_.resize(incStart_[n]);
-    std::vector<int> fill(incStart_.begin(), incStart_.end() - 1);
-    for (int i = 0; i < m; ++i) {
-        const EngineContact& c = pairs_[i];
-        if (!bodies_.isPFacet(c.b1)) incEntry_[fill[c.b1]++] = 2 * i;
-        incEntry_[fill[c.b2]++] = 2 * i + 1;
-    }
+    incStart_[n] = next;
+    incEntry_.resize(next);
+    blocks([&](int* at, int i, const EngineContact& c) {
+        if (!bodies_.isPFacet(c.b1)) incEntry_[at[c.b1]++] = 2 * i;
+        incEntry_[at[c.b2]++] = 2 * i + 1;
+    });
     incidenceValid_ = true;
 }
 

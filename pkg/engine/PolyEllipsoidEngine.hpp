@@ -186,6 +186,7 @@ class PolyEllipsoidEngine {
     // Per slot, its pairs (entries 2 * pair + side, in pair order) from incStart_[s] to incStart_[s + 1];
     // pairs whose body 1 is a PFacet, whose forces go to its nodes; valid until pairs_ changes.
     std::vector<int> incStart_, incEntry_, facetPairs_;
+    std::vector<int> blockAt_;  // buildIncidence: per block of pairs and body, count then position
     bool incidenceValid_ = false;
     std::vector<char> hit_;  // per slot: got a force this step
     std::vector<ContactForces> pairSum_;  // per pair, this step: its forces (zero unless real)

@@ -8,6 +8,7 @@
 #include <string>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <vector>
 
 using namespace pe;
 
@@ -73,6 +74,45 @@ TEST(PolyEllipsoidEngine, BodySumsAreThePairSumsInPairOrderOnAnyThreadCount) {
         EXPECT_EQ(a.torque(s), b.torque(s)) << s;
     }
     EXPECT_THROW(a.setThreads(-1), std::invalid_argument);
+}
+
+TEST(PolyEllipsoidEngine, ABodyWithPairsAllAlongTheListSumsThemInPairOrderOnAnyThreadCount) {
+    // One layer of pebbles on the wall: the wall's pairs run through the whole pair list, so every
+    // thread's block of the per-body incidence holds some of them, and its sum of a few hundred forces
+    // changes bits if any block's entries land out of pair order.
+    std::vector<PolyEllipsoidEngine> e;
+    for (int threads : {1, 2, 3}) {
+        EngineParams p;
+        p.threads = threads;
+        e.emplace_back(p);
+        FrictMat m;
+        m.young = 1e7;
+        m.poisson = 0.3;
+        m.frictionAngle = 0.5;
+        test::addPebbleLattice(e.back(), e.back().addMaterial(m), 72 * 72, 72, 5);
+    }
+    for (int step = 0; step < 2; ++step)
+        for (PolyEllipsoidEngine& x : e) x.step(1e-4);
+    const PolyEllipsoidEngine& a = e[0];
+    const int wall = a.bodies().size() - 1;
+    ASSERT_GT(a.pairs().size(), std::size_t(4096)) << "too few pairs for the blocks to run on threads";
+    Vector3r f = Vector3r::Zero();
+    long onWall = 0;
+    for (std::size_t i = 0; i < a.pairs().size(); ++i) {
+        const EngineContact& c = a.pairs()[i];
+        if (!c.real || c.b1 != wall) continue;
+        ++onWall;
+        f -= a.pairForces(i).force2;
+    }
+    ASSERT_GT(onWall, 100);
+    EXPECT_EQ(a.force(wall), f);
+    for (std::size_t k = 1; k < e.size(); ++k) {
+        EXPECT_EQ(e[k].force(wall), f) << k + 1 << " threads";
+        for (int s = 0; s < a.bodies().size(); ++s) {
+            ASSERT_EQ(e[k].force(s), a.force(s)) << s << " on " << k + 1 << " threads";
+            ASSERT_EQ(e[k].torque(s), a.torque(s)) << s << " on " << k + 1 << " threads";
+        }
+    }
 }
 
 TEST(PolyEllipsoidEngine, AForkedChildStepsOnItsOwnThreads) {
