@@ -14,6 +14,9 @@
 
 namespace pe {
 
+// The identity of the pair of slots (b1, b2), independent of their order: sorts pairs by lower slot.
+inline long long pairKey(int b1, int b2) { return (long long)std::min(b1, b2) << 32 | (unsigned)std::max(b1, b2); }
+
 struct EngineContact {
     // Slots in functor order: body 1 is the boundary (wall, box, sphere, facet) when there is one,
     // as in YADE's Ig2_Wall_Sphere & co.; for two poly-ellipsoids the lower slot.
@@ -30,7 +33,7 @@ struct EngineContact {
     // and written at every step, and 72 bytes less of it is that much less memory traffic.
 
     // The pair's identity, independent of functor order.
-    long long key() const { return (long long)std::min(b1, b2) << 32 | (unsigned)std::max(b1, b2); }
+    long long key() const { return pairKey(b1, b2); }
 };
 
 // What the optional laws keep per contact. The engine holds these in an array beside its pairs (same

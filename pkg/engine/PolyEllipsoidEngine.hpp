@@ -114,8 +114,8 @@ class PolyEllipsoidEngine {
 
     const EngineBodies& bodies() const { return bodies_; }
     const std::vector<EngineContact>& pairs() const { return pairs_; }
-    // Pair i's forces and torques of the last step (zero unless real, and before the first step
-    // after a rebuild or a restored state).
+    // Pair i's forces and torques of the last step (zero unless real, and after a restored state
+    // until its first step).
     const ContactForces& pairForces(std::size_t i) const {
         static const ContactForces zero;
         return i < pairSum_.size() && pairSum_.size() == pairs_.size() ? pairSum_[i] : zero;
@@ -175,7 +175,7 @@ class PolyEllipsoidEngine {
     struct PairIdentity {
         int b1, b2;
         Eigen::Vector3i cellDist;
-        long long key() const { return (long long)std::min(b1, b2) << 32 | (unsigned)std::max(b1, b2); }
+        long long key() const { return pairKey(b1, b2); }
     };
     std::vector<PairIdentity> wallIds_, nextIds_;
     std::vector<ContactLawState> lawState_, nextLawState_;  // beside pairs_, next_ (hasLawState only)
