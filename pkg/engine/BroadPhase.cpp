@@ -4,11 +4,11 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <atomic>
-#include <new>
 #include <cassert>
 #include <climits>
 #include <cmath>
 #include <limits>
+#include <new>
 #include <sstream>
 #include <stdexcept>
 

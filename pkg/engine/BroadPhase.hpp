@@ -17,8 +17,9 @@
 //   - In open space the grid is dense over the cells of all but the large bodies (below) when they
 //     are no more than the hash would have buckets, 2 entries or 4 N + 64 (a packing; neighbouring
 //     cells are then neighbours in memory), hashed otherwise.
-//   - In open space, bodies that would enter more grid cells than there are bodies ("large" bodies,
-//     e.g. a few much bigger than the rest) are tested against every body instead: O(N) each. In a
+//   - In open space, bodies that would enter more than max(64, N/8) grid cells ("large" bodies, e.g.
+//     the walls around a packing, a few much bigger than the rest) are tested against every body
+//     instead: O(N) each, cheaper than their many grid entries. In a
 //     cell the grid is capped at 4 N + 64 cells and a body spans less than half of it.
 //   - If all entries together exceed 32 N + 1024 (many bodies far above the mean size), the grid
 //     is coarsened by 2 until they do not: memory stays O(N), tests per cell grow instead. A wide

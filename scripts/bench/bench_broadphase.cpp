@@ -11,8 +11,8 @@
 #include "engine/WorkerPool.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -110,8 +110,8 @@ double rebuildSpeedup(const std::vector<Aabb>& boxes, const PeriodicCell* cell, 
             const double t0 = wallMicroseconds();
             bp->update(boxes);
             const double t = wallMicroseconds() - t0;
-            if (r == 0) continue; // warm-up
-            (bp == &one ? best1 : best2) = std::min(bp == &one ? best1 : best2, t);
+            double& best = bp == &one ? best1 : best2;
+            if (r > 0) best = std::min(best, t); // r = 0: warm-up
         }
     }
     return best1 / best2;

@@ -174,7 +174,7 @@ TEST(BroadPhase, SameAnswerAtAnyScaleAndWithAFarOutlier) {
     expected.emplace_back(n, n + 1, 0, 0, 0);
     EXPECT_EQ(keys(bo.update(boxes)), expected);
     EXPECT_TRUE(bp.stats().denseGrid);
-    EXPECT_FALSE(bo.stats().denseGrid) << "a dense grid up to the far bodies would have 1e20 cells";
+    EXPECT_FALSE(bo.stats().denseGrid) << "a dense grid out to the far bodies has far more cells than bodies";
 }
 
 TEST(BroadPhase, WideSizeDistributionCoarsensTheGrid) {
