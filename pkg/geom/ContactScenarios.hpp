@@ -10,6 +10,7 @@
 #include "geom/ScGeom.hpp"
 
 #include <array>
+#include <iterator>
 #include <cmath>
 #include <random>
 #include <string>
@@ -114,6 +115,17 @@ inline Config make(ShapeClass c, Real deltaRelative, std::mt19937_64& rng) {
 // the least semi-axis, log-uniform, half each.
 inline Real randomDelta(std::mt19937_64& rng) {
     return uniform(rng, 0, 1) < 0.5 ? logUniform(rng, 1e-9, 0.5) : -logUniform(rng, 1e-9, 0.1);
+}
+
+// How far a contact normal turns in one step of a DEM run [rad], drawn from the decades that
+// scripts/bench/warm_angles.py measured on the engine benchmark's deposition (N = 1000, 0.16 s,
+// 2026-12-15: median in [1e-6, 1e-5), 1 % above 1e-3), log-uniform within a decade.
+inline Real demTurn(std::mt19937_64& rng) {
+    // decades [1e-9, 1e-8) ... [1e-2, 1e-1)
+    static const double fraction[] = {0.0008, 0.0402, 0.1306, 0.3466, 0.3593, 0.1112, 0.0111, 0.0001};
+    std::discrete_distribution<int> decade(std::begin(fraction), std::end(fraction));
+    const int k = decade(rng);
+    return std::pow(10., -9 + k + uniform(rng, 0, 1));
 }
 
 // n turned by angle [rad] about a random axis orthogonal to it.

@@ -8,10 +8,12 @@
 // particle's least semi-axis; normals are compared only where the minimum is unique (second minimum
 // more than 1e-8 of the scale above). Starts: cold (no previous normal); warm (the reference normal
 // turned by 1e-6..1e-2 rad, log-uniform, as after one DEM step); separated (a separated pair with its
-// previous separating normal turned the same way: the rejection cost). failures = did not converge,
+// previous separating normal turned the same way: the rejection cost); warm-dem and separated-dem
+// (newton only: the same pairs with the normal turned as far as a contact normal turns in one step of
+// the engine benchmark's deposition, scenario::demTurn, median 1e-6..1e-5 rad). failures = did not converge,
 // non-finite, wrong side, or depth off by more than 1e-4 of the scale.
-// Each pair is timed over a loop of repeated calls minus the timer's own cost; median and 99th
-// percentile are over pairs. The sphere-sphere rows time a plain inline test in the style of YADE's
+// Each pair is timed over a loop of repeated calls minus the timer's own cost, in timingRounds rounds
+// over all pairs (its fastest kept); median and 99th percentile are over pairs. The sphere-sphere rows time a plain inline test in the style of YADE's
 // Ig2_Sphere_Sphere_ScGeom (full ScGeom fill for contacts) in the same run, as the yardstick.
 // Then a stress run: 1e6 configurations (all classes), cold and warm, default tolerance, failures only.
 #include "geom/ContactReference.hpp"
@@ -53,6 +55,10 @@ inline bool sphereSphere(const Vector3r& c1, Real r1, const Vector3r& c2, Real r
 }
 
 double timerOverheadNs;
+// Each pair is timed in this many rounds over all pairs, its fastest kept: an interrupt or another
+// process's burst during one round then moves no pair's time (one round let a busy spell of the shared
+// machine double a whole row).
+constexpr int timingRounds = 3;
 
 // ns per call of f over reps calls, timer cost removed.
 template <class F> double timeCall(F&& f, int reps) {
@@ -78,7 +84,7 @@ struct Row {
 
 struct Case {
     Config c;
-    Vector3r warm;
+    Vector3r warm, warmDem;
     double refDepth;
     reference::V3 refNormal;
     bool normalDefined;
@@ -90,31 +96,35 @@ Row run(const std::string& alg, const Solver& solve, double tol, ShapeClass cls,
         const std::vector<Case>& cases, int reps) {
     Ig2Params prm;
     prm.tolerance = tol;
-    std::vector<double> ns;
+    std::vector<double> ns(cases.size(), INFINITY);
     double dErr = 0, nErr = 0;
     int fails = 0;
-    const bool separated = start == "separated";
-    for (const auto& k : cases) {
-        const Vector3r* w = start == "cold" ? nullptr : &k.warm;
-        ScGeom g;
-        bool touch = false;
-        ns.push_back(timeCall([&] {
-            const Config* cp = &k.c;
-            escape(cp);
-            touch = solve(*cp, w, prm, g);
-            escape(&g);
-        }, reps));
-        const double scale = k.c.scale;
-        bool bad = !g.converged || !std::isfinite(g.penetrationDepth) || !g.normal.allFinite() || touch == separated;
-        if (!separated && touch) {
-            const double e = std::abs(g.penetrationDepth - k.refDepth) / scale;
-            dErr = std::max(dErr, e);
-            if (e > 1e-4) bad = true;
-            if (k.normalDefined) nErr = std::max(nErr, reference::angle(g.normal, k.refNormal));
+    const bool separated = start.rfind("separated", 0) == 0, dem = start.size() > 4 && start.substr(start.size() - 4) == "-dem";
+    for (int round = 0; round < timingRounds; ++round) {
+        for (size_t i = 0; i < cases.size(); ++i) {
+            const Case& k = cases[i];
+            const Vector3r* w = start == "cold" ? nullptr : dem ? &k.warmDem : &k.warm;
+            ScGeom g;
+            bool touch = false;
+            ns[i] = std::min(ns[i], timeCall([&] {
+                const Config* cp = &k.c;
+                escape(cp);
+                touch = solve(*cp, w, prm, g);
+                escape(&g);
+            }, reps));
+            if (round > 0) continue;
+            const double scale = k.c.scale;
+            bool bad = !g.converged || !std::isfinite(g.penetrationDepth) || !g.normal.allFinite() || touch == separated;
+            if (!separated && touch) {
+                const double e = std::abs(g.penetrationDepth - k.refDepth) / scale;
+                dErr = std::max(dErr, e);
+                if (e > 1e-4) bad = true;
+                if (k.normalDefined) nErr = std::max(nErr, reference::angle(g.normal, k.refNormal));
+            }
+            if (separated && alg == "newton-raphson" && g.converged)
+                dErr = std::max(dErr, std::abs(g.penetrationDepth - k.refDepth) / scale);
+            fails += bad;
         }
-        if (separated && alg == "newton-raphson" && g.converged)
-            dErr = std::max(dErr, std::abs(g.penetrationDepth - k.refDepth) / scale);
-        fails += bad;
     }
     const bool errKnown = !separated || alg == "newton-raphson";
     return {alg, scenario::name(cls), start, tol, static_cast<int>(cases.size()), percentile(ns, 0.5),
@@ -158,19 +168,20 @@ int main(int argc, char** argv) {
                 const Vector3r c1(scenario::uniform(rng, -1, 1), scenario::uniform(rng, -1, 1), scenario::uniform(rng, -1, 1));
                 sp.push_back({c1, c1 + (r1 + r2 - rel * std::min(r1, r2)) * scenario::randomUnit(rng), r1, r2});
             }
-            std::vector<double> ns;
+            std::vector<double> ns(sp.size(), INFINITY);
             int fails = 0;
-            for (const auto& s : sp) {
-                ScGeom g;
-                bool touch = false;
-                ns.push_back(timeCall([&] {
-                    const SP* p = &s;
-                    escape(p);
-                    touch = sphereSphere(p->c1, p->r1, p->c2, p->r2, g);
-                    escape(&g);
-                }, 256));
-                fails += touch == static_cast<bool>(sep);
-            }
+            for (int round = 0; round < timingRounds; ++round)
+                for (size_t i = 0; i < sp.size(); ++i) {
+                    ScGeom g;
+                    bool touch = false;
+                    ns[i] = std::min(ns[i], timeCall([&] {
+                        const SP* p = &sp[i];
+                        escape(p);
+                        touch = sphereSphere(p->c1, p->r1, p->c2, p->r2, g);
+                        escape(&g);
+                    }, 256));
+                    if (round == 0) fails += touch == static_cast<bool>(sep);
+                }
             sr.push_back({"sphere-sphere", "sphere", sep ? "separated" : "contact", 0, static_cast<int>(sp.size()),
                           percentile(ns, 0.5), percentile(ns, 0.99), 0, 0, fails});
         }
@@ -182,20 +193,22 @@ int main(int argc, char** argv) {
     const auto tStart = Clock::now();
     for (int ci = 0; ci < scenario::numShapeClasses; ++ci) {
         const ShapeClass cls = static_cast<ShapeClass>(ci);
-        std::mt19937_64 rng(1000 + ci);
+        std::mt19937_64 rng(1000 + ci), rngDem(5000 + ci); // (the dem turns leave the other rows' pairs as they were)
         std::vector<Case> over, sep;
         for (int i = 0; i < perClass; ++i) {
-            Case k{scenario::make(cls, scenario::logUniform(rng, 1e-9, 0.5), rng), {}, 0, {}, true};
+            Case k{scenario::make(cls, scenario::logUniform(rng, 1e-9, 0.5), rng), {}, {}, 0, {}, true};
             const auto ref = reference::signedDistance(k.c.s1, k.c.p1, k.c.s2, k.c.p2, {k.c.normal}, 3000, 8);
             k.refDepth = static_cast<double>(ref.best.g);
             k.refNormal = ref.best.n;
             k.normalDefined = ref.second.g - ref.best.g >= 1e-8 * k.c.scale;
             k.warm = scenario::perturb(ref.best.n.cast<Real>(), scenario::logUniform(rng, 1e-6, 1e-2), rng);
+            k.warmDem = scenario::perturb(ref.best.n.cast<Real>(), scenario::demTurn(rngDem), rngDem);
             over.push_back(k);
-            Case s{scenario::make(cls, -scenario::logUniform(rng, 1e-9, 1e-1), rng), {}, 0, {}, true};
+            Case s{scenario::make(cls, -scenario::logUniform(rng, 1e-9, 1e-1), rng), {}, {}, 0, {}, true};
             s.refDepth = s.c.delta;
             s.refNormal = s.c.normal.cast<reference::LD>();
             s.warm = scenario::perturb(s.c.normal, scenario::logUniform(rng, 1e-6, 1e-2), rng);
+            s.warmDem = scenario::perturb(s.c.normal, scenario::demTurn(rngDem), rngDem);
             sep.push_back(s);
         }
         for (double tol : tolerances) {
@@ -205,6 +218,8 @@ int main(int argc, char** argv) {
                 rows.push_back(run(name, *solver, tol, cls, "cold", over, 8));
                 rows.push_back(run(name, *solver, tol, cls, "separated", sep, 16));
             }
+            rows.push_back(run("newton", newton, tol, cls, "warm-dem", over, 16));
+            rows.push_back(run("newton", newton, tol, cls, "separated-dem", sep, 16));
         }
         std::fprintf(stderr, "%s done (%.0f s)\n", scenario::name(cls),
                      std::chrono::duration<double>(Clock::now() - tStart).count());
@@ -258,17 +273,20 @@ int main(int argc, char** argv) {
     const double sphereContact = rows[0].median, sphereSep = rows[1].median;
     std::printf("\nRatios to sphere-sphere (contact %.1f ns, separated %.1f ns), newton at tol 1e-12; targets: warm <= 20, "
                 "cold <= 100, separated <= 5\n", sphereContact, sphereSep);
-    std::printf("%-14s %8s %8s %16s %16s\n", "shape_class", "warm", "cold", "sep/sph-contact", "sep/sph-separated");
+    std::printf("%-14s %8s %8s %16s %16s %9s %14s\n", "shape_class", "warm", "cold", "sep/sph-contact", "sep/sph-separated",
+                "warm-dem", "sep-dem/contact");
     for (const auto& r : rows) {
         if (r.algorithm != "newton" || r.tolerance != 1e-12 || r.start != "warm" || r.shapeClass == "all-classes-stress") continue;
-        double cold = NAN, sep = NAN;
+        double cold = NAN, sep = NAN, warmDem = NAN, sepDem = NAN;
         for (const auto& q : rows)
             if (q.algorithm == "newton" && q.tolerance == 1e-12 && q.shapeClass == r.shapeClass) {
                 if (q.start == "cold") cold = q.median;
                 if (q.start == "separated") sep = q.median;
+                if (q.start == "warm-dem") warmDem = q.median;
+                if (q.start == "separated-dem") sepDem = q.median;
             }
-        std::printf("%-14s %8.1f %8.1f %16.1f %16.1f\n", r.shapeClass.c_str(), r.median / sphereContact,
-                    cold / sphereContact, sep / sphereContact, sep / sphereSep);
+        std::printf("%-14s %8.1f %8.1f %16.1f %16.1f %9.1f %14.1f\n", r.shapeClass.c_str(), r.median / sphereContact,
+                    cold / sphereContact, sep / sphereContact, sep / sphereSep, warmDem / sphereContact, sepDem / sphereContact);
     }
     std::printf("\nStress (1e6 configurations, tol 1e-12): failures cold %ld, warm %ld\nCSV: %s\n", stressFail[0],
                 stressFail[1], csvPath.c_str());

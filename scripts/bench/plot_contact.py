@@ -6,7 +6,8 @@
 One point per (algorithm, tolerance, shape class, start): median time per pair [ns] against the largest
 depth error relative to the least semi-axis; errors below 1e-16 are drawn at 1e-16 (at or under rounding).
 Vertical lines: the sphere-sphere yardstick and the 20x / 100x targets. Separated rows (no error: the
-search stops at the first separating plane) go in a second panel, time only.
+search stops at the first separating plane) go in a second panel, time only. The -dem starts turn the
+normal as far as one step of the engine benchmark turns it (scenario::demTurn).
 """
 import csv
 import math
@@ -25,7 +26,7 @@ def main():
         rows = list(csv.DictReader(f))
     sphere = {r['start']: float(r['median_ns']) for r in rows if r['algorithm'] == 'sphere-sphere'}
     fig, (ax, ax2) = plt.subplots(1, 2, figsize=(13, 5.5), gridspec_kw={'width_ratios': [2, 1]})
-    markers = {'warm': 'o', 'cold': 's'}
+    markers = {'warm': 'o', 'cold': 's', 'warm-dem': '^'}
     colours = {'newton': 'tab:blue', 'newton-raphson': 'tab:red'}
     sizes = {'1e-06': 20, '1e-09': 40, '1e-12': 70}
     seen = set()
@@ -52,10 +53,12 @@ def main():
     ax.legend(fontsize=8, loc='upper right')
     ax.grid(True, which='both', alpha=0.2)
 
-    sep = [r for r in rows if r['start'] == 'separated' and r['algorithm'] != 'sphere-sphere' and r['tolerance'] == '1e-12']
-    labels = ['%s\n%s' % (r['algorithm'].replace('newton-raphson', 'NR'), r['shape_class']) for r in sep]
+    sep = [r for r in rows if r['start'] in ('separated', 'separated-dem') and r['algorithm'] != 'sphere-sphere'
+           and r['tolerance'] == '1e-12']
+    labels = ['%s%s\n%s' % (r['algorithm'].replace('newton-raphson', 'NR'), ' dem' if r['start'].endswith('-dem') else '',
+                            r['shape_class']) for r in sep]
     ax2.barh(range(len(sep)), [float(r['median_ns']) for r in sep],
-             color=[colours.get(r['algorithm'], 'k') for r in sep])
+             color=['tab:cyan' if r['start'].endswith('-dem') else colours.get(r['algorithm'], 'k') for r in sep])
     ax2.set_yticks(range(len(sep)))
     ax2.set_yticklabels(labels, fontsize=6)
     ax2.set_xscale('log')
