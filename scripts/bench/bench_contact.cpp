@@ -10,11 +10,12 @@
 // turned by 1e-6..1e-2 rad, log-uniform, as after one DEM step); separated (a separated pair with its
 // previous separating normal turned the same way: the rejection cost); warm-dem and separated-dem
 // (newton only: the same pairs with the normal turned as far as a contact normal turns in one step of
-// the engine benchmark's deposition, scenario::demTurn, median 1e-6..1e-5 rad). failures = did not converge,
-// non-finite, wrong side, or depth off by more than 1e-4 of the scale.
-// Each pair is timed over a loop of repeated calls minus the timer's own cost, in timingRounds rounds
-// over all pairs (its fastest kept); median and 99th percentile are over pairs. The sphere-sphere rows time a plain inline test in the style of YADE's
-// Ig2_Sphere_Sphere_ScGeom (full ScGeom fill for contacts) in the same run, as the yardstick.
+// the engine benchmark's deposition, scenario::demTurn, median 1e-6..1e-5 rad). failures = did not
+// converge, non-finite, wrong side, or depth off by more than 1e-4 of the scale.
+// Each pair is timed over a loop of repeated calls minus the timer's own cost, once in each of
+// timingRounds rounds over every row, its fastest kept; median and 99th percentile are over pairs. The
+// sphere-sphere rows time a plain inline test in the style of YADE's Ig2_Sphere_Sphere_ScGeom (full
+// ScGeom fill for contacts) in the same rounds, as the yardstick.
 // Then a stress run: 1e6 configurations (all classes), cold and warm, default tolerance, failures only.
 #include "geom/ContactReference.hpp"
 #include "geom/ContactScenarios.hpp"
@@ -24,6 +25,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -55,10 +57,10 @@ inline bool sphereSphere(const Vector3r& c1, Real r1, const Vector3r& c2, Real r
 }
 
 double timerOverheadNs;
-// Each pair is timed in this many rounds over all pairs, its fastest kept: an interrupt or another
-// process's burst during one round then moves no pair's time (one round let a busy spell of the shared
-// machine double a whole row).
-constexpr int timingRounds = 3;
+// Every pair of every row is timed once per round, in this many rounds over the whole benchmark, and
+// its fastest time kept: a busy spell of the shared machine (seconds long) then slows one round of a
+// row, not the row (timed in one go, a row's median could double).
+constexpr int timingRounds = 5;
 
 // ns per call of f over reps calls, timer cost removed.
 template <class F> double timeCall(F&& f, int reps) {
@@ -92,43 +94,56 @@ struct Case {
 
 using Solver = std::function<bool(const Config&, const Vector3r*, const Ig2Params&, ScGeom&)>;
 
-Row run(const std::string& alg, const Solver& solve, double tol, ShapeClass cls, const std::string& start,
-        const std::vector<Case>& cases, int reps) {
+// One row's pairs: timed in every round, errors and failures counted in the first.
+struct Job {
+    std::string algorithm, shapeClass, start;
+    double tolerance;
+    std::function<double(size_t, bool)> time; // ns per call for pair i; true: count its errors too
+    size_t pairs;
+    std::vector<double> ns;
+    double depthErr = 0, normalErr = 0;
+    int failures = 0;
+    bool depthErrKnown = true, normalErrKnown = true;
+    Row row() const {
+        return {algorithm, shapeClass, start, tolerance, static_cast<int>(pairs), percentile(ns, 0.5), percentile(ns, 0.99),
+                depthErrKnown ? depthErr : NAN, normalErrKnown ? normalErr : NAN, failures};
+    }
+};
+
+void peJob(std::deque<Job>& jobs, const std::string& alg, const Solver* solve, double tol, ShapeClass cls,
+           const std::string& start, const std::vector<Case>* cases, int reps) {
+    jobs.push_back({alg, scenario::name(cls), start, tol, {}, cases->size(), {}});
+    Job* job = &jobs.back();
+    const bool separated = start.rfind("separated", 0) == 0, dem = start.size() > 4 && start.substr(start.size() - 4) == "-dem";
+    job->depthErrKnown = !separated || alg == "newton-raphson";
+    job->normalErrKnown = !separated;
     Ig2Params prm;
     prm.tolerance = tol;
-    std::vector<double> ns(cases.size(), INFINITY);
-    double dErr = 0, nErr = 0;
-    int fails = 0;
-    const bool separated = start.rfind("separated", 0) == 0, dem = start.size() > 4 && start.substr(start.size() - 4) == "-dem";
-    for (int round = 0; round < timingRounds; ++round) {
-        for (size_t i = 0; i < cases.size(); ++i) {
-            const Case& k = cases[i];
-            const Vector3r* w = start == "cold" ? nullptr : dem ? &k.warmDem : &k.warm;
-            ScGeom g;
-            bool touch = false;
-            ns[i] = std::min(ns[i], timeCall([&] {
-                const Config* cp = &k.c;
-                escape(cp);
-                touch = solve(*cp, w, prm, g);
-                escape(&g);
-            }, reps));
-            if (round > 0) continue;
-            const double scale = k.c.scale;
-            bool bad = !g.converged || !std::isfinite(g.penetrationDepth) || !g.normal.allFinite() || touch == separated;
-            if (!separated && touch) {
-                const double e = std::abs(g.penetrationDepth - k.refDepth) / scale;
-                dErr = std::max(dErr, e);
-                if (e > 1e-4) bad = true;
-                if (k.normalDefined) nErr = std::max(nErr, reference::angle(g.normal, k.refNormal));
-            }
-            if (separated && alg == "newton-raphson" && g.converged)
-                dErr = std::max(dErr, std::abs(g.penetrationDepth - k.refDepth) / scale);
-            fails += bad;
+    job->time = [=](size_t i, bool account) {
+        const Case& k = (*cases)[i];
+        const Vector3r* w = start == "cold" ? nullptr : dem ? &k.warmDem : &k.warm;
+        ScGeom g;
+        bool touch = false;
+        const double t = timeCall([&] {
+            const Config* cp = &k.c;
+            escape(cp);
+            touch = (*solve)(*cp, w, prm, g);
+            escape(&g);
+        }, reps);
+        if (!account) return t;
+        const double scale = k.c.scale;
+        bool bad = !g.converged || !std::isfinite(g.penetrationDepth) || !g.normal.allFinite() || touch == separated;
+        if (!separated && touch) {
+            const double e = std::abs(g.penetrationDepth - k.refDepth) / scale;
+            job->depthErr = std::max(job->depthErr, e);
+            if (e > 1e-4) bad = true;
+            if (k.normalDefined) job->normalErr = std::max(job->normalErr, reference::angle(g.normal, k.refNormal));
         }
-    }
-    const bool errKnown = !separated || alg == "newton-raphson";
-    return {alg, scenario::name(cls), start, tol, static_cast<int>(cases.size()), percentile(ns, 0.5),
-            percentile(ns, 0.99), errKnown ? dErr : NAN, separated ? NAN : nErr, fails};
+        if (separated && alg == "newton-raphson" && g.converged)
+            job->depthErr = std::max(job->depthErr, std::abs(g.penetrationDepth - k.refDepth) / scale);
+        job->failures += bad;
+        return t;
+    };
 }
 
 } // namespace
@@ -151,50 +166,45 @@ int main(int argc, char** argv) {
     const Solver nr = [](const Config& c, const Vector3r* w, const Ig2Params& p, ScGeom& g) {
         return contactNewtonRaphson(c.s1, c.p1, c.s2, c.p2, w, p, g);
     };
-    std::vector<Row> rows;
+    std::deque<Job> jobs;
 
-    // Yardstick: sphere pairs overlapping (depth up to 0.5 r) and separated (gap up to 0.1 r), timed
-    // before and after the PE rows; the faster median of the two is kept (the machine's load varies,
-    // and the faster yardstick gives the larger, conservative ratios).
-    const auto sphereRows = [&] {
-        std::vector<Row> sr;
+    // Yardstick: sphere pairs overlapping (depth up to 0.5 r) and separated (gap up to 0.1 r), timed in
+    // the same rounds as the PE rows.
+    struct SP { Vector3r c1, c2; Real r1, r2; };
+    std::vector<SP> spheres[2];
+    {
         std::mt19937_64 rng(1);
-        struct SP { Vector3r c1, c2; Real r1, r2; };
         for (int sep = 0; sep < 2; ++sep) {
-            std::vector<SP> sp;
             for (int i = 0; i < 20000; ++i) {
                 const Real r1 = scenario::logUniform(rng, 0.5, 2), r2 = scenario::logUniform(rng, 0.5, 2);
                 const Real rel = sep ? -scenario::logUniform(rng, 1e-9, 0.1) : scenario::logUniform(rng, 1e-9, 0.5);
                 const Vector3r c1(scenario::uniform(rng, -1, 1), scenario::uniform(rng, -1, 1), scenario::uniform(rng, -1, 1));
-                sp.push_back({c1, c1 + (r1 + r2 - rel * std::min(r1, r2)) * scenario::randomUnit(rng), r1, r2});
+                spheres[sep].push_back({c1, c1 + (r1 + r2 - rel * std::min(r1, r2)) * scenario::randomUnit(rng), r1, r2});
             }
-            std::vector<double> ns(sp.size(), INFINITY);
-            int fails = 0;
-            for (int round = 0; round < timingRounds; ++round)
-                for (size_t i = 0; i < sp.size(); ++i) {
-                    ScGeom g;
-                    bool touch = false;
-                    ns[i] = std::min(ns[i], timeCall([&] {
-                        const SP* p = &sp[i];
-                        escape(p);
-                        touch = sphereSphere(p->c1, p->r1, p->c2, p->r2, g);
-                        escape(&g);
-                    }, 256));
-                    if (round == 0) fails += touch == static_cast<bool>(sep);
-                }
-            sr.push_back({"sphere-sphere", "sphere", sep ? "separated" : "contact", 0, static_cast<int>(sp.size()),
-                          percentile(ns, 0.5), percentile(ns, 0.99), 0, 0, fails});
+            jobs.push_back({"sphere-sphere", "sphere", sep ? "separated" : "contact", 0, {}, spheres[sep].size(), {}});
+            Job* job = &jobs.back();
+            const std::vector<SP>* sp = &spheres[sep];
+            job->time = [job, sp, sep](size_t i, bool account) {
+                ScGeom g;
+                bool touch = false;
+                const double t = timeCall([&] {
+                    const SP* p = &(*sp)[i];
+                    escape(p);
+                    touch = sphereSphere(p->c1, p->r1, p->c2, p->r2, g);
+                    escape(&g);
+                }, 256);
+                if (account) job->failures += touch == static_cast<bool>(sep);
+                return t;
+            };
         }
-        return sr;
-    };
-    for (const auto& r : sphereRows()) rows.push_back(r);
+    }
 
     const double tolerances[] = {1e-6, 1e-9, 1e-12};
     const auto tStart = Clock::now();
+    std::vector<Case> over[scenario::numShapeClasses], sep[scenario::numShapeClasses];
     for (int ci = 0; ci < scenario::numShapeClasses; ++ci) {
         const ShapeClass cls = static_cast<ShapeClass>(ci);
         std::mt19937_64 rng(1000 + ci), rngDem(5000 + ci); // (the dem turns leave the other rows' pairs as they were)
-        std::vector<Case> over, sep;
         for (int i = 0; i < perClass; ++i) {
             Case k{scenario::make(cls, scenario::logUniform(rng, 1e-9, 0.5), rng), {}, {}, 0, {}, true};
             const auto ref = reference::signedDistance(k.c.s1, k.c.p1, k.c.s2, k.c.p2, {k.c.normal}, 3000, 8);
@@ -203,33 +213,35 @@ int main(int argc, char** argv) {
             k.normalDefined = ref.second.g - ref.best.g >= 1e-8 * k.c.scale;
             k.warm = scenario::perturb(ref.best.n.cast<Real>(), scenario::logUniform(rng, 1e-6, 1e-2), rng);
             k.warmDem = scenario::perturb(ref.best.n.cast<Real>(), scenario::demTurn(rngDem), rngDem);
-            over.push_back(k);
+            over[ci].push_back(k);
             Case s{scenario::make(cls, -scenario::logUniform(rng, 1e-9, 1e-1), rng), {}, {}, 0, {}, true};
             s.refDepth = s.c.delta;
             s.refNormal = s.c.normal.cast<reference::LD>();
             s.warm = scenario::perturb(s.c.normal, scenario::logUniform(rng, 1e-6, 1e-2), rng);
             s.warmDem = scenario::perturb(s.c.normal, scenario::demTurn(rngDem), rngDem);
-            sep.push_back(s);
+            sep[ci].push_back(s);
         }
         for (double tol : tolerances) {
             for (const auto& [name, solver] : {std::pair<std::string, const Solver*>{"newton", &newton},
                                                std::pair<std::string, const Solver*>{"newton-raphson", &nr}}) {
-                rows.push_back(run(name, *solver, tol, cls, "warm", over, 16));
-                rows.push_back(run(name, *solver, tol, cls, "cold", over, 8));
-                rows.push_back(run(name, *solver, tol, cls, "separated", sep, 16));
+                peJob(jobs, name, solver, tol, cls, "warm", &over[ci], 16);
+                peJob(jobs, name, solver, tol, cls, "cold", &over[ci], 8);
+                peJob(jobs, name, solver, tol, cls, "separated", &sep[ci], 16);
             }
-            rows.push_back(run("newton", newton, tol, cls, "warm-dem", over, 16));
-            rows.push_back(run("newton", newton, tol, cls, "separated-dem", sep, 16));
+            peJob(jobs, "newton", &newton, tol, cls, "warm-dem", &over[ci], 16);
+            peJob(jobs, "newton", &newton, tol, cls, "separated-dem", &sep[ci], 16);
         }
-        std::fprintf(stderr, "%s done (%.0f s)\n", scenario::name(cls),
+    }
+    std::fprintf(stderr, "pairs and references made (%.0f s)\n", std::chrono::duration<double>(Clock::now() - tStart).count());
+    for (auto& j : jobs) j.ns.assign(j.pairs, INFINITY);
+    for (int round = 0; round < timingRounds; ++round) {
+        for (auto& j : jobs)
+            for (size_t i = 0; i < j.pairs; ++i) j.ns[i] = std::min(j.ns[i], j.time(i, round == 0));
+        std::fprintf(stderr, "timing round %d of %d done (%.0f s)\n", round + 1, timingRounds,
                      std::chrono::duration<double>(Clock::now() - tStart).count());
     }
-
-    {
-        const auto again = sphereRows();
-        for (int k = 0; k < 2; ++k)
-            if (again[k].median < rows[k].median) rows[k] = again[k];
-    }
+    std::vector<Row> rows;
+    for (const auto& j : jobs) rows.push_back(j.row());
 
     // Stress: 1e6 configurations, cold and warm, default tolerance, failures only.
     long stressFail[2] = {0, 0};
