@@ -94,34 +94,36 @@ struct Case {
 
 using Solver = std::function<bool(const Config&, const Vector3r*, const Ig2Params&, ScGeom&)>;
 
-// One row's pairs: timed in every round, errors and failures counted in the first.
+// One row's pairs: timed in every round (ns), errors and failures counted into row in the first.
 struct Job {
-    std::string algorithm, shapeClass, start;
-    double tolerance;
-    std::function<double(size_t, bool)> time; // ns per call for pair i; true: count its errors too
-    size_t pairs;
-    std::vector<double> ns;
-    double depthErr = 0, normalErr = 0;
-    int failures = 0;
+    Row row;                                  // median and p99 filled from ns at the end
     bool depthErrKnown = true, normalErrKnown = true;
-    Row row() const {
-        return {algorithm, shapeClass, start, tolerance, static_cast<int>(pairs), percentile(ns, 0.5), percentile(ns, 0.99),
-                depthErrKnown ? depthErr : NAN, normalErrKnown ? normalErr : NAN, failures};
+    std::function<double(size_t, bool)> time; // ns per call for pair i; true: count its errors too
+    std::vector<double> ns;
+    Row result() const {
+        Row r = row;
+        r.median = percentile(ns, 0.5);
+        r.p99 = percentile(ns, 0.99);
+        if (!depthErrKnown) r.depthErr = NAN;
+        if (!normalErrKnown) r.normalErr = NAN;
+        return r;
     }
 };
 
 void peJob(std::deque<Job>& jobs, const std::string& alg, const Solver* solve, double tol, ShapeClass cls,
            const std::string& start, const std::vector<Case>* cases, int reps) {
-    jobs.push_back({alg, scenario::name(cls), start, tol, {}, cases->size(), {}});
-    Job* job = &jobs.back();
+    Job* job = &jobs.emplace_back();
+    job->row = {alg, scenario::name(cls), start, tol, static_cast<int>(cases->size()), 0, 0, 0, 0, 0};
+    Row* row = &job->row;
     const bool separated = start.rfind("separated", 0) == 0, dem = start.size() > 4 && start.substr(start.size() - 4) == "-dem";
-    job->depthErrKnown = !separated || alg == "newton-raphson";
+    const bool cold = start == "cold", nr = alg == "newton-raphson";
+    job->depthErrKnown = !separated || nr;
     job->normalErrKnown = !separated;
     Ig2Params prm;
     prm.tolerance = tol;
     job->time = [=](size_t i, bool account) {
         const Case& k = (*cases)[i];
-        const Vector3r* w = start == "cold" ? nullptr : dem ? &k.warmDem : &k.warm;
+        const Vector3r* w = cold ? nullptr : dem ? &k.warmDem : &k.warm;
         ScGeom g;
         bool touch = false;
         const double t = timeCall([&] {
@@ -135,13 +137,13 @@ void peJob(std::deque<Job>& jobs, const std::string& alg, const Solver* solve, d
         bool bad = !g.converged || !std::isfinite(g.penetrationDepth) || !g.normal.allFinite() || touch == separated;
         if (!separated && touch) {
             const double e = std::abs(g.penetrationDepth - k.refDepth) / scale;
-            job->depthErr = std::max(job->depthErr, e);
+            row->depthErr = std::max(row->depthErr, e);
             if (e > 1e-4) bad = true;
-            if (k.normalDefined) job->normalErr = std::max(job->normalErr, reference::angle(g.normal, k.refNormal));
+            if (k.normalDefined) row->normalErr = std::max(row->normalErr, reference::angle(g.normal, k.refNormal));
         }
-        if (separated && alg == "newton-raphson" && g.converged)
-            job->depthErr = std::max(job->depthErr, std::abs(g.penetrationDepth - k.refDepth) / scale);
-        job->failures += bad;
+        if (separated && nr && g.converged)
+            row->depthErr = std::max(row->depthErr, std::abs(g.penetrationDepth - k.refDepth) / scale);
+        row->failures += bad;
         return t;
     };
 }
@@ -181,10 +183,11 @@ int main(int argc, char** argv) {
                 const Vector3r c1(scenario::uniform(rng, -1, 1), scenario::uniform(rng, -1, 1), scenario::uniform(rng, -1, 1));
                 spheres[sep].push_back({c1, c1 + (r1 + r2 - rel * std::min(r1, r2)) * scenario::randomUnit(rng), r1, r2});
             }
-            jobs.push_back({"sphere-sphere", "sphere", sep ? "separated" : "contact", 0, {}, spheres[sep].size(), {}});
-            Job* job = &jobs.back();
+            Row* row = &jobs.emplace_back().row;
+            *row = {"sphere-sphere", "sphere", sep ? "separated" : "contact", 0, static_cast<int>(spheres[sep].size()),
+                    0, 0, 0, 0, 0};
             const std::vector<SP>* sp = &spheres[sep];
-            job->time = [job, sp, sep](size_t i, bool account) {
+            jobs.back().time = [row, sp, sep](size_t i, bool account) {
                 ScGeom g;
                 bool touch = false;
                 const double t = timeCall([&] {
@@ -193,7 +196,7 @@ int main(int argc, char** argv) {
                     touch = sphereSphere(p->c1, p->r1, p->c2, p->r2, g);
                     escape(&g);
                 }, 256);
-                if (account) job->failures += touch == static_cast<bool>(sep);
+                if (account) row->failures += touch == static_cast<bool>(sep);
                 return t;
             };
         }
@@ -233,15 +236,15 @@ int main(int argc, char** argv) {
         }
     }
     std::fprintf(stderr, "pairs and references made (%.0f s)\n", std::chrono::duration<double>(Clock::now() - tStart).count());
-    for (auto& j : jobs) j.ns.assign(j.pairs, INFINITY);
+    for (auto& j : jobs) j.ns.assign(j.row.pairs, INFINITY);
     for (int round = 0; round < timingRounds; ++round) {
         for (auto& j : jobs)
-            for (size_t i = 0; i < j.pairs; ++i) j.ns[i] = std::min(j.ns[i], j.time(i, round == 0));
+            for (size_t i = 0; i < j.ns.size(); ++i) j.ns[i] = std::min(j.ns[i], j.time(i, round == 0));
         std::fprintf(stderr, "timing round %d of %d done (%.0f s)\n", round + 1, timingRounds,
                      std::chrono::duration<double>(Clock::now() - tStart).count());
     }
     std::vector<Row> rows;
-    for (const auto& j : jobs) rows.push_back(j.row());
+    for (const auto& j : jobs) rows.push_back(j.result());
 
     // Stress: 1e6 configurations, cold and warm, default tolerance, failures only.
     long stressFail[2] = {0, 0};
