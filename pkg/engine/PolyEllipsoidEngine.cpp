@@ -606,8 +606,7 @@ void PolyEllipsoidEngine::buildIncidence() {
                 for (int i = r.first; i < r.second; ++i) perPair(at, i, pairs_[i]);
             }
         };
-        if (B == 1) run(0, 1, 0);
-        else pool_->forChunks(B, 1, run);
+        forChunks(B, 2, run);  // (B is the pool's size: each thread starts on a block of its own)
     };
     blocks([&](int* at, int, const EngineContact& c) {
         if (!bodies_.isPFacet(c.b1)) ++at[c.b1];
