@@ -10,8 +10,8 @@
 #include "geom/ScGeom.hpp"
 
 #include <array>
-#include <iterator>
 #include <cmath>
+#include <iterator>
 #include <random>
 #include <string>
 
