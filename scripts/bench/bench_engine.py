@@ -3,17 +3,23 @@ next to the same scene made of YADE spheres of equal volume (YADE's own collider
 InteractionLoop), timed in the same run.
 
 Each scene falls from a jittered lattice and settles for 0.16 s of simulated time (unbalanced force
-~1e-3, 5.4 contacts per pebble, 4.8 per sphere), then is timed over 480 steps in 12 chunks of 40;
-each of the engine's chunks runs twice from the same saved state, on 1 and on 2 threads (the same
-steps, as any thread count gives the same bits). Each timing is the fastest chunk's: on a shared
-machine the slower ones measure the other load, not this code. The 2-thread speed-up is also given
-chunk by chunk, on the same steps. A step's time is the sum of its engines' times (O.timingEnabled),
-for both scenes. (A restored engine rebuilds its pair list at its first step, which is not timed, so
-a 40-step chunk has fewer broad-phase rebuilds than 40 steps of a continuous run, which rebuilds
-about once in 35 steps here, together ~5 % of its compiled work on one thread. Shorter chunks would
-leave them out.)
+~1e-3, 5.4 contacts per pebble, 4.8 per sphere) and is saved; then all scenes are timed over 480
+steps in 12 rounds: each round runs one 40-step chunk of every scene (N = 1000, 4000, 16000, spheres
+and pebbles), from where its last chunk left it, the order reversed from round to round. The
+engine's chunk runs twice from the same saved state, on 1 and on 2 threads (the same steps, as any
+thread count gives the same bits). A step's time is the sum of its engines' times
+(O.timingEnabled), for both scenes.
 
-Then the engine at N = 4000 is timed again the same way while another process keeps one core busy
+Two statistics, as the machine is shared and its host's busy spells last seconds:
+- the table: each timing column's fastest chunk (the one least disturbed by other load);
+- round by round: ratios of chunks of the same round (timed within seconds of each other, so under
+  the same conditions), and their median: 2 threads against 1 (the very same steps), pebbles
+  against spheres, N = 16000 against N = 1000.
+(A restored engine rebuilds its pair list at its first step, which is not timed, so a 40-step
+chunk has fewer broad-phase rebuilds than 40 steps of a continuous run, which rebuilds about once
+in 35 steps here, together ~5 % of its compiled work on one thread.)
+
+Then the engine at N = 4000 is timed again in 6 rounds while another process keeps one core busy
 (case polyellipsoids-loaded): its workers must give way, not make a step slower than one thread.
 
 Run: make bench-engine   (or /usr/bin/python3 scripts/bench/bench_engine.py [--n 1000 4000 16000])
@@ -106,55 +112,61 @@ def timed(n, spheres, steps):
         row['compute_us'] = 1e6 * (c1['computeSeconds'] - c0['computeSeconds']) / (steps * n)
         row['rebuilds'] = c1['broadPhaseRebuilds'] - c0['broadPhaseRebuilds']
         assert c1['nonConverged'] == 0
+    row.update(contacts_per_particle=2. * contactsNow(spheres) / n, unbalanced=unbalanced(spheres))
     return row
 
 
 def fastest(n, spheres, threads, chunks):
     """The row of a scene's chunks on `threads` threads: each timing column's least value over the
     chunks (the one least disturbed by whatever else ran on the machine), counts summed, and the
-    packing's state now."""
-    row = dict(chunks[0])
+    packing's state after the last chunk."""
+    row = dict(chunks[-1])
     for k in ('us_per_particle_step', 'bridge_us', 'compute_us'):
         if k in row:
             row[k] = min(c[k] for c in chunks)
     if 'rebuilds' in row:
         row['rebuilds'] = sum(c['rebuilds'] for c in chunks)
-    row.update(case='spheres' if spheres else 'polyellipsoids', threads=threads,
-               contacts_per_particle=2. * contactsNow(spheres) / n, unbalanced=unbalanced(spheres))
+    row.update(case='spheres' if spheres else 'polyellipsoids', threads=threads)
     return row
 
 
-def pairedChunks(n, steps, chunks):
-    """The engine's chunks on 1 and on 2 threads over the very same steps: before each chunk the
-    scene is saved (pe.save), then the chunk runs from that state on each thread count in turn
-    (the order alternating from chunk to chunk). Any thread count gives the same bits, so both do
-    the same work, broad-phase rebuilds included. Returns {threads: [row per chunk]}."""
-    import shutil
-    import tempfile
-    per = max(1, steps // chunks)
-    got = {1: [], 2: []}
-    where = tempfile.mkdtemp(prefix='bench_engine_')
-    try:
-        path = os.path.join(where, 'chunk.yade.gz')
-        for k in range(chunks):
-            pe.save(path)
-            for threads in ((1, 2) if k % 2 == 0 else (2, 1)):
-                # Forget the live engine, so that both runs restore it from the checkpoint and do
-                # the same work (the same broad-phase rebuilds): a scene loaded at the step the live
-                # engine is at would otherwise go on with it.
-                pe.engine._engines.clear()
-                O.load(path)
-                pe.setThreads(threads)
-                O.run(2, True)  # the workers made and warm outside the timing
-                got[threads].append(timed(n, False, per))
-    finally:
-        shutil.rmtree(where, ignore_errors=True)
+def settled(n, spheres, settle, path):
+    """Builds a scene, settles it for `settle` simulated seconds (dense, unbalanced force ~1e-3) and
+    saves it to `path` (the engine's state with it)."""
+    scene(n, spheres)
+    O.run(max(1, int(settle / O.dt)), True)
+    if spheres:
+        O.save(path)
+    else:
+        pe.save(path)
+
+
+def sphereChunk(n, path, steps):
+    """One chunk of the sphere scene saved at `path`, which then holds the state after it."""
+    pe.engine._engines.clear()
+    O.load(path)
+    O.run(2, True)  # the collider's first sort after loading, outside the timing
+    row = timed(n, True, steps)
+    O.save(path)
+    return row
+
+
+def engineChunk(n, path, steps, order):
+    """One chunk of the engine's scene saved at `path`, run from that state on each thread count of
+    `order` in turn; `path` then holds the state after it. Any thread count gives the same bits, so
+    all do the same work, broad-phase rebuilds included. Returns {threads: row}."""
+    got = {}
+    for threads in order:
+        # Forget the live engine, so that every run restores it from the checkpoint and does the
+        # same work (the same broad-phase rebuilds): a scene loaded at the step the live engine is
+        # at would otherwise go on with it.
+        pe.engine._engines.clear()
+        O.load(path)
+        pe.setThreads(threads)
+        O.run(2, True)  # the workers made and warm outside the timing
+        got[threads] = timed(n, False, steps)
+    pe.save(path)
     return got
-
-
-def speedups(got):
-    """Per chunk, the compiled work's time on 1 thread over that on 2 (the same steps)."""
-    return [a['compute_us'] / b['compute_us'] for a, b in zip(got[1], got[2])]
 
 
 def busyCompetitor():
@@ -163,56 +175,89 @@ def busyCompetitor():
     return subprocess.Popen([sys.executable, '-c', 'while True: pass'])
 
 
-def measure(n, spheres, settle, steps, chunks=4, loaded=False):
-    """Rows of one scene: settled for `settle` simulated seconds (dense, unbalanced force ~1e-3),
-    then timed in `chunks` chunks of steps/chunks steps (for the engine: pairedChunks). loaded (the
-    engine only): while another process keeps one core busy, under case polyellipsoids-loaded; the
-    engine's workers must then give way, not make the step slower than on one thread."""
-    scene(n, spheres)
-    O.run(max(1, int(settle / O.dt)), True)
-    if spheres:
-        per = max(1, steps // chunks)
-        return [fastest(n, True, 1, [timed(n, True, per) for _ in range(chunks)])]
+def rounds(scenes, steps, chunks, loaded=False):
+    """Times every scene of `scenes` ({(n, spheres): checkpoint path}) in `chunks` rounds of one
+    chunk each (steps/chunks steps; the engine's on 1 and 2 threads), the scenes' order reversed
+    from one round to the next: a busy spell of the machine (seconds long) then slows one round of
+    every scene, not all of one scene, and the ratios of chunks of the same round compare work
+    done under the same conditions. loaded: while another process keeps one core busy.
+    Returns {(n, spheres): {threads: [row per round]}}."""
+    per = max(1, steps // chunks)
+    got = {key: {1: []} if key[1] else {1: [], 2: []} for key in scenes}
+    keys = sorted(scenes)
     other = busyCompetitor() if loaded else None
     try:
-        got = pairedChunks(n, steps, chunks)
+        for k in range(chunks):
+            for n, spheres in (keys if k % 2 == 0 else keys[::-1]):
+                path = scenes[(n, spheres)]
+                if spheres:
+                    got[(n, spheres)][1].append(sphereChunk(n, path, per))
+                else:
+                    for threads, row in engineChunk(n, path, per, (1, 2) if k % 2 == 0 else (2, 1)).items():
+                        got[(n, spheres)][threads].append(row)
     finally:
         if other:
             other.kill()
             other.wait()
-    rows = [fastest(n, False, threads, got[threads]) for threads in (1, 2)]
-    rows[1]['speedups'] = speedups(got)
-    if loaded:
-        for r in rows:
-            r['case'] = 'polyellipsoids-loaded'
-    return rows
+    return got
+
+
+def median(xs):
+    xs = sorted(xs)
+    return 0.5 * (xs[(len(xs) - 1) // 2] + xs[len(xs) // 2])
+
+
+def ratios(a, b, key):
+    """Round by round, a's `key` over b's."""
+    return [x[key] / y[key] for x, y in zip(a, b)]
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument('--n', type=int, nargs='+', default=[1000, 4000, 16000])
     ap.add_argument('--steps', type=int, default=480, help='timed steps per scene and thread count')
-    ap.add_argument('--chunks', type=int, default=12, help='the timed steps come in this many chunks')
+    ap.add_argument('--chunks', type=int, default=12, help='the timed steps come in this many chunks (rounds)')
     ap.add_argument('--settle', type=float, default=0.16, help='simulated settling time [s]')
     ap.add_argument('--loaded-n', type=int, default=4000,
                     help='also time the engine at this N beside a process that keeps one core busy (0: skip)')
     ap.add_argument('--out', default='build/bench')
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
+    import shutil
+    import tempfile
+    where = tempfile.mkdtemp(prefix='bench_engine_')
+    try:
+        scenes = {}
+        for n in a.n:
+            t0 = time.time()
+            for spheres in (True, False):
+                scenes[(n, spheres)] = os.path.join(where, '%d-%s.yade.gz' % (n, 'spheres' if spheres else 'pe'))
+                settled(n, spheres, a.settle, scenes[(n, spheres)])
+            print('N=%d settled in %.0f s' % (n, time.time() - t0), flush=True)
+        t0 = time.time()
+        got = rounds(scenes, a.steps, a.chunks)
+        print('%d rounds timed in %.0f s' % (a.chunks, time.time() - t0), flush=True)
+        loadedGot = None
+        if a.loaded_n and (a.loaded_n, False) in scenes:
+            loadedGot = rounds({(a.loaded_n, False): scenes[(a.loaded_n, False)]}, a.steps, a.chunks // 2,
+                               loaded=True)[(a.loaded_n, False)]
+    finally:
+        shutil.rmtree(where, ignore_errors=True)
     rows = []
     for n in a.n:
-        t0 = time.time()
-        ref = measure(n, True, a.settle, a.steps, a.chunks)[0]
+        ref = fastest(n, True, 1, got[(n, True)][1])
         ref['ratio_to_spheres'] = 1.0
         rows.append(ref)
-        for r in measure(n, False, a.settle, a.steps, a.chunks):
+        for threads in (1, 2):
+            r = fastest(n, False, threads, got[(n, False)][threads])
             r['ratio_to_spheres'] = r['us_per_particle_step'] / ref['us_per_particle_step']
             rows.append(r)
-        print('N=%d measured in %.0f s' % (n, time.time() - t0), flush=True)
-    if a.loaded_n:
-        ref = [r for r in rows if r['case'] == 'spheres' and r['n'] == a.loaded_n]
-        for r in measure(a.loaded_n, False, a.settle, a.steps, a.chunks, loaded=True):
-            r['ratio_to_spheres'] = r['us_per_particle_step'] / ref[0]['us_per_particle_step'] if ref else float('nan')
+    if loadedGot:
+        ref = [r for r in rows if r['case'] == 'spheres' and r['n'] == a.loaded_n][0]
+        for threads in (1, 2):
+            r = fastest(a.loaded_n, False, threads, loadedGot[threads])
+            r['case'] = 'polyellipsoids-loaded'
+            r['ratio_to_spheres'] = r['us_per_particle_step'] / ref['us_per_particle_step']
             rows.append(r)
     cols = ['case', 'n', 'threads', 'us_per_particle_step', 'contacts_per_particle', 'ratio_to_spheres',
             'bridge_us', 'compute_us', 'unbalanced', 'rebuilds']
@@ -229,20 +274,25 @@ def main():
             r['case'], r['n'], r['threads'], r['us_per_particle_step'], r['contacts_per_particle'],
             r['ratio_to_spheres'], '%.3f' % r['bridge_us'] if 'bridge_us' in r else '-',
             '%.3f' % r['compute_us'] if 'compute_us' in r else '-', r['unbalanced'], r.get('rebuilds', '-')))
-    for case in ('polyellipsoids', 'polyellipsoids-loaded'):
-        pes = [r for r in rows if r['case'] == case]
-        for n in sorted(set(r['n'] for r in pes)):
-            one = [r for r in pes if r['n'] == n and r['threads'] == 1][0]
-            two = [r for r in pes if r['n'] == n and r['threads'] == 2][0]
-            sp = sorted(two['speedups'])
-            print('%s N=%d: compiled work 2 threads vs 1: %.2fx faster (fastest chunks); on the same steps, '
-                  'chunk by chunk: %s, median %.2fx%s' % (
-                      case, n, one['compute_us'] / two['compute_us'], ' '.join('%.2f' % x for x in two['speedups']),
-                      0.5 * (sp[(len(sp) - 1) // 2] + sp[len(sp) // 2]),
-                      ' (one core taken by another process)' if case.endswith('loaded') else ''))
-    pes = [r for r in rows if r['case'] == 'polyellipsoids']
-    one = {r['n']: r['us_per_particle_step'] for r in pes if r['threads'] == 1}
-    print('cost per particle-step at N=%d vs N=%d (1 thread): %+.0f%%' % (max(a.n), min(a.n), 100 * (one[max(a.n)] / one[min(a.n)] - 1)))
+    # Same-round ratios (the rounds above): each compares chunks timed within seconds of each other.
+    print('\nRound by round (%d rounds; chunk by chunk on the same steps for the thread counts):' % a.chunks)
+    lo, hi = min(a.n), max(a.n)
+    for n in a.n:
+        pe1, pe2, sph = got[(n, False)][1], got[(n, False)][2], got[(n, True)][1]
+        sp = ratios(pe1, pe2, 'compute_us')
+        rs = ratios(pe1, sph, 'us_per_particle_step')
+        print('N=%d: compiled work 2 threads vs 1: median %.2fx (%s); ratio to spheres (1 thread): median %.2f; '
+              'exchange with YADE (1 thread): median %.3f us' % (
+                  n, median(sp), ' '.join('%.2f' % x for x in sp), median(rs), median(c['bridge_us'] for c in pe1)))
+    if loadedGot:
+        sp = ratios(loadedGot[1], loadedGot[2], 'compute_us')
+        print('N=%d, one core taken by another process: 2 threads vs 1: median %.2fx (%s)' % (
+            a.loaded_n, median(sp), ' '.join('%.2f' % x for x in sp)))
+    if hi != lo:
+        sc = ratios(got[(hi, False)][1], got[(lo, False)][1], 'us_per_particle_step')
+        one = {r['n']: r['us_per_particle_step'] for r in rows if r['case'] == 'polyellipsoids' and r['threads'] == 1}
+        print('cost per particle-step at N=%d vs N=%d (1 thread): %+.0f%% (fastest chunks), median of same-round '
+              'ratios %+.0f%%' % (hi, lo, 100 * (one[hi] / one[lo] - 1), 100 * (median(sc) - 1)))
     try:
         import matplotlib
         matplotlib.use('Agg')
