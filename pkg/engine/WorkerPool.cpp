@@ -48,6 +48,7 @@ void WorkerPool::dispatch(Call call, void* f) {
         return;
     }
     const auto t0 = WallClock::now();
+    rest_.store(false);
     open_.store(true);
     // Sequentially consistent throughout: a worker that counted itself a sleeper before this
     // increment is woken below; one that counts itself later sees the new generation first.
@@ -64,13 +65,17 @@ void WorkerPool::dispatch(Call call, void* f) {
     while (inside_.load() > 0) sched_yield();
     // A worker the machine took off its core in the middle of a chunk holds the caller until it
     // is back (a time slice). When that cost more than half the caller's own work, the next jobs
-    // run on the caller alone, for twice as many jobs each time it happens again in a row.
+    // run on the caller alone, for twice as many jobs each time it happens again before 64 jobs
+    // went well, and the workers sleep until then.
     const double own = seconds(t0, t1), waited = seconds(t1, WallClock::now());
     if (waited > 0.5 * own && waited > 20e-6) {
         skip_ = backoff_;
         backoff_ = std::min(2 * backoff_, 256);
-    } else {
-        backoff_ = 1;
+        calm_ = 0;
+        rest_.store(true);
+    } else if (++calm_ >= 64) {
+        backoff_ = std::max(1, backoff_ / 2);
+        calm_ = 0;
     }
 }
 
@@ -84,7 +89,7 @@ void WorkerPool::work(int t) {
             if (g != seen || stop_.load()) break;
             // Yield, not a bare spin: on a loaded machine the core goes to whoever can use it.
             sched_yield();
-            if (seconds(idleSince, WallClock::now()) > spinSeconds_) {
+            if (rest_.load() || seconds(idleSince, WallClock::now()) > spinSeconds_) {
                 std::unique_lock<std::mutex> lock(mutex_);
                 sleepers_.fetch_add(1);
                 wake_.wait(lock, [&] { return generation_.load() != seen || stop_.load(); });

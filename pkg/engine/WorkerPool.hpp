@@ -14,7 +14,11 @@
 // dependency: the calling thread takes chunks of the range until none is left, a worker joins in
 // when it gets a core, and the caller waits only for chunks a worker has already begun. When such
 // a wait costs more than half the job (a loaded machine took the worker's core), the next jobs run
-// on the caller alone: 1, 2, 4 ... up to 256 jobs, doubling while it keeps happening.
+// on the caller alone, and the workers sleep meanwhile (a polling worker would share the caller's
+// core: three runnable threads on two cores): 1, 2, 4 ... up to 256 jobs, doubling at each costly
+// wait and halving after 64 shared jobs without one. (Going back to 1 after any good job, the pool
+// retried so often on a loaded 2-core machine that 2 threads ran at 0.67-0.86x one thread; with
+// the memory and the sleep, at 0.95-0.97x, and unchanged on an idle machine.)
 //
 // forChunks(n, chunk, f) covers [0, n) with calls f(lo, hi, t), t the thread (0 = the caller):
 // each thread starts on its own contiguous block (so on an idle machine thread t gets block t, in
@@ -85,11 +89,13 @@ class WorkerPool {
     int chunk_ = 1;
     int skip_ = 0;     // jobs still to run on the caller alone
     int backoff_ = 1;  // how many the next costly wait for a worker makes it
+    int calm_ = 0;     // jobs shared without a costly wait since the last one (or the last halving)
     std::atomic<unsigned long> generation_{0};  // one more per job; workers look at a job when it changes
     std::atomic<bool> open_{false};             // the current job still takes workers in
     std::atomic<int> inside_{0};                // workers in the current job (or checking whether to enter)
     std::atomic<int> sleepers_{0};              // workers asleep on wake_ (or about to be)
     std::atomic<bool> stop_{false};
+    std::atomic<bool> rest_{false};             // the caller runs the next jobs alone: sleep, do not poll
     std::mutex mutex_;
     std::condition_variable wake_;
 };

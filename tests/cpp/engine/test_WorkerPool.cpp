@@ -101,7 +101,9 @@ TEST(WorkerPool, ChunksCoverEveryItemOnceAndAFastThreadTakesASlowOnesShare) {
         });
         for (int i = 0; i < n; ++i) ASSERT_EQ(seen[i], 1) << "item " << i << " of " << n;
         EXPECT_EQ(byThread[0] + byThread[1], n);
-        if (n >= 1000) EXPECT_LE(byThread[1], 64) << n << " items: the held-up thread should have done one chunk";
+        if (n >= 1000) {
+            EXPECT_LE(byThread[1], 64) << n << " items: the held-up thread should have done one chunk";
+        }
     }
 }
 
@@ -134,4 +136,35 @@ TEST(WorkerPool, AfterALongWaitForAWorkerTheCallerGoesOnAlone) {
         else ++later;
     });
     EXPECT_GT(later, 0) << "the worker is asked again";
+}
+
+TEST(WorkerPool, ALongWaitSoonAfterAnotherDoublesTheCallersTurnAlone) {
+    // A held-up worker, one shared job that goes well, and the worker held up again: the second
+    // costly wait came within 64 jobs of the first, so the caller now goes on alone for two jobs,
+    // not one (a loaded machine keeps taking the worker's core; retrying after every good job
+    // made 2 threads slower than one there).
+    WorkerPool pool(2);
+    const auto heldUp = [&] {
+        std::atomic<bool> holdUp{true};
+        pool.forChunks(100, 1, [&](int, int, int t) {
+            if (t == 0) std::this_thread::sleep_for(std::chrono::microseconds(100));  // the worker gets in
+            else if (holdUp.exchange(false)) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        });
+        return !holdUp.load();
+    };
+    const auto workerShare = [&] {
+        std::atomic<long> byWorker{0};
+        pool.forChunks(200, 1, [&](int, int, int t) {
+            if (t == 0) std::this_thread::sleep_for(std::chrono::microseconds(100));
+            else ++byWorker;
+        });
+        return byWorker.load();
+    };
+    ASSERT_TRUE(heldUp()) << "the worker never took part";
+    EXPECT_EQ(workerShare(), 0) << "the job after a long wait runs on the caller alone";
+    ASSERT_GT(workerShare(), 0) << "the worker is asked again after one job alone";
+    ASSERT_TRUE(heldUp()) << "the worker never took part";
+    EXPECT_EQ(workerShare(), 0) << "first of two jobs alone";
+    EXPECT_EQ(workerShare(), 0) << "second of two jobs alone";
+    EXPECT_GT(workerShare(), 0) << "the worker is asked again, woken from its rest";
 }
