@@ -162,6 +162,17 @@ inline int octantKey(const lanes::D2* v) {
     const lanes::D2 zero = lanes::splat(0);
     return octantKey(v[0] > zero, v[1] > zero, v[2] > zero);
 }
+// The octant-key bits of the axes whose + and - semi-axes differ: only a flip of one of those
+// changes the octant's semi-axes (none of an ellipsoid's does). Formed where keys differ, which is
+// rare, rather than with every problem.
+inline int asymmetricAxes(const OverlapProblem& p) {
+    return octantKey(p.Ap[0] != p.Am[0], p.Ap[1] != p.Am[1], p.Ap[2] != p.Am[2]);
+}
+// Whether two octant keys select the same semi-axes.
+inline bool sameOctantAxes(const OverlapProblem& p, int key1, int key2) {
+    const int flip = key1 ^ key2;
+    return flip == 0 || (flip & asymmetricAxes(p)) == 0;
+}
 // Same rule as PolyEllipsoid::octantAxes: > 0 picks the + semi-axis, anything else the - one. Masks,
 // not branches: the signs are random from pair to pair and mispredictions cost more than the rest of
 // an evaluation.

@@ -47,7 +47,7 @@ bool finishLinearly(const OverlapProblem& p, const OverlapPoint& at, const Tange
         dz[k] = Z0 * tm.a1[k] + Z1 * tm.a2[k]; // w (R1^T dn, -R2^T dn)
         nu[k] = W * at.u[k] + dz[k];            // w (u + du): the same signs
     }
-    if (detail::octantKey(nu) != at.octs) return false;
+    if (!detail::sameOctantAxes(p, detail::octantKey(nu), at.octs)) return false;
     const Real iw = 1 / w;
     const Real il = 1 / std::sqrt(w * w + zn2); // 1/(w |n + x|)
     const D2 sd = Z0 * tm.p1 + Z1 * tm.p2;      // w s . du per lane
@@ -160,7 +160,7 @@ OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const OverlapPoi
                 // (det n - adj g is the step scaled by det > 0: no division before the evaluation.)
                 retract(p, *cur, tm, det, -a0, -a1, *trial);
                 ++r.evaluations;
-                const bool sameOctants = trial->octs == cur->octs;
+                const bool sameOctants = detail::sameOctantAxes(p, trial->octs, cur->octs);
                 accept();
                 if (cur->g < 0 && prm.stopWhenSeparated) {
                     r.status = OverlapStatus::Separated;

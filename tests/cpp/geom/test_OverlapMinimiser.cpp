@@ -69,5 +69,38 @@ TEST(OverlapMinimiser, LastStepOnTheModelMatchesAnEvaluation) {
     }
 }
 
+// Ellipsoids whose contact normal lies in a principal plane of body 1 (its frame's z = 0), warm
+// started 1e-5 rad off: about half the steps cross that plane, which changes no semi-axis of an
+// ellipsoid, so they too end on the model (two models, two evaluations) and as exactly as an
+// evaluation says. (Counted as crossings, 208 of these 400 needed another model and evaluation.)
+TEST(OverlapMinimiser, AnEllipsoidsPrincipalPlanesDoNotStopTheLastStepOnTheModel) {
+    std::mt19937_64 rng(79);
+    int two = 0;
+    const int n = 400;
+    for (int i = 0; i < n; ++i) {
+        const PolyEllipsoid s1 = scenario::randomShape(ShapeClass::Ellipsoid, rng);
+        const PolyEllipsoid s2 = scenario::randomShape(ShapeClass::Ellipsoid, rng);
+        const Eigen::Quaterniond q1 = scenario::randomRotation(rng), q2 = scenario::randomRotation(rng);
+        const Real phi = scenario::uniform(rng, 0, 6.283185307179586);
+        const Vector3r normal = q1 * Vector3r(std::cos(phi), std::sin(phi), 0);
+        const Config c = scenario::assemble(s1, s2, Vector3r::Zero(), q1, q2, normal,
+                                            scenario::logUniform(rng, 1e-9, 1e-2) * std::min(s1.minSemiAxis(), s2.minSemiAxis()));
+        OverlapProblem pb;
+        pb.set(c.s1, c.s2, c.p1.ori, c.p2.ori, c.p2.centre - c.p1.centre);
+        ASSERT_EQ(detail::asymmetricAxes(pb), 0);
+        const OverlapMinimiserResult r =
+            minimiseOverlap(pb, scenario::perturb(c.normal, 1e-5, rng), OverlapMinimiserParams{1e-12 * c.scale, 50, true});
+        ASSERT_EQ(r.status, OverlapStatus::Overlap) << "#" << i;
+        two += r.iterations == 2 && r.evaluations == 2;
+        OverlapPoint pt;
+        evaluateOverlap(pb, r.n, pt);
+        EXPECT_NEAR(pt.g, r.g, 1e-12 * c.scale) << "#" << i;
+        EXPECT_LE((r.n - c.normal).norm(), 1e-9) << "#" << i;
+    }
+    std::printf("  ellipsoids, normal in a principal plane, warm 1e-5 rad: %d of %d in two models and two evaluations\n",
+                two, n);
+    EXPECT_GE(two, 0.97 * n);
+}
+
 } // namespace
 } // namespace pe
