@@ -1,10 +1,14 @@
 """Settled 200-sphere deposition: our engine (poly-ellipsoids with six equal semi-axes) against
-YADE's native sphere run, and YADE against itself with the first sphere moved by 1e-12 of its
-radius, which measures how far two runs of this chaotic process drift apart anyway.
+YADE's native sphere run, as ensembles: each side runs the same deposition `--runs` times, with the
+first sphere moved by 0, 1e-12, 2e-12 ... of its radius. The process is chaotic: YADE against itself,
+moved by 1e-12 r, ends a few per cent apart in porosity, so one run of each side cannot be compared
+to 1 %; the ensembles' means can.
 
-Run: make stress   (or /usr/bin/python3 scripts/checks/sphereDeposition.py); prints a table, exits 1
-when our run differs from YADE's by more than the native spread plus 1 %.
+Run: make stress   (or /usr/bin/python3 scripts/checks/sphereDeposition.py [--runs 6]); prints each
+run and both means, exits 1 when a mean (porosity or mean coordination number) differs from YADE's
+by more than 1 % beyond twice the standard error of the difference.
 """
+import argparse
 import math
 import os
 import random
@@ -66,20 +70,32 @@ def run(usePE, nudge=0.):
     return porosity, z
 
 
+def stats(xs):
+    """Mean and standard error of the mean."""
+    xs = np.asarray(xs, dtype=float)
+    return xs.mean(), xs.std(ddof=1) / math.sqrt(len(xs)) if len(xs) > 1 else float('nan')
+
+
 def main():
-    native = run(False)
-    nudged = run(False, 1e-12)
-    ours = run(True)
-    print('%-28s %10s %12s' % ('run', 'porosity', 'coordination'))
-    for name, (p, z) in (('YADE spheres', native), ('YADE spheres, nudged 1e-12 r', nudged), ('poly-ellipsoid engine', ours)):
-        print('%-28s %10.4f %12.3f' % (name, p, z))
-    spreadP = abs(nudged[0] - native[0]) / native[0]
-    spreadZ = abs(nudged[1] - native[1]) / native[1]
-    dP = abs(ours[0] - native[0]) / native[0]
-    dZ = abs(ours[1] - native[1]) / native[1]
-    print('relative difference to YADE: porosity %.2f %% (native spread %.2f %%), coordination %.2f %% (native spread %.2f %%)'
-          % (100 * dP, 100 * spreadP, 100 * dZ, 100 * spreadZ))
-    sys.exit(0 if dP <= spreadP + 0.01 and dZ <= spreadZ + 0.01 else 1)
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument('--runs', type=int, default=6, help='runs per side (nudges 0, 1e-12, ... r)')
+    a = ap.parse_args()
+    nudges = [k * 1e-12 for k in range(max(2, a.runs))]
+    native = [run(False, nu) for nu in nudges]
+    ours = [run(True, nu) for nu in nudges]
+    print('%-24s %10s %12s %10s %12s' % ('first sphere moved by', 'YADE: por.', 'coordination', 'ours: por.', 'coordination'))
+    for nu, (p0, z0), (p1, z1) in zip(nudges, native, ours):
+        print('%-24s %10.4f %12.3f %10.4f %12.3f' % ('%g r' % nu, p0, z0, p1, z1))
+    ok = True
+    for k, name in ((0, 'porosity'), (1, 'coordination')):
+        m0, e0 = stats([r[k] for r in native])
+        m1, e1 = stats([r[k] for r in ours])
+        d, e = (m1 - m0) / m0, math.sqrt(e0 * e0 + e1 * e1) / m0
+        good = abs(d) <= 0.01 + 2 * e
+        ok = ok and good
+        print('%-12s YADE %.4f +- %.4f, ours %.4f +- %.4f (standard errors): difference %+.2f %% +- %.2f %%  %s'
+              % (name, m0, e0, m1, e1, 100 * d, 100 * e, 'ok' if good else 'MORE THAN 1 %'))
+    sys.exit(0 if ok else 1)
 
 
 if __name__ == '__main__':
