@@ -10,11 +10,12 @@
 // in both particles' octants (the Hessian jumps across a principal plane whose two semi-axes differ,
 // so a step crossing one is not trusted to be the last; the planes of an axis with equal semi-axes,
 // as all of an ellipsoid's, do not count); steps below 1e-3 of the bound end it whatever the
-// octants, so a minimum lying exactly on a principal plane cannot make it oscillate. Steps whose predicted decrease is below
-// g's rounding are taken without a line search (the gradient still resolves them). The last step is
-// taken on the model rather than by a new evaluation (g to third order in the step, the support points
-// to second, the normal exactly: all far inside the tolerance at that step length) unless it crosses
-// such a principal plane, where the model does not hold and a real evaluation decides.
+// octants, so a minimum lying exactly on a principal plane cannot make it oscillate. Steps whose
+// predicted decrease is below g's rounding are taken without a line search (the gradient still
+// resolves them). The last step is taken on the model rather than by a new evaluation (g to third
+// order in the step, the support points to second, the normal exactly: all far inside the tolerance
+// at that step length) unless it crosses such a principal plane, where the model does not hold and a
+// real evaluation decides.
 // Failure modes: converges to a *local* minimum (callers choose the start: a warm normal, or the best of
 // several candidates); reports NotConverged after maxIterations or when the line search stalls.
 #include "geom/OverlapFunction.hpp"

@@ -83,13 +83,15 @@ TEST(OverlapMinimiser, AnEllipsoidsPrincipalPlanesDoNotStopTheLastStepOnTheModel
         const Eigen::Quaterniond q1 = scenario::randomRotation(rng), q2 = scenario::randomRotation(rng);
         const Real phi = scenario::uniform(rng, 0, 6.283185307179586);
         const Vector3r normal = q1 * Vector3r(std::cos(phi), std::sin(phi), 0);
-        const Config c = scenario::assemble(s1, s2, Vector3r::Zero(), q1, q2, normal,
-                                            scenario::logUniform(rng, 1e-9, 1e-2) * std::min(s1.minSemiAxis(), s2.minSemiAxis()));
+        const Real scale = std::min(s1.minSemiAxis(), s2.minSemiAxis());
+        const Real depth = scenario::logUniform(rng, 1e-9, 1e-2) * scale;
+        const Config c = scenario::assemble(s1, s2, Vector3r::Zero(), q1, q2, normal, depth);
         OverlapProblem pb;
         pb.set(c.s1, c.s2, c.p1.ori, c.p2.ori, c.p2.centre - c.p1.centre);
         ASSERT_EQ(detail::asymmetricAxes(pb), 0);
-        const OverlapMinimiserResult r =
-            minimiseOverlap(pb, scenario::perturb(c.normal, 1e-5, rng), OverlapMinimiserParams{1e-12 * c.scale, 50, true});
+        const Vector3r warm = scenario::perturb(c.normal, 1e-5, rng);
+        const OverlapMinimiserParams prm{1e-12 * c.scale, 50, true};
+        const OverlapMinimiserResult r = minimiseOverlap(pb, warm, prm);
         ASSERT_EQ(r.status, OverlapStatus::Overlap) << "#" << i;
         two += r.iterations == 2 && r.evaluations == 2;
         OverlapPoint pt;
@@ -97,8 +99,8 @@ TEST(OverlapMinimiser, AnEllipsoidsPrincipalPlanesDoNotStopTheLastStepOnTheModel
         EXPECT_NEAR(pt.g, r.g, 1e-12 * c.scale) << "#" << i;
         EXPECT_LE((r.n - c.normal).norm(), 1e-9) << "#" << i;
     }
-    std::printf("  ellipsoids, normal in a principal plane, warm 1e-5 rad: %d of %d in two models and two evaluations\n",
-                two, n);
+    std::printf("  ellipsoids, normal in a principal plane, warm 1e-5 rad: %d of %d in two models and two "
+                "evaluations\n", two, n);
     EXPECT_GE(two, 0.97 * n);
 }
 
