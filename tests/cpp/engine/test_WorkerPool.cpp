@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <numeric>
 #include <stdexcept>
@@ -117,25 +118,35 @@ TEST(WorkerPool, KnowsWhenItWasMadeInAnotherProcess) {
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the forked child took the pool for its own";
 }
 
+namespace {
+// A job in which the worker, once in, is held up 50 ms inside its first chunk (the caller is slow
+// enough that the worker gets in): the caller waits for it. True when the worker took part.
+bool jobWithAHeldUpWorker(WorkerPool& pool) {
+    std::atomic<bool> holdUp{true};
+    pool.forChunks(100, 1, [&](int, int, int t) {
+        if (t == 0) std::this_thread::sleep_for(std::chrono::microseconds(100));
+        else if (holdUp.exchange(false)) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    });
+    return !holdUp.load();
+}
+// A job slow on the caller (200 chunks of 100 us): the items the worker did, 0 if it was not asked.
+long workerShare(WorkerPool& pool) {
+    std::atomic<long> byWorker{0};
+    pool.forChunks(200, 1, [&](int, int, int t) {
+        if (t == 0) std::this_thread::sleep_for(std::chrono::microseconds(100));
+        else ++byWorker;
+    });
+    return byWorker.load();
+}
+} // namespace
+
 TEST(WorkerPool, AfterALongWaitForAWorkerTheCallerGoesOnAlone) {
     // The worker is held up 50 ms inside a chunk: the caller waits, and then runs the next job
     // alone instead of waiting again; with no more waits, the worker is back in the one after.
     WorkerPool pool(2);
-    std::atomic<bool> holdUp{true};
-    long byWorker = 0;
-    pool.forChunks(100, 1, [&](int, int, int t) {
-        if (t == 0) std::this_thread::sleep_for(std::chrono::microseconds(100));  // the worker gets in
-        else if (holdUp.exchange(false)) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    });
-    ASSERT_FALSE(holdUp.load()) << "the worker never took part";
-    pool.forChunks(100, 1, [&](int, int, int t) { byWorker += t; });
-    EXPECT_EQ(byWorker, 0) << "the job after a long wait runs on the caller alone";
-    long later = 0;
-    pool.forChunks(200, 1, [&](int, int, int t) {
-        if (t == 0) std::this_thread::sleep_for(std::chrono::microseconds(100));
-        else ++later;
-    });
-    EXPECT_GT(later, 0) << "the worker is asked again";
+    ASSERT_TRUE(jobWithAHeldUpWorker(pool)) << "the worker never took part";
+    EXPECT_EQ(workerShare(pool), 0) << "the job after a long wait runs on the caller alone";
+    EXPECT_GT(workerShare(pool), 0) << "the worker is asked again";
 }
 
 TEST(WorkerPool, ALongWaitSoonAfterAnotherDoublesTheCallersTurnAlone) {
@@ -144,27 +155,11 @@ TEST(WorkerPool, ALongWaitSoonAfterAnotherDoublesTheCallersTurnAlone) {
     // not one (a loaded machine keeps taking the worker's core; retrying after every good job
     // made 2 threads slower than one there).
     WorkerPool pool(2);
-    const auto heldUp = [&] {
-        std::atomic<bool> holdUp{true};
-        pool.forChunks(100, 1, [&](int, int, int t) {
-            if (t == 0) std::this_thread::sleep_for(std::chrono::microseconds(100));  // the worker gets in
-            else if (holdUp.exchange(false)) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-        });
-        return !holdUp.load();
-    };
-    const auto workerShare = [&] {
-        std::atomic<long> byWorker{0};
-        pool.forChunks(200, 1, [&](int, int, int t) {
-            if (t == 0) std::this_thread::sleep_for(std::chrono::microseconds(100));
-            else ++byWorker;
-        });
-        return byWorker.load();
-    };
-    ASSERT_TRUE(heldUp()) << "the worker never took part";
-    EXPECT_EQ(workerShare(), 0) << "the job after a long wait runs on the caller alone";
-    ASSERT_GT(workerShare(), 0) << "the worker is asked again after one job alone";
-    ASSERT_TRUE(heldUp()) << "the worker never took part";
-    EXPECT_EQ(workerShare(), 0) << "first of two jobs alone";
-    EXPECT_EQ(workerShare(), 0) << "second of two jobs alone";
-    EXPECT_GT(workerShare(), 0) << "the worker is asked again, woken from its rest";
+    ASSERT_TRUE(jobWithAHeldUpWorker(pool)) << "the worker never took part";
+    EXPECT_EQ(workerShare(pool), 0) << "the job after a long wait runs on the caller alone";
+    ASSERT_GT(workerShare(pool), 0) << "the worker is asked again after one job alone";
+    ASSERT_TRUE(jobWithAHeldUpWorker(pool)) << "the worker never took part";
+    EXPECT_EQ(workerShare(pool), 0) << "first of two jobs alone";
+    EXPECT_EQ(workerShare(pool), 0) << "second of two jobs alone";
+    EXPECT_GT(workerShare(pool), 0) << "the worker is asked again, woken from its rest";
 }
