@@ -116,7 +116,7 @@ def timed(n, spheres, steps):
     return row
 
 
-def fastest(n, spheres, threads, chunks):
+def fastest(spheres, threads, chunks):
     """The row of a scene's chunks on `threads` threads: each timing column's least value over the
     chunks (the one least disturbed by whatever else ran on the machine), counts summed, and the
     packing's state after the last chunk."""
@@ -245,17 +245,17 @@ def main():
         shutil.rmtree(where, ignore_errors=True)
     rows = []
     for n in a.n:
-        ref = fastest(n, True, 1, got[(n, True)][1])
+        ref = fastest(True, 1, got[(n, True)][1])
         ref['ratio_to_spheres'] = 1.0
         rows.append(ref)
         for threads in (1, 2):
-            r = fastest(n, False, threads, got[(n, False)][threads])
+            r = fastest(False, threads, got[(n, False)][threads])
             r['ratio_to_spheres'] = r['us_per_particle_step'] / ref['us_per_particle_step']
             rows.append(r)
     if loadedGot:
         ref = [r for r in rows if r['case'] == 'spheres' and r['n'] == a.loaded_n][0]
         for threads in (1, 2):
-            r = fastest(a.loaded_n, False, threads, loadedGot[threads])
+            r = fastest(False, threads, loadedGot[threads])
             r['case'] = 'polyellipsoids-loaded'
             r['ratio_to_spheres'] = r['us_per_particle_step'] / ref['us_per_particle_step']
             rows.append(r)
