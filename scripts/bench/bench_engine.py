@@ -239,7 +239,7 @@ def main():
         print('%d rounds timed in %.0f s' % (a.chunks, time.time() - t0), flush=True)
         loadedGot = None
         if a.loaded_n and (a.loaded_n, False) in scenes:
-            loadedGot = rounds({(a.loaded_n, False): scenes[(a.loaded_n, False)]}, a.steps, a.chunks // 2,
+            loadedGot = rounds({(a.loaded_n, False): scenes[(a.loaded_n, False)]}, a.steps, max(1, a.chunks // 2),
                                loaded=True)[(a.loaded_n, False)]
     finally:
         shutil.rmtree(where, ignore_errors=True)
