@@ -71,9 +71,9 @@ def run(usePE, nudge=0.):
 
 
 def stats(xs):
-    """Mean and standard error of the mean."""
+    """Mean and standard error of the mean (two values or more)."""
     xs = np.asarray(xs, dtype=float)
-    return xs.mean(), xs.std(ddof=1) / math.sqrt(len(xs)) if len(xs) > 1 else float('nan')
+    return xs.mean(), xs.std(ddof=1) / math.sqrt(len(xs))
 
 
 def main():
