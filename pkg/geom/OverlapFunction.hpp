@@ -173,6 +173,24 @@ inline bool sameOctantAxes(const OverlapProblem& p, int key1, int key2) {
     const int flip = key1 ^ key2;
     return flip == 0 || (flip & asymmetricAxes(p)) == 0;
 }
+// Whether a step that lands at directions nu (both lanes' frame directions, scaled by w > 0) from a
+// point with octant key `from` lands past a principal plane whose semi-axes differ by more than the
+// model allows. Past such a plane (axis k, lane l) by delta = |nu_kl|/w, the model's support point,
+// and with it g's gradient, is off by dD delta/h (dD the difference of the squared semi-axes, h the
+// lane's support function); the landing direction is then off by that over the Hessian's least
+// eigenvalue lMin. True when that exceeds `angle` [rad] for some plane crossed. Formed without a
+// division: |nu_kl| dD lMinDen <= angle lMinNum h_l w, with lMin >= lMinNum/lMinDen.
+inline bool landsPastPlane(const OverlapProblem& p, const lanes::D2* nu, int key, int from, Real w, lanes::D2 h,
+                           Real angle, Real lMinNum, Real lMinDen) {
+    const int flip = (key ^ from) & asymmetricAxes(p);
+    for (int b = 0; b < 6; ++b) {
+        if (!(flip >> b & 1)) continue;
+        const int k = b >> 1, l = b & 1;
+        const Real dD = std::abs(p.Ap[k][l] - p.Am[k][l]);
+        if (!(std::abs(nu[k][l]) * dD * lMinDen <= angle * lMinNum * h[l] * w)) return true;
+    }
+    return false;
+}
 // Same rule as PolyEllipsoid::octantAxes: > 0 picks the + semi-axis, anything else the - one. Masks,
 // not branches: the signs are random from pair to pair and mispredictions cost more than the rest of
 // an evaluation.

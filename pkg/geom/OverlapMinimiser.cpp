@@ -34,12 +34,14 @@ void retract(const OverlapProblem& p, const OverlapPoint& at, const TangentModel
 // order in the step (g + gt.x/2 for a Newton step) and the support points to second order
 // (ds = (D^2 - s s^T)/h du), with the normal exact. It saves the evaluation that would otherwise
 // end every solve, and is refused (false) when the step crosses a principal plane of either
-// particle, where the model's Hessian does not hold.
+// particle beyond what the model's Hessian covers (detail::landsPastPlane; a minimum lying on such a
+// plane, as at a flat face's pole, is landed on to within the step's own error, and that is taken).
 // The step comes as y = z/w with w > 0 (z = -adj(H) g, w = det H for Newton's): everything but one
 // factor is formed from z, so that the division by w runs beside the rest instead of before it (this
 // is the end of every solve, and the contact point waits for it).
+// angle, lMinNum, lMinDen: as detail::landsPastPlane.
 bool finishLinearly(const OverlapProblem& p, const OverlapPoint& at, const TangentModel& tm, Real z0, Real z1,
-                    Real w, Real zn2, OverlapMinimiserResult& r) {
+                    Real w, Real zn2, Real angle, Real lMinNum, Real lMinDen, OverlapMinimiserResult& r) {
     using lanes::D2;
     const D2 Z0 = lanes::splat(z0), Z1 = lanes::splat(z1), W = lanes::splat(w);
     D2 dz[3], nu[3];
@@ -47,7 +49,8 @@ bool finishLinearly(const OverlapProblem& p, const OverlapPoint& at, const Tange
         dz[k] = Z0 * tm.a1[k] + Z1 * tm.a2[k]; // w (R1^T dn, -R2^T dn)
         nu[k] = W * at.u[k] + dz[k];            // w (u + du): the same signs
     }
-    if (!detail::sameOctantAxes(p, detail::octantKey(nu), at.octs)) return false;
+    const int key = detail::octantKey(nu);
+    if (key != at.octs && detail::landsPastPlane(p, nu, key, at.octs, w, at.h, angle, lMinNum, lMinDen)) return false;
     const Real iw = 1 / w;
     const Real il = 1 / std::sqrt(w * w + zn2); // 1/(w |n + x|)
     const D2 sd = Z0 * tm.p1 + Z1 * tm.p2;      // w s . du per lane
@@ -150,7 +153,8 @@ OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const OverlapPoi
                 return lMax * an2 <= depthBudget;
             };
             const bool last = within(1);
-            if (last && finishLinearly(p, *cur, tm, -a0, -a1, det, an2, r)) {
+            // The normal's share of the tolerance, tol/hSum (|x|^2 at the bound), and lMin >= det/(tr rho).
+            if (last && finishLinearly(p, *cur, tm, -a0, -a1, det, an2, tol / hSum, det, tr * rho, r)) {
                 if (r.g < 0 && prm.stopWhenSeparated) r.status = OverlapStatus::Separated;
                 return r;
             }

@@ -104,5 +104,69 @@ TEST(OverlapMinimiser, AnEllipsoidsPrincipalPlanesDoNotStopTheLastStepOnTheModel
     EXPECT_GE(two, 0.97 * n);
 }
 
+// A half-dome's flat pole lies on two principal planes with unequal semi-axes (a+ != a-, b+ != b-), and
+// two flat faces pressed together put the minimum right there: Newton from one side lands on it to
+// within its own error, a hair past the planes, and the last step is still taken on the model.
+TEST(OverlapMinimiser, AMinimumOnAFlatPolesPrincipalPlanesEndsOnTheModel) {
+    std::mt19937_64 rng(83);
+    int two = 0;
+    const int n = 400;
+    for (int i = 0; i < n; ++i) {
+        const PolyEllipsoid s1 = scenario::randomShape(ShapeClass::HalfDome, rng);
+        const PolyEllipsoid s2 = scenario::randomShape(ShapeClass::HalfDome, rng);
+        const Eigen::Quaterniond q1 = scenario::randomRotation(rng);
+        const Vector3r normal = -(q1 * Vector3r::UnitZ());
+        // Body 2's -z along -normal: its flat pole faces body 1's.
+        const Eigen::Quaterniond q2 =
+            (Eigen::Quaterniond::FromTwoVectors(Vector3r::UnitZ(), normal) *
+             Eigen::Quaterniond(Eigen::AngleAxisd(scenario::uniform(rng, 0, 6.283185307179586), Vector3r::UnitZ())))
+                .normalized();
+        const Real scale = std::min(s1.minSemiAxis(), s2.minSemiAxis());
+        const Real depth = scenario::logUniform(rng, 1e-9, 1e-2) * scale;
+        const Config c = scenario::assemble(s1, s2, Vector3r::Zero(), q1, q2, normal, depth);
+        OverlapProblem pb;
+        pb.set(c.s1, c.s2, c.p1.ori, c.p2.ori, c.p2.centre - c.p1.centre);
+        const Vector3r warm = scenario::perturb(c.normal, 1e-5, rng);
+        const OverlapMinimiserParams prm{1e-12 * c.scale, 50, true};
+        const OverlapMinimiserResult r = minimiseOverlap(pb, warm, prm);
+        ASSERT_EQ(r.status, OverlapStatus::Overlap) << "#" << i;
+        two += r.iterations == 2 && r.evaluations == 2;
+        OverlapPoint pt;
+        evaluateOverlap(pb, r.n, pt);
+        EXPECT_NEAR(pt.g, r.g, 1e-12 * c.scale) << "#" << i;
+        EXPECT_NEAR(r.g, depth, 1e-12 * c.scale) << "#" << i;
+        EXPECT_LE((r.n - c.normal).norm(), 1e-9) << "#" << i;
+    }
+    std::printf("  half-domes flat pole on flat pole, warm 1e-5 rad: %d of %d in two models and two evaluations\n",
+                two, n);
+    EXPECT_GE(two, 0.9 * n);
+}
+
+// The plane test's threshold: dD delta / (h lMin) against the angle, for the one plane crossed; a plane
+// whose two semi-axes are equal never counts.
+TEST(OverlapMinimiser, ALandingPastAPlaneCountsByHowFarItsModelIsOff) {
+    const PolyEllipsoid s1(std::array<Real, 6>{1.0, 0.6, 0.8, 0.8, 0.5, 0.01}), s2(std::array<Real, 6>{0.7, 0.7, 0.9, 0.4, 0.3, 0.3});
+    OverlapProblem pb;
+    pb.set(s1, s2, Eigen::Quaterniond::Identity(), Eigen::Quaterniond::Identity(), Vector3r(0, 0, -0.3));
+    const lanes::D2 h{0.01, 0.3};
+    const Real angle = 1e-13, lMin = 20; // lMin as num/den = 20/1
+    const auto lands = [&](Real x1, Real y2) { // body 1's x and body 2's y components landed on, w = 1
+        const lanes::D2 nu[3] = {{x1, 0.1}, {0.1, y2}, {-1, 1}};
+        const lanes::D2 from[3] = {{1, 0.1}, {0.1, 1}, {-1, 1}};
+        return detail::landsPastPlane(pb, nu, detail::octantKey(nu), detail::octantKey(from), 1, h, angle, lMin, 1);
+    };
+    // body 1, x: dD = 1 - 0.36 = 0.64, delta allowed = angle lMin h / dD
+    const Real allowed = angle * lMin * 0.01 / 0.64;
+    EXPECT_FALSE(lands(-0.5 * allowed, 1));
+    EXPECT_TRUE(lands(-2 * allowed, 1));
+    // body 2, y: 0.9 and 0.4 differ
+    const Real allowed2 = angle * lMin * 0.3 / (0.81 - 0.16);
+    EXPECT_FALSE(lands(1, -0.5 * allowed2));
+    EXPECT_TRUE(lands(1, -2 * allowed2));
+    // body 2, x: a+ = a-, any distance
+    const lanes::D2 nu[3] = {{1, -0.5}, {0.1, 1}, {-1, 1}}, from[3] = {{1, 0.1}, {0.1, 1}, {-1, 1}};
+    EXPECT_FALSE(detail::landsPastPlane(pb, nu, detail::octantKey(nu), detail::octantKey(from), 1, h, angle, lMin, 1));
+}
+
 } // namespace
 } // namespace pe
