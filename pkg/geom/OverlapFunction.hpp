@@ -20,6 +20,7 @@
 // instructions in shuffles than in arithmetic.
 #include "shape/PolyEllipsoid.hpp"
 
+#include <algorithm>
 #include <cmath>
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -176,18 +177,20 @@ inline bool sameOctantAxes(const OverlapProblem& p, int key1, int key2) {
 // Whether a step that lands at directions nu (both lanes' frame directions, scaled by w > 0) from a
 // point with octant key `from` lands past a principal plane whose semi-axes differ by more than the
 // model allows. Past such a plane (axis k, lane l) by delta = |nu_kl|/w, the model's support point,
-// and with it g's gradient, is off by dD delta/h (dD the difference of the squared semi-axes, h the
-// lane's support function); the landing direction is then off by that over the Hessian's least
-// eigenvalue lMin. True when that exceeds `angle` [rad] for some plane crossed. Formed without a
-// division: |nu_kl| dD lMinDen <= angle lMinNum h_l w, with lMin >= lMinNum/lMinDen.
+// and with it g's gradient, is off by e = dD delta/h (dD the difference of the squared semi-axes, h
+// the lane's support function), and the landing direction by e/lMin (lMin the Hessian's least
+// eigenvalue). Allowed: e <= tol (the contact point's share of the tolerance) and e/lMin <= tol/hSum
+// (the normal's, |x|^2 at the step bound), with lMin >= lMinNum/lMinDen.
 inline bool landsPastPlane(const OverlapProblem& p, const lanes::D2* nu, int key, int from, Real w, lanes::D2 h,
-                           Real angle, Real lMinNum, Real lMinDen) {
+                           Real tol, Real hSum, Real lMinNum, Real lMinDen) {
     const int flip = (key ^ from) & asymmetricAxes(p);
+    if (!flip) return false;
+    const Real allowed = tol * std::min<Real>(1, lMinNum / (lMinDen * hSum)); // e's bound [length]
     for (int b = 0; b < 6; ++b) {
         if (!(flip >> b & 1)) continue;
         const int k = b >> 1, l = b & 1;
         const Real dD = std::abs(p.Ap[k][l] - p.Am[k][l]);
-        if (!(std::abs(nu[k][l]) * dD * lMinDen <= angle * lMinNum * h[l] * w)) return true;
+        if (!(std::abs(nu[k][l]) * dD <= allowed * h[l] * w)) return true;
     }
     return false;
 }

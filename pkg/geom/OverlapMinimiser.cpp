@@ -39,9 +39,9 @@ void retract(const OverlapProblem& p, const OverlapPoint& at, const TangentModel
 // The step comes as y = z/w with w > 0 (z = -adj(H) g, w = det H for Newton's): everything but one
 // factor is formed from z, so that the division by w runs beside the rest instead of before it (this
 // is the end of every solve, and the contact point waits for it).
-// angle, lMinNum, lMinDen: as detail::landsPastPlane.
+// tol, lMinNum, lMinDen: as detail::landsPastPlane.
 bool finishLinearly(const OverlapProblem& p, const OverlapPoint& at, const TangentModel& tm, Real z0, Real z1,
-                    Real w, Real zn2, Real angle, Real lMinNum, Real lMinDen, OverlapMinimiserResult& r) {
+                    Real w, Real zn2, Real tol, Real lMinNum, Real lMinDen, OverlapMinimiserResult& r) {
     using lanes::D2;
     const D2 Z0 = lanes::splat(z0), Z1 = lanes::splat(z1), W = lanes::splat(w);
     D2 dz[3], nu[3];
@@ -50,7 +50,8 @@ bool finishLinearly(const OverlapProblem& p, const OverlapPoint& at, const Tange
         nu[k] = W * at.u[k] + dz[k];            // w (u + du): the same signs
     }
     const int key = detail::octantKey(nu);
-    if (key != at.octs && detail::landsPastPlane(p, nu, key, at.octs, w, at.h, angle, lMinNum, lMinDen)) return false;
+    if (key != at.octs && detail::landsPastPlane(p, nu, key, at.octs, w, at.h, tol, lanes::sum(at.h), lMinNum, lMinDen))
+        return false;
     const Real iw = 1 / w;
     const Real il = 1 / std::sqrt(w * w + zn2); // 1/(w |n + x|)
     const D2 sd = Z0 * tm.p1 + Z1 * tm.p2;      // w s . du per lane
@@ -153,8 +154,8 @@ OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const OverlapPoi
                 return lMax * an2 <= depthBudget;
             };
             const bool last = within(1);
-            // The normal's share of the tolerance, tol/hSum (|x|^2 at the bound), and lMin >= det/(tr rho).
-            if (last && finishLinearly(p, *cur, tm, -a0, -a1, det, an2, tol / hSum, det, tr * rho, r)) {
+            // (lMin >= det/(tr rho))
+            if (last && finishLinearly(p, *cur, tm, -a0, -a1, det, an2, tol, det, tr * rho, r)) {
                 if (r.g < 0 && prm.stopWhenSeparated) r.status = OverlapStatus::Separated;
                 return r;
             }

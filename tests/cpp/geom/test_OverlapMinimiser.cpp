@@ -142,30 +142,34 @@ TEST(OverlapMinimiser, AMinimumOnAFlatPolesPrincipalPlanesEndsOnTheModel) {
     EXPECT_GE(two, 0.9 * n);
 }
 
-// The plane test's threshold: dD delta / (h lMin) against the angle, for the one plane crossed; a plane
-// whose two semi-axes are equal never counts.
+// The plane test's threshold: the support point's error dD delta / h against the contact point's share
+// of the tolerance, or, where the Hessian's least eigenvalue lMin is below hSum, the normal's error
+// dD delta / (h lMin) against tol/hSum; a plane whose two semi-axes are equal never counts.
 TEST(OverlapMinimiser, ALandingPastAPlaneCountsByHowFarItsModelIsOff) {
     const PolyEllipsoid s1(std::array<Real, 6>{1.0, 0.6, 0.8, 0.8, 0.5, 0.01}), s2(std::array<Real, 6>{0.7, 0.7, 0.9, 0.4, 0.3, 0.3});
     OverlapProblem pb;
     pb.set(s1, s2, Eigen::Quaterniond::Identity(), Eigen::Quaterniond::Identity(), Vector3r(0, 0, -0.3));
     const lanes::D2 h{0.01, 0.3};
-    const Real angle = 1e-13, lMin = 20; // lMin as num/den = 20/1
-    const auto lands = [&](Real x1, Real y2) { // body 1's x and body 2's y components landed on, w = 1
+    const Real tol = 1e-14, hSum = 0.31;
+    const auto lands = [&](Real x1, Real y2, Real lMin) { // body 1's x and body 2's y components landed on, w = 1
         const lanes::D2 nu[3] = {{x1, 0.1}, {0.1, y2}, {-1, 1}};
         const lanes::D2 from[3] = {{1, 0.1}, {0.1, 1}, {-1, 1}};
-        return detail::landsPastPlane(pb, nu, detail::octantKey(nu), detail::octantKey(from), 1, h, angle, lMin, 1);
+        return detail::landsPastPlane(pb, nu, detail::octantKey(nu), detail::octantKey(from), 1, h, tol, hSum, lMin, 1);
     };
-    // body 1, x: dD = 1 - 0.36 = 0.64, delta allowed = angle lMin h / dD
-    const Real allowed = angle * lMin * 0.01 / 0.64;
-    EXPECT_FALSE(lands(-0.5 * allowed, 1));
-    EXPECT_TRUE(lands(-2 * allowed, 1));
+    // body 1, x: dD = 1 - 0.36 = 0.64; lMin = 20 > hSum: the support point's share decides
+    const Real allowed = tol * 0.01 / 0.64;
+    EXPECT_FALSE(lands(-0.5 * allowed, 1, 20));
+    EXPECT_TRUE(lands(-2 * allowed, 1, 20));
+    // lMin = 0.031 = hSum / 10: the normal's share, ten times smaller
+    EXPECT_FALSE(lands(-0.05 * allowed, 1, 0.031));
+    EXPECT_TRUE(lands(-0.2 * allowed, 1, 0.031));
     // body 2, y: 0.9 and 0.4 differ
-    const Real allowed2 = angle * lMin * 0.3 / (0.81 - 0.16);
-    EXPECT_FALSE(lands(1, -0.5 * allowed2));
-    EXPECT_TRUE(lands(1, -2 * allowed2));
-    // body 2, x: a+ = a-, any distance
+    const Real allowed2 = tol * 0.3 / (0.81 - 0.16);
+    EXPECT_FALSE(lands(1, -0.5 * allowed2, 20));
+    EXPECT_TRUE(lands(1, -2 * allowed2, 20));
+// body 2, x: a+ = a-, any distance
     const lanes::D2 nu[3] = {{1, -0.5}, {0.1, 1}, {-1, 1}}, from[3] = {{1, 0.1}, {0.1, 1}, {-1, 1}};
-    EXPECT_FALSE(detail::landsPastPlane(pb, nu, detail::octantKey(nu), detail::octantKey(from), 1, h, angle, lMin, 1));
+    EXPECT_FALSE(detail::landsPastPlane(pb, nu, detail::octantKey(nu), detail::octantKey(from), 1, h, tol, hSum, 20, 1));
 }
 
 } // namespace
