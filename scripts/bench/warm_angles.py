@@ -8,7 +8,14 @@ by default); every `every` steps of a `settle`-second run, the normals of two co
 compared for every pair in contact at both. Prints the fraction of turns per decade, writes
 build/bench/warm_angles.csv, exits 0. About 80 s.
 
+With --solves K, it also re-solves each pair sampled at three consecutive steps (K samples of
+three steps, `every` steps apart, from simulated time --from on) with polyellipsoid.contact,
+started from the previous step's normal, as the engine does, and from the normal extrapolated
+linearly from the two previous steps (2 n_k - n_(k-1), which the engine does not do), and prints
+how far each start lies from the answer and how many Newton iterations the solve took.
+
 Run: /usr/bin/python3 scripts/bench/warm_angles.py [--n 1000] [--settle 0.16] [--every 100]
+                                                   [--solves 6 --from 0.16]
 """
 import argparse
 import csv
@@ -36,12 +43,47 @@ def normalsByPair():
     return out
 
 
+def solveSamples(samples, every):
+    """Newton iterations of polyellipsoid.contact for the PE-PE pairs in contact at three consecutive
+    steps, from the previous normal and from the extrapolated one: {start: (Counter of iterations,
+    sorted start errors [rad])}."""
+    import collections
+    from yade.minieigenHP import Vector3
+    out = {'previous normal': (collections.Counter(), []), 'extrapolated': (collections.Counter(), [])}
+    for _ in range(samples):
+        O.run(every, True)
+        n0 = normalsByPair()
+        O.run(1, True)
+        n1 = normalsByPair()
+        O.run(1, True)
+        n2 = normalsByPair()
+        for k, answer in n2.items():
+            if k not in n1 or k not in n0:
+                continue
+            b1, b2 = O.bodies[k[0]], O.bodies[k[1]]
+            (p1, q1), (p2, q2) = pe.shapePose(b1), pe.shapePose(b2)
+            last, prev = Vector3(*n1[k]), Vector3(*n0[k])
+            for name, w in (('previous normal', last), ('extrapolated', 2 * last - prev)):
+                c = pe.contact(pe.shapeOf(b1), p1, q1, pe.shapeOf(b2), p2, q2, w)
+                if c is None:
+                    continue
+                w = w / w.norm()
+                out[name][0][c.iterations] += 1
+                out[name][1].append(math.sqrt(sum((x - y) ** 2 for x, y in zip(w, answer))))
+    for _, errs in out.values():
+        errs.sort()
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument('--n', type=int, default=1000)
     ap.add_argument('--settle', type=float, default=0.16, help='simulated time sampled [s]')
     ap.add_argument('--every', type=int, default=100, help='steps between two samples')
     ap.add_argument('--out', default='build/bench')
+    ap.add_argument('--solves', type=int, default=0, help='samples of three steps re-solved (0: none)')
+    ap.add_argument('--from', dest='start', type=float, default=0.16,
+                    help='simulated time at which the re-solved samples start [s]')
     a = ap.parse_args()
     be.scene(a.n, False)
     steps = max(1, int(a.settle / O.dt))
@@ -86,6 +128,20 @@ def main():
     if median is not None:
         print('median in [1e%d, 1e%d) rad' % (median, median + 1))
     print('CSV: %s' % path)
+    if a.solves > 0:
+        more = int(round(a.start / O.dt)) - O.iter
+        if more > 0:
+            O.run(more, True)
+        res = solveSamples(a.solves, a.every)
+        print('\nPE-PE solves re-done from t = %.3g s (%d samples of three steps, %d steps apart):'
+              % (O.iter * O.dt, a.solves, a.every))
+        for name, (its, errs) in res.items():
+            t = sum(its.values())
+            if not t:
+                continue
+            print('  start %-16s %6d solves, start error median %.2e rad, 90th percentile %.2e; Newton '
+                  'iterations %s' % (name, t, errs[len(errs) // 2], errs[int(0.9 * (len(errs) - 1))],
+                                     ', '.join('%d: %.1f %%' % (k, 100. * v / t) for k, v in sorted(its.items()))))
     return 0
 
 
