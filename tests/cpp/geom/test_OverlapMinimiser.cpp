@@ -69,6 +69,23 @@ TEST(OverlapMinimiser, LastStepOnTheModelMatchesAnEvaluation) {
     }
 }
 
+// Solves c from warm at the default tolerance and checks the result: an overlap, g as an evaluation
+// at its normal gives it, the normal the constructed one.
+OverlapMinimiserResult solveConstructed(const Config& c, const Vector3r& warm, int i) {
+    OverlapProblem pb;
+    pb.set(c.s1, c.s2, c.p1.ori, c.p2.ori, c.p2.centre - c.p1.centre);
+    const OverlapMinimiserParams prm{1e-12 * c.scale, 50, true};
+    const OverlapMinimiserResult r = minimiseOverlap(pb, warm, prm);
+    EXPECT_EQ(r.status, OverlapStatus::Overlap) << "#" << i;
+    OverlapPoint pt;
+    evaluateOverlap(pb, r.n, pt);
+    EXPECT_NEAR(pt.g, r.g, 1e-12 * c.scale) << "#" << i;
+    EXPECT_LE((r.n - c.normal).norm(), 1e-9) << "#" << i;
+    return r;
+}
+// Two models and two evaluations: the least a warm start that is not already the answer takes.
+bool inTwo(const OverlapMinimiserResult& r) { return r.iterations == 2 && r.evaluations == 2; }
+
 // Ellipsoids whose contact normal lies in a principal plane of body 1 (its frame's z = 0), warm
 // started 1e-5 rad off: about half the steps cross that plane, which changes no semi-axis of an
 // ellipsoid, so they too end on the model (two models, two evaluations) and as exactly as an
@@ -89,15 +106,7 @@ TEST(OverlapMinimiser, AnEllipsoidsPrincipalPlanesDoNotStopTheLastStepOnTheModel
         OverlapProblem pb;
         pb.set(c.s1, c.s2, c.p1.ori, c.p2.ori, c.p2.centre - c.p1.centre);
         ASSERT_EQ(detail::asymmetricAxes(pb), 0);
-        const Vector3r warm = scenario::perturb(c.normal, 1e-5, rng);
-        const OverlapMinimiserParams prm{1e-12 * c.scale, 50, true};
-        const OverlapMinimiserResult r = minimiseOverlap(pb, warm, prm);
-        ASSERT_EQ(r.status, OverlapStatus::Overlap) << "#" << i;
-        two += r.iterations == 2 && r.evaluations == 2;
-        OverlapPoint pt;
-        evaluateOverlap(pb, r.n, pt);
-        EXPECT_NEAR(pt.g, r.g, 1e-12 * c.scale) << "#" << i;
-        EXPECT_LE((r.n - c.normal).norm(), 1e-9) << "#" << i;
+        two += inTwo(solveConstructed(c, scenario::perturb(c.normal, 1e-5, rng), i));
     }
     std::printf("  ellipsoids, normal in a principal plane, warm 1e-5 rad: %d of %d in two models and two "
                 "evaluations\n", two, n);
@@ -124,18 +133,9 @@ TEST(OverlapMinimiser, AMinimumOnAFlatPolesPrincipalPlanesEndsOnTheModel) {
         const Real scale = std::min(s1.minSemiAxis(), s2.minSemiAxis());
         const Real depth = scenario::logUniform(rng, 1e-9, 1e-2) * scale;
         const Config c = scenario::assemble(s1, s2, Vector3r::Zero(), q1, q2, normal, depth);
-        OverlapProblem pb;
-        pb.set(c.s1, c.s2, c.p1.ori, c.p2.ori, c.p2.centre - c.p1.centre);
-        const Vector3r warm = scenario::perturb(c.normal, 1e-5, rng);
-        const OverlapMinimiserParams prm{1e-12 * c.scale, 50, true};
-        const OverlapMinimiserResult r = minimiseOverlap(pb, warm, prm);
-        ASSERT_EQ(r.status, OverlapStatus::Overlap) << "#" << i;
-        two += r.iterations == 2 && r.evaluations == 2;
-        OverlapPoint pt;
-        evaluateOverlap(pb, r.n, pt);
-        EXPECT_NEAR(pt.g, r.g, 1e-12 * c.scale) << "#" << i;
+        const OverlapMinimiserResult r = solveConstructed(c, scenario::perturb(c.normal, 1e-5, rng), i);
         EXPECT_NEAR(r.g, depth, 1e-12 * c.scale) << "#" << i;
-        EXPECT_LE((r.n - c.normal).norm(), 1e-9) << "#" << i;
+        two += inTwo(r);
     }
     std::printf("  half-domes flat pole on flat pole, warm 1e-5 rad: %d of %d in two models and two evaluations\n",
                 two, n);
