@@ -26,7 +26,7 @@ Real quarterMin(Real A, Real B) { return A < 0 && B < 0 ? -std::hypot(A, B) : st
 } // namespace
 
 bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& facetBodyPos, const PolyEllipsoid& shape,
-                                        const Pose& pose, ScGeom& geom, FacetFeature* feature) {
+                                        const Pose& pose, ScGeom& geom, FacetFeature* feature, bool stopWhenSeparated) {
     const Vector3r* V = facet.v;
     const Real r = facet.radius;
     const Vector3r& c = pose.centre;
@@ -63,6 +63,8 @@ bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& face
     const Real nUp = gUp - r, nDown = gDown - r;
     bool converged = true;
     int iterations = 0;
+    // g(n) < 0 at some n already proves separation: with stopWhenSeparated nothing more is sought.
+    const auto done = [&] { return stopWhenSeparated && best < 0; };
 
     // Outward in-plane normals of the edges k = v[k] -> v[k+1].
     Vector3r t[3];
@@ -83,7 +85,7 @@ bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& face
     const bool overFace = t[0].dot(zFace - V[0]) <= tolOver && t[1].dot(zFace - V[1]) <= tolOver &&
                           t[2].dot(zFace - V[2]) <= tolOver;
     // Edges: n(theta) = cos N + sin t_k, theta in [0, pi].
-    for (int k = 0; k < 3 && !overFace; ++k) {
+    for (int k = 0; k < 3 && !overFace && !done(); ++k) {
         const Vector3r& a = V[k];
         const Vector3r wU = a - zUp, wD = a - zDown;
         const Real lb = r + std::min(arcMin(nUp, t[k].dot(wU), 1, 0, 0, 1), arcMin(-nDown, t[k].dot(wD), 0, 1, -1, 0));
@@ -101,7 +103,7 @@ bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& face
         }
     }
     // Vertices: n with n.(v_k - v_i) >= 0; in-plane part in the wedge from t_k to t_{k-1}.
-    for (int k = 0; k < 3 && !overFace; ++k) {
+    for (int k = 0; k < 3 && !overFace && !done(); ++k) {
         const Vector3r& p = V[k];
         const Vector3r &ta = t[k], &tb = t[(k + 2) % 3];
         Vector3r tp = N.cross(ta);

@@ -33,8 +33,12 @@ struct Ig2_Facet_PolyEllipsoid_ScGeom {
     // True when depth >= 0. geom is filled whenever the solver ran; when the particle's bounding
     // sphere misses the (swept) triangle it returns false at once with only penetrationDepth set,
     // to a negative upper bound. feature, if given, receives the feature of the minimum.
+    // stopWhenSeparated: return as soon as some direction proves separation (a face normal or the
+    // minimum over one edge or vertex cone with a negative value), with that value as a negative
+    // upper bound of the signed distance, as the PE-PE functor does; a contact is the same bits
+    // either way. Off, a separated pair gets its exact signed distance.
     static bool go(const Facet& facet, const Vector3r& facetBodyPos, const PolyEllipsoid& shape, const Pose& pose,
-                   ScGeom& geom, FacetFeature* feature = nullptr);
+                   ScGeom& geom, FacetFeature* feature = nullptr, bool stopWhenSeparated = false);
 };
 
 } // namespace pe

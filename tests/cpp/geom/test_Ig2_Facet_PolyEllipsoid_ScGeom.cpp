@@ -180,6 +180,57 @@ TEST(Ig2_Facet_PolyEllipsoid_ScGeom, RandomContactsAreGlobalMinima) {
     EXPECT_GT(byType[FacetFeature::Vertex], 10);
 }
 
+// stopWhenSeparated (the engine's setting): a contact comes out the very same; a separated pair
+// stops at the first direction that proves it, with a negative upper bound of its signed distance
+// (at or above the exact one), and a face normal that proves it ends the call before any edge or
+// vertex is solved.
+TEST(Ig2_Facet_PolyEllipsoid_ScGeom, StoppingWhenSeparatedKeepsContactsAndBoundsGaps) {
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(-1, 1);
+    int contacts = 0, separated = 0, byFace = 0, bounded = 0;
+    for (int k = 0; k < 2000; ++k) {
+        Facet f = randomFacet(rng);
+        f.radius = k % 3 ? 0.0 : 0.05 * std::abs(u(rng));
+        const PolyEllipsoid s = test::randomShape(rng, 0.05, 0.5);
+        const Real a = 1.3 * std::abs(u(rng)), b = 1.3 * std::abs(u(rng)) * (1 - std::min(a, 1.0));
+        const Vector3r on = f.v[0] + a * (f.v[1] - f.v[0]) + b * (f.v[2] - f.v[0]);
+        const Pose p = pose(on + 1.2 * s.maxSemiAxis() * std::abs(u(rng)) * Vector3r(u(rng), u(rng), u(rng)).normalized(),
+                            test::randomRotation(rng));
+        if (missesBoundingSphere(f, s, p)) continue;
+        ScGeom exact, fast;
+        FacetFeature fe, ff;
+        const bool te = Ig2_Facet_PolyEllipsoid_ScGeom::go(f, Vector3r::Zero(), s, p, exact, &fe);
+        const bool tf = Ig2_Facet_PolyEllipsoid_ScGeom::go(f, Vector3r::Zero(), s, p, fast, &ff, true);
+        ASSERT_EQ(te, tf) << k;
+        if (te) {
+            ++contacts;
+            EXPECT_EQ(fast.penetrationDepth, exact.penetrationDepth) << k;
+            EXPECT_EQ(fast.normal, exact.normal) << k;
+            EXPECT_EQ(fast.contactPoint, exact.contactPoint) << k;
+            EXPECT_EQ(ff.type, fe.type) << k;
+            EXPECT_EQ(ff.index, fe.index) << k;
+            continue;
+        }
+        ++separated;
+        EXPECT_LT(fast.penetrationDepth, 0) << k;
+        EXPECT_GE(fast.penetrationDepth, exact.penetrationDepth - 1e-15) << k;
+        EXPECT_TRUE(fast.converged) << k;
+        // the value is g along the normal it reports
+        EXPECT_NEAR(overlap(f, s, p, fast.normal), fast.penetrationDepth, 1e-13) << k;
+        bounded += fast.penetrationDepth > exact.penetrationDepth;
+        const Vector3r N = (f.v[1] - f.v[0]).cross(f.v[2] - f.v[0]).normalized();
+        if (fast.normal.cross(N).norm() < 1e-15) {
+            ++byFace;
+            EXPECT_EQ(fast.iterations, 0) << k;
+        }
+    }
+    std::printf("  %d contacts, %d separated (%d stopped by a face normal, %d with a bound above the exact gap)\n",
+                contacts, separated, byFace, bounded);
+    EXPECT_GT(contacts, 200);
+    EXPECT_GT(byFace, 200);
+    EXPECT_GT(bounded, 100);
+}
+
 TEST(Ig2_Facet_PolyEllipsoid_ScGeom, ScaleAndRigidMotionInvariant) {
     std::mt19937_64 rng(43);
     std::uniform_real_distribution<double> u(-1, 1);
