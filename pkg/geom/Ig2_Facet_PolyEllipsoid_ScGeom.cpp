@@ -63,8 +63,10 @@ bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& face
     const Real nUp = gUp - r, nDown = gDown - r;
     bool converged = true;
     int iterations = 0;
-    // g(n) < 0 at some n already proves separation: with stopWhenSeparated nothing more is sought.
+    // g(n) < 0 at some n already proves separation: with stopWhenSeparated nothing more is sought,
+    // and the support-gap solvers stop at the first point below -r (g = r + phi there).
     const auto done = [&] { return stopWhenSeparated && best < 0; };
+    const Real stopBelow = stopWhenSeparated ? -r : -INFINITY;
 
     // Outward in-plane normals of the edges k = v[k] -> v[k+1].
     Vector3r t[3];
@@ -92,7 +94,7 @@ bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& face
         if (lb >= best) continue;
         const Vector3r x = Rt * (a - c);
         const Vector3r u = -(Rt * N), w = -(Rt * t[k]);
-        const SupportGap s = minimizeSupportGapOnArc(shape, x, u, w, 0, M_PI);
+        const SupportGap s = minimizeSupportGapOnArc(shape, x, u, w, 0, M_PI, 9, stopBelow);
         iterations += s.iterations;
         converged = converged && s.converged;
         // At an end of the arc the value is a face's, already counted: not an edge contact.
@@ -129,9 +131,11 @@ bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& face
         static const Real sinEl[7] = {std::sin(elevation[0]), std::sin(elevation[1]), std::sin(elevation[2]), 0.0,
                                       std::sin(elevation[4]), std::sin(elevation[5]), std::sin(elevation[6])};
         const Vector3r RtN = Rt * N;
+        // (the grid lies inside the vertex's normal cone, where g is the triangle's: a point below
+        // -r proves separation)
         for (Real fa : {0.1, 0.5, 0.9}) {
             const Vector3r RtD = Rt * Vector3r(std::cos(fa * psi) * ta + std::sin(fa * psi) * tp);
-            for (int e = 0; e < 7; ++e) {
+            for (int e = 0; e < 7 && !(phi0 < stopBelow); ++e) {
                 const Vector3r mg = -(cosEl[e] * RtD + sinEl[e] * RtN);
                 const Real pg = shape.supportFunction(mg) - mg.dot(x);
                 if (pg < phi0) {
@@ -145,12 +149,12 @@ bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& face
                 }
             }
         }
-        SupportGap s = minimizeSupportGap(shape, x, m0, cone, 2);
+        SupportGap s = minimizeSupportGap(shape, x, m0, cone, 2, stopBelow);
         iterations += s.iterations;
         // Run out onto the boundary with the vertex inside the particle (phi > 0, where phi can be
         // multi-modal): the cone may still hold a minimum in another basin.
         if (s.onBoundary && s.phi > 0 && phi1 < INFINITY) {
-            const SupportGap s1 = minimizeSupportGap(shape, x, m1, cone, 2);
+            const SupportGap s1 = minimizeSupportGap(shape, x, m1, cone, 2, stopBelow);
             iterations += s1.iterations;
             if (!s1.onBoundary) s = s1;
         }

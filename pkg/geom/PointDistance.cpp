@@ -59,11 +59,15 @@ Vector3r radialNormal(const PolyEllipsoid& shape, const Vector3r& x, const Vecto
 }
 
 SupportGap minimizeSupportGap(const PolyEllipsoid& shape, const Vector3r& x, const Vector3r& m0,
-                              const Vector3r* constraints, int nc) {
+                              const Vector3r* constraints, int nc, Real stopBelow) {
     SupportGap r;
     Vector3r m = m0.normalized();
     Eval e = eval(shape, m, x);
     for (int it = 1; it <= maxIterations; ++it) {
+        if (e.phi < stopBelow) {
+            r.stopped = r.converged = true;
+            break;
+        }
         r.iterations = it;
         const Vector3r t1 = m.unitOrthogonal(), t2 = m.cross(t1);
         const Vector3r res = e.s - x;
@@ -173,12 +177,12 @@ SupportGap minimizeSupportGap(const PolyEllipsoid& shape, const Vector3r& x, con
 }
 
 SupportGap minimizeSupportGapOnArc(const PolyEllipsoid& shape, const Vector3r& x, const Vector3r& u, const Vector3r& w,
-                                   Real lo, Real hi, int samples) {
+                                   Real lo, Real hi, int samples, Real stopBelow) {
     SupportGap r;
     auto dir = [&](Real t) { return Vector3r(std::cos(t) * u + std::sin(t) * w); };
     Real th = lo;
     Eval e = eval(shape, dir(lo), x);
-    for (int i = 1; i < samples; ++i) {
+    for (int i = 1; i < samples && !(e.phi < stopBelow); ++i) {
         const Real t = lo + (hi - lo) * i / (samples - 1);
         const Eval ei = eval(shape, dir(t), x);
         if (ei.phi < e.phi) {
@@ -187,6 +191,10 @@ SupportGap minimizeSupportGapOnArc(const PolyEllipsoid& shape, const Vector3r& x
         }
     }
     for (int it = 1; it <= maxIterations; ++it) {
+        if (e.phi < stopBelow) {
+            r.stopped = r.converged = true;
+            break;
+        }
         r.iterations = it;
         const Vector3r mt = -std::sin(th) * u + std::cos(th) * w;
         const Real g = mt.dot(e.s - x);

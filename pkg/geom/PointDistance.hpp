@@ -18,6 +18,8 @@
 // says whether the tolerance was reached; it is never silently accepted.
 #include "shape/PolyEllipsoid.hpp"
 
+#include <cmath>
+
 namespace pe {
 
 struct SupportGap {
@@ -27,6 +29,7 @@ struct SupportGap {
     bool onBoundary = false;        // cone solver: stopped on the cone's boundary
     int iterations = 0;
     bool converged = false;
+    bool stopped = false;           // ended at the first point with phi < stopBelow (that point)
 };
 
 // Outward unit normal at the surface point on the ray from the centre through x (the gradient of F
@@ -38,14 +41,16 @@ Vector3r radialNormal(const PolyEllipsoid& shape, const Vector3r& x, const Vecto
 // frame) the search stays in the cone c_i.m >= 0 (m0 must be in it): a step that would leave it
 // stops on its boundary with onBoundary set, since the callers count boundary values separately
 // (an edge's or a face's). Descent that stays inside never passes through another basin.
+// Both solvers end at once, with that point, where one they evaluate has phi < stopBelow (a caller
+// that only needs to know whether the minimum is below a value).
 SupportGap minimizeSupportGap(const PolyEllipsoid& shape, const Vector3r& x, const Vector3r& m0,
-                              const Vector3r* constraints = nullptr, int nc = 0);
+                              const Vector3r* constraints = nullptr, int nc = 0, Real stopBelow = -INFINITY);
 
 // Minimise phi over m = cos(theta) u + sin(theta) w (u, w orthonormal, shape frame) for theta in
 // the arc [lo, hi] (hi - lo <= pi): bounded Newton from the least of `samples` evenly spaced
 // points of the arc. On an arc phi can have several local minima once x is inside the particle's
 // projection; sampling first makes the one found the arc's least in all but narrow basins.
 SupportGap minimizeSupportGapOnArc(const PolyEllipsoid& shape, const Vector3r& x, const Vector3r& u, const Vector3r& w,
-                                   Real lo, Real hi, int samples = 9);
+                                   Real lo, Real hi, int samples = 9, Real stopBelow = -INFINITY);
 
 } // namespace pe
