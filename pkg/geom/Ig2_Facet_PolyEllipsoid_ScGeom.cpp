@@ -49,7 +49,6 @@ bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& face
     const Real lift = N.dot(V[0] - c);
     const Real gUp = r + lift + shape.supportFunction(mUp);
     const Real gDown = r - lift + shape.supportFunction(mDown);
-    const Vector3r zUp = c + R * shape.support(mUp), zDown = c + R * shape.support(mDown);
     Real best = gUp;
     Vector3r bestM = mUp;
     FacetFeature feat;
@@ -68,103 +67,109 @@ bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& face
     const auto done = [&] { return stopWhenSeparated && best < 0; };
     const Real stopBelow = stopWhenSeparated ? -r : -INFINITY;
 
-    // Outward in-plane normals of the edges k = v[k] -> v[k+1].
-    Vector3r t[3];
-    for (int k = 0; k < 3; ++k) {
-        const Vector3r &a = V[k], &b = V[(k + 1) % 3], &o = V[(k + 2) % 3];
-        t[k] = (b - a).cross(N).normalized();
-        if (t[k].dot(o - a) > 0) t[k] = -t[k];
-    }
-    // Face contact when the particle's deepest point along the face normal lies over the
-    // triangle (closed: on a shared edge both neighbours claim it and the mesh rule keeps one).
-    // This is the mesh's contact whether or not this facet alone could be escaped more cheaply
-    // sideways (a flat-bottomed particle near an edge): it is what makes the contact hand over
-    // between coplanar neighbours with the same depth and normal.
-    const Vector3r zFace = gDown < gUp ? zDown : zUp;
-    // Rounding must not leave a point on a shared edge outside both neighbours: a tolerance of
-    // 1e-12 of the triangle's size (the edge value there equals the face value to its square).
-    const Real tolOver = 1e-12 * std::max({(V[1] - V[0]).norm(), (V[2] - V[1]).norm(), (V[0] - V[2]).norm()});
-    const bool overFace = t[0].dot(zFace - V[0]) <= tolOver && t[1].dot(zFace - V[1]) <= tolOver &&
-                          t[2].dot(zFace - V[2]) <= tolOver;
-    // Edges: n(theta) = cos N + sin t_k, theta in [0, pi].
-    for (int k = 0; k < 3 && !overFace && !done(); ++k) {
-        const Vector3r& a = V[k];
-        const Vector3r wU = a - zUp, wD = a - zDown;
-        const Real lb = r + std::min(arcMin(nUp, t[k].dot(wU), 1, 0, 0, 1), arcMin(-nDown, t[k].dot(wD), 0, 1, -1, 0));
-        if (lb >= best) continue;
-        const Vector3r x = Rt * (a - c);
-        const Vector3r u = -(Rt * N), w = -(Rt * t[k]);
-        const SupportGap s = minimizeSupportGapOnArc(shape, x, u, w, 0, M_PI, 9, stopBelow);
-        iterations += s.iterations;
-        converged = converged && s.converged;
-        // At an end of the arc the value is a face's, already counted: not an edge contact.
-        if (r + s.phi < best && s.theta > 0 && s.theta < M_PI) {
-            best = r + s.phi;
-            bestM = s.m;
-            feat = {FacetFeature::Edge, k};
+    // A face normal that separates ends it here (the edges and vertices could only lower g).
+    if (!done()) {
+        const Vector3r zUp = c + R * shape.support(mUp), zDown = c + R * shape.support(mDown);
+
+        // Outward in-plane normals of the edges k = v[k] -> v[k+1].
+        Vector3r t[3];
+        for (int k = 0; k < 3; ++k) {
+            const Vector3r &a = V[k], &b = V[(k + 1) % 3], &o = V[(k + 2) % 3];
+            t[k] = (b - a).cross(N).normalized();
+            if (t[k].dot(o - a) > 0) t[k] = -t[k];
         }
-    }
-    // Vertices: n with n.(v_k - v_i) >= 0; in-plane part in the wedge from t_k to t_{k-1}.
-    for (int k = 0; k < 3 && !overFace && !done(); ++k) {
-        const Vector3r& p = V[k];
-        const Vector3r &ta = t[k], &tb = t[(k + 2) % 3];
-        Vector3r tp = N.cross(ta);
-        if (tp.dot(tb) < 0) tp = -tp;
-        const Real cPsi = tb.dot(ta), sPsi = tb.dot(tp);
-        const Real psi = std::atan2(sPsi, cPsi);
-        const Vector3r wU = p - zUp, wD = p - zDown;
-        const Real lb = r + std::min(quarterMin(nUp, arcMin(ta.dot(wU), tp.dot(wU), 1, 0, cPsi, sPsi)),
-                                     quarterMin(nDown, arcMin(ta.dot(wD), tp.dot(wD), 1, 0, cPsi, sPsi)));
-        if (lb >= best) continue;
-        const Vector3r x = Rt * (p - c);
-        // The cone n.(v_k - v_i) >= 0 in the shape frame: c_i.m >= 0, c_i = -R^T (v_k - v_i).
-        const Vector3r cone[2] = {-(Rt * (p - V[(k + 1) % 3])), -(Rt * (p - V[(k + 2) % 3]))};
-        // Start from the least of the radial normal (if in the cone) and a grid over the cone.
-        Vector3r m0 = radialNormal(shape, x, -(Rt * (ta + tb)));
-        Real phi0 = cone[0].dot(m0) > 0 && cone[1].dot(m0) > 0 ? shape.supportFunction(m0) - m0.dot(x) : INFINITY;
-        Vector3r m1 = m0;
-        Real phi1 = INFINITY;
-        // (the same directions as before, their sines and cosines taken once: 84 -> 6 per vertex)
-        static const Real elevation[7] = {-1.35, -0.9, -0.45, 0.0, 0.45, 0.9, 1.35};
-        static const Real cosEl[7] = {std::cos(elevation[0]), std::cos(elevation[1]), std::cos(elevation[2]), 1.0,
-                                      std::cos(elevation[4]), std::cos(elevation[5]), std::cos(elevation[6])};
-        static const Real sinEl[7] = {std::sin(elevation[0]), std::sin(elevation[1]), std::sin(elevation[2]), 0.0,
-                                      std::sin(elevation[4]), std::sin(elevation[5]), std::sin(elevation[6])};
-        const Vector3r RtN = Rt * N;
-        // (the grid lies inside the vertex's normal cone, where g is the triangle's: a point below
-        // -r proves separation)
-        for (Real fa : {0.1, 0.5, 0.9}) {
-            const Vector3r RtD = Rt * Vector3r(std::cos(fa * psi) * ta + std::sin(fa * psi) * tp);
-            for (int e = 0; e < 7 && !(phi0 < stopBelow); ++e) {
-                const Vector3r mg = -(cosEl[e] * RtD + sinEl[e] * RtN);
-                const Real pg = shape.supportFunction(mg) - mg.dot(x);
-                if (pg < phi0) {
-                    phi1 = phi0;
-                    m1 = m0;
-                    phi0 = pg;
-                    m0 = mg;
-                } else if (pg < phi1) {
-                    phi1 = pg;
-                    m1 = mg;
-                }
+        // Face contact when the particle's deepest point along the face normal lies over the
+        // triangle (closed: on a shared edge both neighbours claim it and the mesh rule keeps one).
+        // This is the mesh's contact whether or not this facet alone could be escaped more cheaply
+        // sideways (a flat-bottomed particle near an edge): it is what makes the contact hand over
+        // between coplanar neighbours with the same depth and normal.
+        const Vector3r zFace = gDown < gUp ? zDown : zUp;
+        // Rounding must not leave a point on a shared edge outside both neighbours: a tolerance of
+        // 1e-12 of the triangle's size (the edge value there equals the face value to its square).
+        const Real tolOver = 1e-12 * std::max({(V[1] - V[0]).norm(), (V[2] - V[1]).norm(), (V[0] - V[2]).norm()});
+        const bool overFace = t[0].dot(zFace - V[0]) <= tolOver && t[1].dot(zFace - V[1]) <= tolOver &&
+                              t[2].dot(zFace - V[2]) <= tolOver;
+        // Edges: n(theta) = cos N + sin t_k, theta in [0, pi].
+        for (int k = 0; k < 3 && !overFace && !done(); ++k) {
+            const Vector3r& a = V[k];
+            const Vector3r wU = a - zUp, wD = a - zDown;
+            const Real lb =
+                r + std::min(arcMin(nUp, t[k].dot(wU), 1, 0, 0, 1), arcMin(-nDown, t[k].dot(wD), 0, 1, -1, 0));
+            if (lb >= best) continue;
+            const Vector3r x = Rt * (a - c);
+            const Vector3r u = -(Rt * N), w = -(Rt * t[k]);
+            const SupportGap s = minimizeSupportGapOnArc(shape, x, u, w, 0, M_PI, 9, stopBelow);
+            iterations += s.iterations;
+            converged = converged && s.converged;
+            // At an end of the arc the value is a face's, already counted: not an edge contact.
+            if (r + s.phi < best && s.theta > 0 && s.theta < M_PI) {
+                best = r + s.phi;
+                bestM = s.m;
+                feat = {FacetFeature::Edge, k};
             }
         }
-        SupportGap s = minimizeSupportGap(shape, x, m0, cone, 2, stopBelow);
-        iterations += s.iterations;
-        // Run out onto the boundary with the vertex inside the particle (phi > 0, where phi can be
-        // multi-modal): the cone may still hold a minimum in another basin.
-        if (s.onBoundary && s.phi > 0 && phi1 < INFINITY) {
-            const SupportGap s1 = minimizeSupportGap(shape, x, m1, cone, 2, stopBelow);
-            iterations += s1.iterations;
-            if (!s1.onBoundary) s = s1;
-        }
-        // On the cone's boundary the value is an edge's or a face's, already counted.
-        if (s.onBoundary) continue;
-        converged = converged && s.converged;
-        if (r + s.phi < best) {
-            best = r + s.phi;
-            bestM = s.m;
-            feat = {FacetFeature::Vertex, k};
+        // Vertices: n with n.(v_k - v_i) >= 0; in-plane part in the wedge from t_k to t_{k-1}.
+        for (int k = 0; k < 3 && !overFace && !done(); ++k) {
+            const Vector3r& p = V[k];
+            const Vector3r &ta = t[k], &tb = t[(k + 2) % 3];
+            Vector3r tp = N.cross(ta);
+            if (tp.dot(tb) < 0) tp = -tp;
+            const Real cPsi = tb.dot(ta), sPsi = tb.dot(tp);
+            const Real psi = std::atan2(sPsi, cPsi);
+            const Vector3r wU = p - zUp, wD = p - zDown;
+            const Real lb = r + std::min(quarterMin(nUp, arcMin(ta.dot(wU), tp.dot(wU), 1, 0, cPsi, sPsi)),
+                                         quarterMin(nDown, arcMin(ta.dot(wD), tp.dot(wD), 1, 0, cPsi, sPsi)));
+            if (lb >= best) continue;
+            const Vector3r x = Rt * (p - c);
+            // The cone n.(v_k - v_i) >= 0 in the shape frame: c_i.m >= 0, c_i = -R^T (v_k - v_i).
+            const Vector3r cone[2] = {-(Rt * (p - V[(k + 1) % 3])), -(Rt * (p - V[(k + 2) % 3]))};
+            // Start from the least of the radial normal (if in the cone) and a grid over the cone.
+            Vector3r m0 = radialNormal(shape, x, -(Rt * (ta + tb)));
+            Real phi0 = cone[0].dot(m0) > 0 && cone[1].dot(m0) > 0 ? shape.supportFunction(m0) - m0.dot(x) : INFINITY;
+            Vector3r m1 = m0;
+            Real phi1 = INFINITY;
+            // (the same directions as before, their sines and cosines taken once: 84 -> 6 per vertex)
+            static const Real elevation[7] = {-1.35, -0.9, -0.45, 0.0, 0.45, 0.9, 1.35};
+            static const Real cosEl[7] = {std::cos(elevation[0]), std::cos(elevation[1]), std::cos(elevation[2]), 1.0,
+                                          std::cos(elevation[4]), std::cos(elevation[5]), std::cos(elevation[6])};
+            static const Real sinEl[7] = {std::sin(elevation[0]), std::sin(elevation[1]), std::sin(elevation[2]), 0.0,
+                                          std::sin(elevation[4]), std::sin(elevation[5]), std::sin(elevation[6])};
+            const Vector3r RtN = Rt * N;
+            // (the grid lies inside the vertex's normal cone, where g is the triangle's: a point below
+            // -r proves separation)
+            for (Real fa : {0.1, 0.5, 0.9}) {
+                const Vector3r RtD = Rt * Vector3r(std::cos(fa * psi) * ta + std::sin(fa * psi) * tp);
+                for (int e = 0; e < 7 && !(phi0 < stopBelow); ++e) {
+                    const Vector3r mg = -(cosEl[e] * RtD + sinEl[e] * RtN);
+                    const Real pg = shape.supportFunction(mg) - mg.dot(x);
+                    if (pg < phi0) {
+                        phi1 = phi0;
+                        m1 = m0;
+                        phi0 = pg;
+                        m0 = mg;
+                    } else if (pg < phi1) {
+                        phi1 = pg;
+                        m1 = mg;
+                    }
+                }
+            }
+            SupportGap s = minimizeSupportGap(shape, x, m0, cone, 2, stopBelow);
+            iterations += s.iterations;
+            // Run out onto the boundary with the vertex inside the particle (phi > 0, where phi can be
+            // multi-modal): the cone may still hold a minimum in another basin.
+            if (s.onBoundary && s.phi > 0 && phi1 < INFINITY) {
+                const SupportGap s1 = minimizeSupportGap(shape, x, m1, cone, 2, stopBelow);
+                iterations += s1.iterations;
+                if (!s1.onBoundary) s = s1;
+            }
+            // On the cone's boundary the value is an edge's or a face's, already counted.
+            if (s.onBoundary) continue;
+            converged = converged && s.converged;
+            if (r + s.phi < best) {
+                best = r + s.phi;
+                bestM = s.m;
+                feat = {FacetFeature::Vertex, k};
+            }
         }
     }
 
