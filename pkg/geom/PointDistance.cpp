@@ -49,6 +49,29 @@ Real lineSearch(const Retract& retract, Real phi0, Real slope, Real stepNorm, Ev
     return 0;
 }
 
+// cos and sin of the arc solver's sample angles for the arcs the boundary functors ask for (a
+// facet edge's half circle, a box edge's quarter), taken once: the same numbers dir(t) forms.
+struct ArcSamples {
+    Real lo, hi;
+    int n;
+    Real c[9], s[9];
+};
+const ArcSamples* arcSamples(Real lo, Real hi, int n) {
+    static const auto make = [](Real l, Real h) {
+        ArcSamples a{l, h, 9, {}, {}};
+        for (int i = 0; i < 9; ++i) {
+            const Real t = i == 0 ? l : l + (h - l) * i / (9 - 1);
+            a.c[i] = std::cos(t);
+            a.s[i] = std::sin(t);
+        }
+        return a;
+    };
+    static const ArcSamples half = make(0, M_PI), quarter = make(0, M_PI / 2);
+    for (const ArcSamples* a : {&half, &quarter})
+        if (a->lo == lo && a->hi == hi && a->n == n) return a;
+    return nullptr;
+}
+
 } // namespace
 
 Vector3r radialNormal(const PolyEllipsoid& shape, const Vector3r& x, const Vector3r& fallback) {
@@ -180,11 +203,12 @@ SupportGap minimizeSupportGapOnArc(const PolyEllipsoid& shape, const Vector3r& x
                                    Real lo, Real hi, int samples, Real stopBelow) {
     SupportGap r;
     auto dir = [&](Real t) { return Vector3r(std::cos(t) * u + std::sin(t) * w); };
+    const ArcSamples* tab = arcSamples(lo, hi, samples);
     Real th = lo;
-    Eval e = eval(shape, dir(lo), x);
+    Eval e = eval(shape, tab ? Vector3r(tab->c[0] * u + tab->s[0] * w) : dir(lo), x);
     for (int i = 1; i < samples && !(e.phi < stopBelow); ++i) {
         const Real t = lo + (hi - lo) * i / (samples - 1);
-        const Eval ei = eval(shape, dir(t), x);
+        const Eval ei = eval(shape, tab ? Vector3r(tab->c[i] * u + tab->s[i] * w) : dir(t), x);
         if (ei.phi < e.phi) {
             e = ei;
             th = t;
