@@ -204,14 +204,21 @@ SupportGap minimizeSupportGapOnArc(const PolyEllipsoid& shape, const Vector3r& x
     SupportGap r;
     auto dir = [&](Real t) { return Vector3r(std::cos(t) * u + std::sin(t) * w); };
     const ArcSamples* tab = arcSamples(lo, hi, samples);
-    Real th = lo;
-    Eval e = eval(shape, tab ? Vector3r(tab->c[0] * u + tab->s[0] * w) : dir(lo), x);
+    // th and its cosine and sine, kept together: each angle's are taken once.
+    Real th = lo, cth = tab ? tab->c[0] : std::cos(lo), sth = tab ? tab->s[0] : std::sin(lo);
+    const auto moveTo = [&](Real t) {
+        th = t;
+        cth = std::cos(t);
+        sth = std::sin(t);
+    };
+    Eval e = eval(shape, Vector3r(cth * u + sth * w), x);
     for (int i = 1; i < samples && !(e.phi < stopBelow); ++i) {
         const Real t = lo + (hi - lo) * i / (samples - 1);
-        const Eval ei = eval(shape, tab ? Vector3r(tab->c[i] * u + tab->s[i] * w) : dir(t), x);
+        const Real ct = tab ? tab->c[i] : std::cos(t), st = tab ? tab->s[i] : std::sin(t);
+        const Eval ei = eval(shape, Vector3r(ct * u + st * w), x);
         if (ei.phi < e.phi) {
             e = ei;
-            th = t;
+            th = t, cth = ct, sth = st;
         }
     }
     for (int it = 1; it <= maxIterations; ++it) {
@@ -220,7 +227,7 @@ SupportGap minimizeSupportGapOnArc(const PolyEllipsoid& shape, const Vector3r& x
             break;
         }
         r.iterations = it;
-        const Vector3r mt = -std::sin(th) * u + std::cos(th) * w;
+        const Vector3r mt = -sth * u + cth * w;
         const Real g = mt.dot(e.s - x);
         const Real H = mt.dot(hessH(e, mt)) - e.phi;
         const bool pd = H > 0;
@@ -234,8 +241,8 @@ SupportGap minimizeSupportGapOnArc(const PolyEllipsoid& shape, const Vector3r& x
             break;
         }
         if (pd && dn < localAngle) {
-            th += d;
-            e = eval(shape, dir(th), x);
+            moveTo(th + d);
+            e = eval(shape, Vector3r(cth * u + sth * w), x);
             if (dn < tolAngle) {
                 r.converged = true;
                 break;
@@ -249,11 +256,11 @@ SupportGap minimizeSupportGapOnArc(const PolyEllipsoid& shape, const Vector3r& x
             r.converged = std::abs(g) <= 1e-12 * (shape.maxSemiAxis() + x.norm());
             break;
         }
-        th += a * d;
+        moveTo(th + a * d);
         e = eNew;
     }
     r.theta = th;
-    r.m = dir(th);
+    r.m = cth * u + sth * w;
     r.phi = e.phi;
     return r;
 }
