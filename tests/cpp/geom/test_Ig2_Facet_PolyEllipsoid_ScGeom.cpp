@@ -70,6 +70,25 @@ bool missesBoundingSphere(const Facet& f, const PolyEllipsoid& s, const Pose& p)
 
 } // namespace
 
+// A random facet (every third one a PFacet of radius up to 0.05) and a particle beside it: its
+// centre within reach times its longest semi-axis of a point of the triangle or near its boundary.
+struct FacetScene {
+    Facet f;
+    PolyEllipsoid s;
+    Pose p;
+};
+FacetScene besideFacet(std::mt19937_64& rng, int k, Real reach) {
+    std::uniform_real_distribution<double> u(-1, 1);
+    Facet f = randomFacet(rng);
+    f.radius = k % 3 ? 0.0 : 0.05 * std::abs(u(rng));
+    const PolyEllipsoid s = test::randomShape(rng, 0.05, 0.5);
+    const Real a = 1.3 * std::abs(u(rng)), b = 1.3 * std::abs(u(rng)) * (1 - std::min(a, 1.0));
+    const Vector3r on = f.v[0] + a * (f.v[1] - f.v[0]) + b * (f.v[2] - f.v[0]);
+    const Pose p = pose(on + reach * s.maxSemiAxis() * std::abs(u(rng)) * Vector3r(u(rng), u(rng), u(rng)).normalized(),
+                        test::randomRotation(rng));
+    return {f, s, p};
+}
+
 TEST(Ig2_Facet_PolyEllipsoid_ScGeom, SphereIsYadeFacetSphere) {
     // YADE Ig2_Facet_Sphere_ScGeom (shrinkFactor 0): depth r - distance to the triangle, normal from
     // the nearest triangle point to the centre, contactPoint = c - (r - depth/2) normal. A PFacet
@@ -112,19 +131,11 @@ TEST(Ig2_Facet_PolyEllipsoid_ScGeom, SphereIsYadeFacetSphere) {
 
 TEST(Ig2_Facet_PolyEllipsoid_ScGeom, RandomContactsAreGlobalMinima) {
     std::mt19937_64 rng(42);
-    std::uniform_real_distribution<double> u(-1, 1);
     const auto dirs = fibonacciSphere(6000);
     int failures = 0, contacts = 0, deepCases = 0, deepMisses = 0;
     int byType[3] = {0, 0, 0};
     for (int k = 0; k < 600; ++k) {
-        Facet f = randomFacet(rng);
-        f.radius = k % 3 ? 0.0 : 0.05 * std::abs(u(rng));
-        const PolyEllipsoid s = test::randomShape(rng, 0.05, 0.5);
-        // A point of the triangle or near its boundary, the particle beside it.
-        const Real a = 1.3 * std::abs(u(rng)), b = 1.3 * std::abs(u(rng)) * (1 - std::min(a, 1.0));
-        const Vector3r on = f.v[0] + a * (f.v[1] - f.v[0]) + b * (f.v[2] - f.v[0]);
-        const Pose p = pose(on + s.maxSemiAxis() * std::abs(u(rng)) * Vector3r(u(rng), u(rng), u(rng)).normalized(),
-                            test::randomRotation(rng));
+        const auto [f, s, p] = besideFacet(rng, k, 1.0);
         ScGeom g;
         FacetFeature feat;
         const bool touch = Ig2_Facet_PolyEllipsoid_ScGeom::go(f, Vector3r::Zero(), s, p, g, &feat);
@@ -186,16 +197,9 @@ TEST(Ig2_Facet_PolyEllipsoid_ScGeom, RandomContactsAreGlobalMinima) {
 // vertex is solved.
 TEST(Ig2_Facet_PolyEllipsoid_ScGeom, StoppingWhenSeparatedKeepsContactsAndBoundsGaps) {
     std::mt19937_64 rng(7);
-    std::uniform_real_distribution<double> u(-1, 1);
     int contacts = 0, separated = 0, byFace = 0, bounded = 0;
     for (int k = 0; k < 2000; ++k) {
-        Facet f = randomFacet(rng);
-        f.radius = k % 3 ? 0.0 : 0.05 * std::abs(u(rng));
-        const PolyEllipsoid s = test::randomShape(rng, 0.05, 0.5);
-        const Real a = 1.3 * std::abs(u(rng)), b = 1.3 * std::abs(u(rng)) * (1 - std::min(a, 1.0));
-        const Vector3r on = f.v[0] + a * (f.v[1] - f.v[0]) + b * (f.v[2] - f.v[0]);
-        const Pose p = pose(on + 1.2 * s.maxSemiAxis() * std::abs(u(rng)) * Vector3r(u(rng), u(rng), u(rng)).normalized(),
-                            test::randomRotation(rng));
+        const auto [f, s, p] = besideFacet(rng, k, 1.2);
         if (missesBoundingSphere(f, s, p)) continue;
         ScGeom exact, fast;
         FacetFeature fe, ff;
@@ -367,7 +371,9 @@ TEST(Ig2_Facet_PolyEllipsoid_ScGeom, RidgeAndValley) {
         // Near the ridge this path can lift the particle off the mesh: a contact may end, but
         // only by its depth going to zero, and there is never more than one.
         ASSERT_LE(r.count, 1) << i;
-        if (r.count != prev.count && i > 0) EXPECT_LT(std::max(r.depth, prev.depth), 2e-4) << i;
+        if (r.count != prev.count && i > 0) {
+            EXPECT_LT(std::max(r.depth, prev.depth), 2e-4) << i;
+        }
         touching += r.count;
         if (prev.count == 1 && r.count == 1) maxJump = std::max(maxJump, std::abs(r.depth - prev.depth) + (r.normal / r.depth - prev.normal / prev.depth).norm());
         prev = r;
