@@ -138,6 +138,7 @@ bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& face
             // (the grid lies inside the vertex's normal cone, where g is the triangle's: a point below
             // -r proves separation)
             for (Real fa : {0.1, 0.5, 0.9}) {
+                if (phi0 < stopBelow) break;
                 const Vector3r RtD = Rt * Vector3r(std::cos(fa * psi) * ta + std::sin(fa * psi) * tp);
                 for (int e = 0; e < 7 && !(phi0 < stopBelow); ++e) {
                     const Vector3r mg = -(cosEl[e] * RtD + sinEl[e] * RtN);

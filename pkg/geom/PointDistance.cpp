@@ -51,24 +51,25 @@ Real lineSearch(const Retract& retract, Real phi0, Real slope, Real stepNorm, Ev
 
 // cos and sin of the arc solver's sample angles for the arcs the boundary functors ask for (a
 // facet edge's half circle, a box edge's quarter), taken once: the same numbers dir(t) forms.
+constexpr int tabulatedSamples = 9; // the arc solver's default
 struct ArcSamples {
     Real lo, hi;
-    int n;
-    Real c[9], s[9];
+    Real c[tabulatedSamples], s[tabulatedSamples];
 };
 const ArcSamples* arcSamples(Real lo, Real hi, int n) {
     static const auto make = [](Real l, Real h) {
-        ArcSamples a{l, h, 9, {}, {}};
-        for (int i = 0; i < 9; ++i) {
-            const Real t = i == 0 ? l : l + (h - l) * i / (9 - 1);
+        ArcSamples a{l, h, {}, {}};
+        for (int i = 0; i < tabulatedSamples; ++i) {
+            const Real t = l + (h - l) * i / (tabulatedSamples - 1);
             a.c[i] = std::cos(t);
             a.s[i] = std::sin(t);
         }
         return a;
     };
     static const ArcSamples half = make(0, M_PI), quarter = make(0, M_PI / 2);
+    if (n != tabulatedSamples) return nullptr;
     for (const ArcSamples* a : {&half, &quarter})
-        if (a->lo == lo && a->hi == hi && a->n == n) return a;
+        if (a->lo == lo && a->hi == hi) return a;
     return nullptr;
 }
 
