@@ -18,6 +18,7 @@ Run: /usr/bin/python3 scripts/bench/warm_angles.py [--n 1000] [--settle 0.16] [-
                                                    [--solves 6 --from 0.16]
 """
 import argparse
+import collections
 import csv
 import math
 import os
@@ -26,7 +27,12 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import bench_engine as be  # noqa: E402  (its scene, and the polyellipsoid/yade imports)
 
-pe, O = be.pe, be.O
+pe, O, Vector3 = be.pe, be.O, be.Vector3
+
+
+def chord(a, b):
+    """|a - b| for two unit vectors: the angle between them [rad], for the small angles here."""
+    return math.sqrt(sum((x - y) ** 2 for x, y in zip(a, b)))
 
 
 def normalsByPair():
@@ -47,8 +53,6 @@ def solveSamples(samples, every):
     """Newton iterations of polyellipsoid.contact for the PE-PE pairs in contact at three consecutive
     steps, from the previous normal and from the extrapolated one: {start: (Counter of iterations,
     sorted start errors [rad])}."""
-    import collections
-    from yade.minieigenHP import Vector3
     out = {'previous normal': (collections.Counter(), []), 'extrapolated': (collections.Counter(), [])}
     for _ in range(samples):
         O.run(every, True)
@@ -69,7 +73,7 @@ def solveSamples(samples, every):
                     continue
                 w = w / w.norm()
                 out[name][0][c.iterations] += 1
-                out[name][1].append(math.sqrt(sum((x - y) ** 2 for x, y in zip(w, answer))))
+                out[name][1].append(chord(w, answer))
     for _, errs in out.values():
         errs.sort()
     return out
@@ -103,7 +107,7 @@ def main():
             n1 = after.get(k)
             if n1 is None:
                 continue
-            d = math.sqrt(sum((x - y) ** 2 for x, y in zip(n0, n1)))  # chord = angle here
+            d = chord(n0, n1)
             dec = math.floor(math.log10(d)) if d > 0 else lo
             counts[min(hi - 1, max(lo, dec)) - lo] += 1
             total += 1
