@@ -14,8 +14,9 @@
 // predicted decrease is below g's rounding are taken without a line search (the gradient still
 // resolves them). The last step is taken on the model rather than by a new evaluation (g to third
 // order in the step, the support points to second, the normal exactly: all far inside the tolerance
-// at that step length) unless it crosses such a principal plane, where the model does not hold and a
-// real evaluation decides.
+// at that step length) unless it lands past such a principal plane by more than the model's error
+// there allows (detail::landsPastPlane: a hair past it, as when the minimum lies on it, is taken),
+// where a real evaluation decides.
 // Failure modes: converges to a *local* minimum (callers choose the start: a warm normal, or the best of
 // several candidates); reports NotConverged after maxIterations or when the line search stalls.
 #include "geom/OverlapFunction.hpp"
