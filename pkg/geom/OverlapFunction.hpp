@@ -278,6 +278,7 @@ struct TangentModel {
     Real rho;
     lanes::D2 a1[3], a2[3]; // t1, t2 in the lanes' frames: (R1^T t, -R2^T t)
     lanes::D2 p1, p2;       // s . a1, s . a2 per lane (support points along the basis) [length^2]
+    lanes::D2 K00, K01, K11; // a_k^T H_i a_l per lane: each body's share of H, before the -g term [length]
     Real gt[2];
     Real H00, H01, H11;
 };
@@ -327,6 +328,9 @@ inline void tangentModel(const OverlapProblem& p, const OverlapPoint& pt, Tangen
     const D2 K00 = (D[0] * a1[0] * a1[0] + D[1] * a1[1] * a1[1] + D[2] * a1[2] * a1[2] - Sa1 * Sa1 * pt.is2) * pt.inv;
     const D2 K11 = (D[0] * a2[0] * a2[0] + D[1] * a2[1] * a2[1] + D[2] * a2[2] * a2[2] - Sa2 * Sa2 * pt.is2) * pt.inv;
     const D2 K01 = (D[0] * a1[0] * a2[0] + D[1] * a1[1] * a2[1] + D[2] * a1[2] * a2[2] - Sa1 * Sa2 * pt.is2) * pt.inv;
+    tm.K00 = K00;
+    tm.K01 = K01;
+    tm.K11 = K11;
     const D2 Hd = lanes::sums(K00, K11) - lanes::splat(pt.g * tm.rho);
     tm.H00 = Hd[0];
     tm.H11 = Hd[1];

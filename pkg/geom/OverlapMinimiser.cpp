@@ -70,6 +70,91 @@ bool finishLinearly(const OverlapProblem& p, const OverlapPoint& at, const Tange
     return true;
 }
 
+// The last step to third order, for a step too long for finishLinearly's rule (|x| up to ~3e-5 at the
+// default tolerance, where that rule stops near 5e-7): Chebyshev's correction of Newton's step y
+// (basis coefficients), y_c = y - H^-1 T[y, y]/2, with T the third derivative of g in the chart
+// n(y) = (n + y1 t1 + y2 t2)/|.|, and the support points to second order in the step. Per body (shape
+// frame, unit u, M = (D^2 - s s^T)/h its Hessian, v the step): h's third derivative is
+// h3[v, v, w] = -((s . w) v^T M v + 2 (s . v) v^T M w)/h, its fourth along v
+// h4[v, v, v, v] = (12 (s . v)^2/h - 3 v^T M v) v^T M v/h; the chart adds -rho (|y|^2 gt + 2 (gt . y) y)
+// to T[y, y]. Taken (true) only where every error the next terms leave is within the tolerance:
+//  - the normal's, estimated as |H^-1 T[y,y]/2|^2/|x| (the next term of the same series) plus
+//    |H^-1 h4[y,y,y,.]|/6 (which the first misses where T vanishes, as at a flat face's pole) plus
+//    |x|^3, against finishLinearly's bound tol/hSum (against solves converged far below the
+//    tolerance, 1e-5..1e-4 rad from the start, the error was within twice that estimate at the 99th
+//    percentile of every shape class; the tests hold it to 100 tol/hSum);
+//  - the support points', h4[v,v,v,.]/6 ~ h4[v,v,v,v]/(6 |x|) per body, and g's, h4/24, against tol;
+//  - and it lands in its octants as finishLinearly requires (detail::landsPastPlane).
+// (Out of line: inlined, it lengthens the common loop's code and slows every solve.)
+__attribute__((noinline)) bool finishCubically(const OverlapProblem& p, const OverlapPoint& at, const TangentModel& tm,
+                                               Real z0, Real z1, Real w, Real zn2, Real tol, Real hSum,
+                                               OverlapMinimiserResult& r) {
+    using lanes::D2;
+    const Real rho = tm.rho, h00 = tm.H00, h01 = tm.H01, h11 = tm.H11, gt0 = tm.gt[0], gt1 = tm.gt[1];
+    // The step is y = z/w (as finishLinearly's); the derivatives' terms are homogeneous in it, so they
+    // are formed from z while the divisions run.
+    const Real xz = std::sqrt(zn2); // w |x|
+    const Real id = 1 / w, ixz = 1 / xz;
+    const D2 Z0 = lanes::splat(z0), Z1 = lanes::splat(z1);
+    // Per lane: s . v, H_i y and v^T H_i v for v the step in the lane's frame (times w, w, w^2).
+    const D2 sv = Z0 * tm.p1 + Z1 * tm.p2;
+    const D2 Ky0 = tm.K00 * Z0 + tm.K01 * Z1, Ky1 = tm.K01 * Z0 + tm.K11 * Z1;
+    const D2 vMv = Z0 * Ky0 + Z1 * Ky1;
+    const D2 Ql = (lanes::splat(12) * sv * sv * at.inv - lanes::splat(3) * vMv) * vMv * at.inv; // w^4 h4
+    const D2 sv2 = sv + sv;
+    const D2 mT0 = (tm.p1 * vMv + sv2 * Ky0) * at.inv, mT1 = (tm.p2 * vMv + sv2 * Ky1) * at.inv; // -w^2 h3[y, y, e_k]
+    const Real gz = gt0 * z0 + gt1 * z1, zz = z0 * z0 + z1 * z1;
+    const Real T0 = -lanes::sum(mT0) - rho * (2 * z0 * gz + zz * gt0); // w^2 T[y, y]
+    const Real T1 = -lanes::sum(mT1) - rho * (2 * z1 * gz + zz * gt1);
+    const Real id2 = id * id;
+    const Real id4 = id2 * id2;
+    const Real Q = std::abs(lanes::sum(Ql)) * id4, Qmax = std::max(std::abs(Ql[0]), std::abs(Ql[1])) * id4;
+    const Real x = xz * id, ix = w * ixz, tr = h00 + h11;
+    // The quartic terms first: they alone rule out most steps that fail, as near a flat face's pole.
+    // g's is Q/24 and the support points' h4[v,v,v,.]/6, about Q_i/(6 |x|) (|v| = |x|), both held to
+    // tol; (lambda_min >= det/tr in the basis' coefficients).
+    const Real err4 = Q * tr * id * rho * (1. / 6) * ix + x * x * x;
+    if (!(Q <= 24 * tol) || !(Qmax * ix <= 6 * tol) || !(err4 * hSum <= tol)) return false;
+    const Real f = 0.5 * id2 * id;
+    const Real d0 = (h11 * T0 - h01 * T1) * f, d1 = (h00 * T1 - h01 * T0) * f;
+    if (!((rho * (d0 * d0 + d1 * d1) * ix + err4) * hSum <= tol)) return false;
+    const Real y0 = z0 * id, y1 = z1 * id;
+    const Real c0 = y0 - d0, c1 = y1 - d1;
+    const D2 C0 = lanes::splat(c0), C1 = lanes::splat(c1);
+    D2 dv[3], nu[3];
+    for (int k = 0; k < 3; ++k) {
+        dv[k] = C0 * tm.a1[k] + C1 * tm.a2[k];
+        nu[k] = at.u[k] + dv[k];
+    }
+    const int key = detail::octantKey(nu);
+    if (key != at.octs && detail::landsPastPlane(p, nu, key, at.octs, 1, at.h, tol, hSum, w, tr * rho))
+        return false;
+    // s(u + dv) = s + M dv + h3[dv, dv, .]/2
+    const D2 sd = C0 * tm.p1 + C1 * tm.p2; // s . dv
+    D2 s[3], Md[3];
+    for (int k = 0; k < 3; ++k) {
+        s[k] = at.sig[k] * at.is;
+        Md[k] = (at.D[k] * dv[k] - s[k] * sd) * at.inv;
+    }
+    const D2 dMd = dv[0] * Md[0] + dv[1] * Md[1] + dv[2] * Md[2];
+    const D2 keep = lanes::splat(1) - sd * at.inv, half = lanes::splat(0.5) * dMd * at.inv;
+    D2 sn[3];
+    for (int k = 0; k < 3; ++k) {
+        sn[k] = s[k] + Md[k] * keep - s[k] * half;
+        r.s1[k] = sn[k][0];
+        r.s2[k] = sn[k][1];
+    }
+    r.turned = turnedSum(p, sn);
+    // 1/sqrt(1 + e) by its series where that is exact to rounding (e^3 below 1e-16), not after a root
+    const Real e = rho * (c0 * c0 + c1 * c1);
+    const Real il = e <= 1e-6 ? 1 - e * (0.5 - 0.375 * e) : 1 / std::sqrt(1 + e);
+    r.n = (at.n + c0 * tm.t1 + c1 * tm.t2) * il;
+    // g at the cubic model's stationary point: g + gt . y/2 - T[y, y, y]/12
+    r.g = at.g + 0.5 * (gt0 * c0 + gt1 * c1) - (y0 * T0 + y1 * T1) * id2 * (1. / 12);
+    r.status = signStatus(r.g);
+    return true;
+}
+
 void finish(const OverlapProblem& p, const OverlapPoint& pt, OverlapMinimiserResult& r) {
     r.n = pt.n;
     r.g = pt.g;
@@ -156,6 +241,12 @@ OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const OverlapPoi
             const bool last = within(1);
             // (lMin >= det/(tr rho))
             if (last && finishLinearly(p, *cur, tm, -a0, -a1, det, an2, tol, det, tr * rho, r)) {
+                if (r.g < 0 && prm.stopWhenSeparated) r.status = OverlapStatus::Separated;
+                return r;
+            }
+            // A step within reach of a third-order finish: |x|^3 <= tol/hSum, its error estimate's floor.
+            if (!last && an2 * an2 * an2 * hSum * hSum <= tol * tol * det2 * det2 * det2 &&
+                finishCubically(p, *cur, tm, -a0, -a1, det, an2, tol, hSum, r)) {
                 if (r.g < 0 && prm.stopWhenSeparated) r.status = OverlapStatus::Separated;
                 return r;
             }

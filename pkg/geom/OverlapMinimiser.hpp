@@ -16,7 +16,11 @@
 // order in the step, the support points to second, the normal exactly: all far inside the tolerance
 // at that step length) unless it lands past such a principal plane by more than the model's error
 // there allows (detail::landsPastPlane: a hair past it, as when the minimum lies on it, is taken),
-// where a real evaluation decides.
+// where a real evaluation decides. A step too long for that rule but short enough for a third-order
+// one (|x| up to ~3e-5 rad at the default tolerance: a warm start one DEM step old) ends the solve
+// there and then: Chebyshev's correction from g's analytic third derivative, the support points to
+// second order, taken where estimates of the errors left (from the third and fourth derivatives)
+// are within the same bounds; a warm start then costs one model and no evaluation past its own.
 // Failure modes: converges to a *local* minimum (callers choose the start: a warm normal, or the best of
 // several candidates); reports NotConverged after maxIterations or when the line search stalls.
 #include "geom/OverlapFunction.hpp"

@@ -81,13 +81,16 @@ def deposit(n, seed=1, steps=30000, shapes=None):
 
 def test_deposition_settles_and_walls_carry_the_weight():
     ids, walls, half = deposit(125, steps=20000)
+    # Settled to 1e-4: the particles' summed resultant, which is what separates the walls' reaction
+    # from the weight, is at most that share of the summed contact forces (a few weights in a heap
+    # five particles deep). At 1e-2 a collective sway of the heap still moved the reaction by 1.4e-3.
     for chunk in range(8):
-        if pe.unbalancedForce() < 0.01:
+        if pe.unbalancedForce() < 1e-4:
             break
         O.run(10000, True)
     c = pe.counters()
     assert c['nonConverged'] == 0
-    assert pe.unbalancedForce() < 0.01
+    assert pe.unbalancedForce() < 1e-4
     weight = sum(O.bodies[i].state.mass for i in ids) * 9.81
     Fz = sum(O.forces.f(w)[2] for w in walls)
     assert -Fz == pytest.approx(weight, rel=1e-3)

@@ -1,6 +1,7 @@
 // The overlap minimiser's warm path: how many models and evaluations a warm start costs (a count that
-// must not regress: it is the contact's run time), and the last step taken on the model (the support
-// points, their rotated sum and g) against a full evaluation at the normal it returns.
+// must not regress: it is the contact's run time), and the last step taken on the model, to second or
+// third order (the support points, their rotated sum and g), against a full evaluation at the normal
+// it returns and against a solve converged far below the tolerance.
 #include "geom/ContactScenarios.hpp"
 #include "geom/OverlapMinimiser.hpp"
 
@@ -32,21 +33,66 @@ Solved warmSolve(ShapeClass cls, Real angle, std::mt19937_64& rng) {
     return s;
 }
 
-// Warm starts 1e-5 rad off a shallow contact of a smooth class: one Newton step evaluated, the last
-// one on the model, i.e. two models and two evaluations of g (the start's and the step's).
-TEST(OverlapMinimiser, WarmStartCostsTwoModelsAndTwoEvaluations) {
-    for (ShapeClass cls : {ShapeClass::Ellipsoid, ShapeClass::PolyEllipsoid, ShapeClass::Needle}) {
-        std::mt19937_64 rng(71 + static_cast<int>(cls));
-        int two = 0, n = 400;
+// Warm starts of a shallow contact of a smooth class, one model and one evaluation (the start's) when
+// 1e-5 rad off, the step ended to third order (finishCubically); two of each when 1e-3 rad off, one
+// Newton step evaluated and the last one on the model.
+TEST(OverlapMinimiser, WarmStartCostsOneModelNearAndTwoFar) {
+    struct Want { ShapeClass cls; double near, far; }; // least shares in one and in two
+    for (const Want& w : {Want{ShapeClass::Ellipsoid, 0.97, 0.97}, Want{ShapeClass::PolyEllipsoid, 0.97, 0.97},
+                          Want{ShapeClass::Needle, 0.75, 0.95}}) {
+        std::mt19937_64 rng(71 + static_cast<int>(w.cls));
+        int one = 0, two = 0;
+        const int n = 400;
         for (int i = 0; i < n; ++i) {
-            const Solved s = warmSolve(cls, 1e-5, rng);
-            ASSERT_EQ(s.r.status, OverlapStatus::Overlap) << scenario::name(cls) << " #" << i;
-            EXPECT_LE(s.r.iterations, 3) << scenario::name(cls) << " #" << i;
-            two += s.r.iterations == 2 && s.r.evaluations == 2;
+            const Solved s = warmSolve(w.cls, 1e-5, rng);
+            ASSERT_EQ(s.r.status, OverlapStatus::Overlap) << scenario::name(w.cls) << " #" << i;
+            EXPECT_LE(s.r.iterations, 2) << scenario::name(w.cls) << " #" << i;
+            one += s.r.iterations == 1 && s.r.evaluations == 1;
+            const Solved f = warmSolve(w.cls, 1e-3, rng);
+            ASSERT_EQ(f.r.status, OverlapStatus::Overlap) << scenario::name(w.cls) << " #" << i;
+            EXPECT_LE(f.r.iterations, 3) << scenario::name(w.cls) << " #" << i;
+            two += f.r.iterations == 2 && f.r.evaluations == 2;
         }
-        std::printf("  %-14s warm 1e-5 rad: %d of %d in two models and two evaluations\n", scenario::name(cls), two, n);
-        EXPECT_GE(two, 0.97 * n) << scenario::name(cls);
+        std::printf("  %-14s warm 1e-5 rad: %d of %d in one model and one evaluation; 1e-3 rad: %d in two of each\n",
+                    scenario::name(w.cls), one, n, two);
+        EXPECT_GE(one, w.near * n) << scenario::name(w.cls);
+        EXPECT_GE(two, w.far * n) << scenario::name(w.cls);
     }
+}
+
+// The third-order last step against a solve converged far below the tolerance, over every class, warm
+// starts 1e-6..3e-5 rad off: those that ended in one model and one evaluation (most: counted) have
+// the converged normal to within 100 tol/(h1 + h2) (the contact point's share, as finishLinearly's
+// bound), g as an evaluation at their normal gives it to within the tolerance and support points to
+// within 1e-10 of the scale (the model's h4 term is held to the tolerance).
+TEST(OverlapMinimiser, AThirdOrderLastStepMatchesAConvergedSolve) {
+    std::mt19937_64 rng(89);
+    int one = 0;
+    const int n = 3500;
+    for (int i = 0; i < n; ++i) {
+        const ShapeClass cls = static_cast<ShapeClass>(i % scenario::numShapeClasses);
+        const Config c = scenario::make(cls, scenario::logUniform(rng, 1e-9, 1e-2), rng);
+        OverlapProblem pb;
+        pb.set(c.s1, c.s2, c.p1.ori, c.p2.ori, c.p2.centre - c.p1.centre);
+        const Real tol = 1e-12 * c.scale;
+        const OverlapMinimiserResult r =
+            minimiseOverlap(pb, scenario::perturb(c.normal, scenario::logUniform(rng, 1e-6, 3e-5), rng),
+                            OverlapMinimiserParams{tol, 50, true});
+        ASSERT_EQ(r.status, OverlapStatus::Overlap) << scenario::name(cls) << " #" << i;
+        if (r.iterations != 1 || r.evaluations != 1) continue;
+        ++one;
+        const OverlapMinimiserResult ref = minimiseOverlap(pb, r.n, OverlapMinimiserParams{1e-4 * tol, 50, true});
+        OverlapPoint pt;
+        evaluateOverlap(pb, r.n, pt);
+        EXPECT_LE((r.n - ref.n).norm(), 100 * tol / lanes::sum(pt.h)) << scenario::name(cls) << " #" << i;
+        EXPECT_NEAR(pt.g, r.g, tol) << scenario::name(cls) << " #" << i;
+        Vector3r e1, e2;
+        supportPoints(pt, e1, e2);
+        EXPECT_LE((e1 - r.s1).norm(), 1e-10 * c.scale) << scenario::name(cls) << " #" << i;
+        EXPECT_LE((e2 - r.s2).norm(), 1e-10 * c.scale) << scenario::name(cls) << " #" << i;
+    }
+    std::printf("  warm 1e-6..3e-5 rad, every class: %d of %d ended in one model and one evaluation\n", one, n);
+    EXPECT_GE(one, 0.5 * n);
 }
 
 // The model's last step against a real evaluation at the normal it returns: g within the tolerance,
@@ -83,16 +129,19 @@ OverlapMinimiserResult solveConstructed(const Config& c, const Vector3r& warm, i
     EXPECT_LE((r.n - c.normal).norm(), 1e-9) << "#" << i;
     return r;
 }
-// Two models and two evaluations: the least a warm start that is not already the answer takes.
+// One model and one evaluation: the least a warm start takes (its own evaluation, no step evaluated).
+bool inOne(const OverlapMinimiserResult& r) { return r.iterations == 1 && r.evaluations == 1; }
+// Two models and two evaluations: one Newton step evaluated.
 bool inTwo(const OverlapMinimiserResult& r) { return r.iterations == 2 && r.evaluations == 2; }
 
 // Ellipsoids whose contact normal lies in a principal plane of body 1 (its frame's z = 0), warm
 // started 1e-5 rad off: about half the steps cross that plane, which changes no semi-axis of an
-// ellipsoid, so they too end on the model (two models, two evaluations) and as exactly as an
-// evaluation says. (Counted as crossings, 208 of these 400 needed another model and evaluation.)
+// ellipsoid, so they too end on the model (one model and one evaluation, the third-order step) and as
+// exactly as an evaluation says. (Counted as crossings, 208 of these 400 needed another model and
+// evaluation.)
 TEST(OverlapMinimiser, AnEllipsoidsPrincipalPlanesDoNotStopTheLastStepOnTheModel) {
     std::mt19937_64 rng(79);
-    int two = 0;
+    int one = 0;
     const int n = 400;
     for (int i = 0; i < n; ++i) {
         const PolyEllipsoid s1 = scenario::randomShape(ShapeClass::Ellipsoid, rng);
@@ -106,11 +155,11 @@ TEST(OverlapMinimiser, AnEllipsoidsPrincipalPlanesDoNotStopTheLastStepOnTheModel
         OverlapProblem pb;
         pb.set(c.s1, c.s2, c.p1.ori, c.p2.ori, c.p2.centre - c.p1.centre);
         ASSERT_EQ(detail::asymmetricAxes(pb), 0);
-        two += inTwo(solveConstructed(c, scenario::perturb(c.normal, 1e-5, rng), i));
+        one += inOne(solveConstructed(c, scenario::perturb(c.normal, 1e-5, rng), i));
     }
-    std::printf("  ellipsoids, normal in a principal plane, warm 1e-5 rad: %d of %d in two models and two "
-                "evaluations\n", two, n);
-    EXPECT_GE(two, 0.97 * n);
+    std::printf("  ellipsoids, normal in a principal plane, warm 1e-5 rad: %d of %d in one model and one "
+                "evaluation\n", one, n);
+    EXPECT_GE(one, 0.97 * n);
 }
 
 // A half-dome's flat pole lies on two principal planes with unequal semi-axes (a+ != a-, b+ != b-), and
