@@ -101,11 +101,6 @@ __attribute__((noinline)) bool finishCubically(const OverlapProblem& p, const Ov
     const D2 Ky0 = tm.K00 * Z0 + tm.K01 * Z1, Ky1 = tm.K01 * Z0 + tm.K11 * Z1;
     const D2 vMv = Z0 * Ky0 + Z1 * Ky1;
     const D2 Ql = (lanes::splat(12) * sv * sv * at.inv - lanes::splat(3) * vMv) * vMv * at.inv; // w^4 h4
-    const D2 sv2 = sv + sv;
-    const D2 mT0 = (tm.p1 * vMv + sv2 * Ky0) * at.inv, mT1 = (tm.p2 * vMv + sv2 * Ky1) * at.inv; // -w^2 h3[y, y, e_k]
-    const Real gz = gt0 * z0 + gt1 * z1, zz = z0 * z0 + z1 * z1;
-    const Real T0 = -lanes::sum(mT0) - rho * (2 * z0 * gz + zz * gt0); // w^2 T[y, y]
-    const Real T1 = -lanes::sum(mT1) - rho * (2 * z1 * gz + zz * gt1);
     const Real id2 = id * id;
     const Real id4 = id2 * id2;
     const Real Q = std::abs(lanes::sum(Ql)) * id4, Qmax = std::max(std::abs(Ql[0]), std::abs(Ql[1])) * id4;
@@ -115,6 +110,11 @@ __attribute__((noinline)) bool finishCubically(const OverlapProblem& p, const Ov
     // tol; (lambda_min >= det/tr in the basis' coefficients).
     const Real err4 = Q * tr * id * rho * (1. / 6) * ix + x * x * x;
     if (!(Q <= 24 * tol) || !(Qmax * ix <= 6 * tol) || !(err4 * hSum <= tol)) return false;
+    const D2 sv2 = sv + sv;
+    const D2 mT0 = (tm.p1 * vMv + sv2 * Ky0) * at.inv, mT1 = (tm.p2 * vMv + sv2 * Ky1) * at.inv; // -w^2 h3[y, y, e_k]
+    const Real gz = gt0 * z0 + gt1 * z1, zz = z0 * z0 + z1 * z1;
+    const Real T0 = -lanes::sum(mT0) - rho * (2 * z0 * gz + zz * gt0); // w^2 T[y, y]
+    const Real T1 = -lanes::sum(mT1) - rho * (2 * z1 * gz + zz * gt1);
     const Real f = 0.5 * id2 * id;
     const Real d0 = (h11 * T0 - h01 * T1) * f, d1 = (h00 * T1 - h01 * T0) * f;
     if (!((rho * (d0 * d0 + d1 * d1) * ix + err4) * hSum <= tol)) return false;
