@@ -96,7 +96,7 @@ TEST(OverlapMinimiser, AThirdOrderLastStepMatchesAConvergedSolve) {
 }
 
 // The model's last step against a real evaluation at the normal it returns: g within the tolerance,
-// support points within 1e-9 of the scale, and turned = R1 s1 + R2 s2 of the returned points.
+// support points within 1e-10 of the scale, and turned = R1 s1 + R2 s2 of the returned points.
 TEST(OverlapMinimiser, LastStepOnTheModelMatchesAnEvaluation) {
     std::mt19937_64 rng(73);
     for (int i = 0; i < 3000; ++i) {
@@ -108,8 +108,8 @@ TEST(OverlapMinimiser, LastStepOnTheModelMatchesAnEvaluation) {
         EXPECT_NEAR(pt.g, s.r.g, 1e-12 * s.scale) << scenario::name(cls) << " #" << i;
         Vector3r e1, e2;
         supportPoints(pt, e1, e2);
-        EXPECT_LE((e1 - s.r.s1).norm(), 1e-9 * s.scale) << scenario::name(cls) << " #" << i;
-        EXPECT_LE((e2 - s.r.s2).norm(), 1e-9 * s.scale) << scenario::name(cls) << " #" << i;
+        EXPECT_LE((e1 - s.r.s1).norm(), 1e-10 * s.scale) << scenario::name(cls) << " #" << i;
+        EXPECT_LE((e2 - s.r.s2).norm(), 1e-10 * s.scale) << scenario::name(cls) << " #" << i;
         EXPECT_LE((s.r.turned - turnedSum(s.pb, s.r.s1, s.r.s2)).norm(), 1e-13 * (s.r.s1.norm() + s.r.s2.norm()))
             << scenario::name(cls) << " #" << i;
     }
