@@ -402,8 +402,9 @@ bool PolyEllipsoidEngine::geometry(EngineContact& c) const {
         touching = Ig2_Box_PolyEllipsoid_ScGeom::go(Box{st1.pos, bodies_.extents[c.b1], st1.ori}, s2, p2, c.geom);
         break;
     case BodyKind::Facet:
-        // (a separated pair's distance is not used: the first direction that proves it ends the solve)
-        touching = Ig2_Facet_PolyEllipsoid_ScGeom::go(facetGlobal_[c.b1], st1.pos, s2, p2, c.geom, &c.feature, true);
+        // (a separated pair's distance is not used: the first direction that proves it ends the solve,
+        // its last one first)
+        touching = Ig2_Facet_PolyEllipsoid_ScGeom::go(facetGlobal_[c.b1], st1.pos, s2, p2, c.geom, &c.feature, true, warm);
         break;
     case BodyKind::Node: break;  // never paired: not in the broad phase
     }

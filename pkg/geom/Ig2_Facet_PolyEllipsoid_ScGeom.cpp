@@ -26,7 +26,8 @@ Real quarterMin(Real A, Real B) { return A < 0 && B < 0 ? -std::hypot(A, B) : st
 } // namespace
 
 bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& facetBodyPos, const PolyEllipsoid& shape,
-                                        const Pose& pose, ScGeom& geom, FacetFeature* feature, bool stopWhenSeparated) {
+                                        const Pose& pose, ScGeom& geom, FacetFeature* feature, bool stopWhenSeparated,
+                                        const Vector3r* warmNormal) {
     const Vector3r* V = facet.v;
     const Real r = facet.radius;
     const Vector3r& c = pose.centre;
@@ -40,9 +41,22 @@ bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& face
             return false;
         }
     }
-    const Vector3r N = (V[1] - V[0]).cross(V[2] - V[0]).normalized();
     const Matrix3r R = pose.ori.toRotationMatrix();
     const Matrix3r Rt = R.transpose();
+    if (warmNormal && stopWhenSeparated) {
+        // g(n) = max_k n.v_k + r + h(-R^T n) - n.c
+        const Vector3r& n = *warmNormal;
+        const Real g = std::max({n.dot(V[0]), n.dot(V[1]), n.dot(V[2])}) + r + shape.supportFunction(-(Rt * n)) - n.dot(c);
+        if (g < 0) {
+            geom.normal = n;
+            geom.penetrationDepth = g;
+            geom.iterations = 0;
+            geom.converged = true;
+            if (feature) *feature = FacetFeature();
+            return false;
+        }
+    }
+    const Vector3r N = (V[1] - V[0]).cross(V[2] - V[0]).normalized();
 
     // Faces n = +N (m = -R^T N) and n = -N.
     const Vector3r mUp = -(Rt * N), mDown = -mUp;

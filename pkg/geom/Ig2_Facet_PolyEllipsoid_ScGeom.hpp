@@ -37,8 +37,14 @@ struct Ig2_Facet_PolyEllipsoid_ScGeom {
     // minimum over one edge or vertex cone with a negative value), with that value as a negative
     // upper bound of the signed distance, as the PE-PE functor does; a contact is the same bits
     // either way. Off, a separated pair gets its exact signed distance.
+    // warmNormal (with stopWhenSeparated; unit, global, from the facet to the particle): the pair's
+    // last normal, tried first. A pair still separated by it ends there (normal = warmNormal, depth =
+    // g along it < 0), at the cost of one support function; otherwise the solve runs as without it,
+    // so a contact is the same bits either way. (Most of a membrane's pairs sit beside an edge or a
+    // vertex of their facet, apart: without it each costs an edge or vertex search every step.)
     static bool go(const Facet& facet, const Vector3r& facetBodyPos, const PolyEllipsoid& shape, const Pose& pose,
-                   ScGeom& geom, FacetFeature* feature = nullptr, bool stopWhenSeparated = false);
+                   ScGeom& geom, FacetFeature* feature = nullptr, bool stopWhenSeparated = false,
+                   const Vector3r* warmNormal = nullptr);
 };
 
 } // namespace pe

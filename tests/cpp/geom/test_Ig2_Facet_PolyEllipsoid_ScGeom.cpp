@@ -235,6 +235,70 @@ TEST(Ig2_Facet_PolyEllipsoid_ScGeom, StoppingWhenSeparatedKeepsContactsAndBounds
     EXPECT_GT(bounded, 100);
 }
 
+// A warm normal (the engine's: the pair's last one) that still separates ends the call there, with g
+// along it; one that does not changes nothing, contacts being the same bits as a cold call. Warm
+// normals: a separated pair's own stopping normal turned by up to 0.1 rad (a pair that moved a little
+// since), and random directions (mostly useless: they must cost nothing but the test).
+TEST(Ig2_Facet_PolyEllipsoid_ScGeom, AWarmNormalThatStillSeparatesEndsTheCall) {
+    std::mt19937_64 rng(8);
+    std::uniform_real_distribution<double> u(-1, 1);
+    int contacts = 0, separated = 0, endedWarm = 0, turnedTried = 0, turnedEnded = 0;
+    for (int k = 0; k < 3000; ++k) {
+        const auto [f, s, p] = besideFacet(rng, k, 1.2);
+        if (missesBoundingSphere(f, s, p)) continue;
+        ScGeom cold, exact;
+        FacetFeature fc, fe;
+        const bool tc = Ig2_Facet_PolyEllipsoid_ScGeom::go(f, Vector3r::Zero(), s, p, cold, &fc, true);
+        Ig2_Facet_PolyEllipsoid_ScGeom::go(f, Vector3r::Zero(), s, p, exact, &fe);
+        Vector3r warm = Vector3r(u(rng), u(rng), u(rng)).normalized();
+        const bool turned = !tc && k % 2 == 0;
+        if (turned) {
+            const Vector3r axis = cold.normal.cross(Vector3r(u(rng), u(rng), u(rng))).normalized();
+            warm = Eigen::AngleAxisd(0.1 * std::abs(u(rng)), axis) * cold.normal;
+        }
+        ScGeom g;
+        FacetFeature fw;
+        const bool tw = Ig2_Facet_PolyEllipsoid_ScGeom::go(f, Vector3r::Zero(), s, p, g, &fw, true, &warm);
+        ASSERT_EQ(tw, tc) << k;
+        // Without stopWhenSeparated the warm normal is not used: the exact signed distance comes out.
+        ScGeom ge;
+        Ig2_Facet_PolyEllipsoid_ScGeom::go(f, Vector3r::Zero(), s, p, ge, nullptr, false, &warm);
+        EXPECT_EQ(ge.penetrationDepth, exact.penetrationDepth) << k;
+        EXPECT_EQ(ge.normal, exact.normal) << k;
+        if (tc) {
+            ++contacts;
+            EXPECT_EQ(g.penetrationDepth, cold.penetrationDepth) << k;
+            EXPECT_EQ(g.normal, cold.normal) << k;
+            EXPECT_EQ(g.contactPoint, cold.contactPoint) << k;
+            EXPECT_EQ(g.branch2, cold.branch2) << k;
+            EXPECT_EQ(fw.type, fc.type) << k;
+            EXPECT_EQ(fw.index, fc.index) << k;
+            continue;
+        }
+        ++separated;
+        turnedTried += turned;
+        EXPECT_LT(g.penetrationDepth, 0) << k;
+        EXPECT_GE(g.penetrationDepth, exact.penetrationDepth - 1e-15) << k;
+        EXPECT_NEAR(overlap(f, s, p, g.normal), g.penetrationDepth, 1e-13) << k;
+        const bool byWarm = g.normal == warm;
+        if (byWarm) {
+            EXPECT_EQ(g.iterations, 0) << k;
+            EXPECT_EQ(fw.type, FacetFeature::Face) << k;
+        } else {
+            // not ended by the warm normal: the cold call's very result
+            EXPECT_EQ(g.penetrationDepth, cold.penetrationDepth) << k;
+            EXPECT_EQ(g.normal, cold.normal) << k;
+        }
+        endedWarm += byWarm;
+        turnedEnded += byWarm && turned;
+    }
+    std::printf("  %d contacts, %d separated: %d ended by the warm normal (%d of %d turned by up to 0.1 rad)\n",
+                contacts, separated, endedWarm, turnedEnded, turnedTried);
+    EXPECT_GT(contacts, 300);
+    EXPECT_GT(turnedTried, 300);
+    EXPECT_GT(turnedEnded, 0.5 * turnedTried);
+}
+
 TEST(Ig2_Facet_PolyEllipsoid_ScGeom, ScaleAndRigidMotionInvariant) {
     std::mt19937_64 rng(43);
     std::uniform_real_distribution<double> u(-1, 1);
