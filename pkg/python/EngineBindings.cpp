@@ -112,7 +112,7 @@ bp::list stateIds(PyEngine& e) {
     return l;
 }
 
-// O.forces.addF/addT for every body that got a force. The calls themselves are the floor of the
+// O.forces.addF/addT for every body that got a force or torque. The calls themselves are the floor of the
 // exchange, so nothing else is made per call: the id objects are made once, and one YADE Vector3
 // (held by Python, written through a reference to its Eigen storage) carries every force and
 // torque, in one argument tuple reused for all calls (YADE's addF copies the vector).
@@ -144,9 +144,13 @@ void writeForces(PyEngine& e, const bp::object& forces) {
         if (!r) bp::throw_error_already_set();
         Py_DECREF(r);
     };
+    // A zero adds nothing: a membrane node under pressure alone has no torque, and the calls are the
+    // cost here.
     for (int s : eng.loadedSlots()) {
-        call(addF, s, eng.force(s));
-        call(addT, s, eng.torque(s));
+        const Vector3r& f = eng.force(s);
+        const Vector3r& t = eng.torque(s);
+        if (f != Vector3r::Zero()) call(addF, s, f);
+        if (t != Vector3r::Zero()) call(addT, s, t);
     }
 }
 
