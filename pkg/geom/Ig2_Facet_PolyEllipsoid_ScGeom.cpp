@@ -123,6 +123,15 @@ bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& face
             }
         }
         // Vertices: n with n.(v_k - v_i) >= 0; in-plane part in the wedge from t_k to t_{k-1}.
+        // A vertex at an end of the best edge, where that edge's minimum lies below r (the edge
+        // outside the particle, phi < 0), needs no search when moving from it into the cone raises
+        // phi: psi(m) = m.x - h(m) is concave (h is a convex body's support function), so on the
+        // convex set {|m| <= 1, m in the cone} a point where no feasible direction raises psi is its
+        // maximum, and psi > 0 there makes that the least phi over the cone's unit directions too;
+        // the edge's minimum has no gradient along its arc, which leaves the one test
+        // (s(m_edge) - x_k) . c >= 0 for the cone's constraint c of that edge (it lies on that face).
+        const bool edgeBelowR = feat.type == FacetFeature::Edge && best < r;
+        const Vector3r sEdge = edgeBelowR ? shape.support(bestM) : Vector3r::Zero();
         for (int k = 0; k < 3 && !overFace && !done(); ++k) {
             const Vector3r& p = V[k];
             const Vector3r &ta = t[k], &tb = t[(k + 2) % 3];
@@ -137,6 +146,10 @@ bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& face
             const Vector3r x = Rt * (p - c);
             // The cone n.(v_k - v_i) >= 0 in the shape frame: c_i.m >= 0, c_i = -R^T (v_k - v_i).
             const Vector3r cone[2] = {-(Rt * (p - V[(k + 1) % 3])), -(Rt * (p - V[(k + 2) % 3]))};
+            // (the best edge is k (its start: face cone[0]) or k - 1 (its end: face cone[1]))
+            if (edgeBelowR && (feat.index == k || (feat.index + 1) % 3 == k) &&
+                (sEdge - x).dot(cone[feat.index == k ? 0 : 1]) >= 0)
+                continue;
             // Start from the least of the radial normal (if in the cone) and a grid over the cone.
             Vector3r m0 = radialNormal(shape, x, -(Rt * (ta + tb)));
             Real phi0 = cone[0].dot(m0) > 0 && cone[1].dot(m0) > 0 ? shape.supportFunction(m0) - m0.dot(x) : INFINITY;

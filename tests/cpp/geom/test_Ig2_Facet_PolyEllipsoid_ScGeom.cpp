@@ -1,5 +1,6 @@
 #include "geom/FacetContacts.hpp"
 #include "geom/Ig2_Facet_PolyEllipsoid_ScGeom.hpp"
+#include "geom/PointDistance.hpp"
 #include "support/Poses.hpp"
 #include "support/RandomShapes.hpp"
 
@@ -477,4 +478,37 @@ TEST(Ig2_Facet_PolyEllipsoid_ScGeom, EdgeContactFindsVertexConesEmptyQuickly) {
         worst = std::max(worst, g.iterations);
     }
     EXPECT_LE(worst, 40);
+}
+
+// The same particles over the middle of the PFacet's edge v0-v1, the edge outside them (phi < 0 at
+// its minimum, the contact within the swept radius): both vertex cones at that edge's ends are ruled
+// out by the gradient at the edge's minimum, with no search. The contact is still the global minimum,
+// and its iterations are the edge's own (those of the edge's arc solve alone); a search of either
+// vertex cone would add its own.
+TEST(Ig2_Facet_PolyEllipsoid_ScGeom, AVertexNextToTheBestEdgeIsRuledOutByItsGradient) {
+    std::mt19937_64 rng(22);
+    const Facet f{{Vector3r(0, 0, 0), Vector3r(4, 0, 0), Vector3r(2, 3.5, 0)}, 0.1};
+    const auto dirs = fibonacciSphere(4000);
+    int edgeContacts = 0;
+    for (int k = 0; k < 200; ++k) {
+        const PolyEllipsoid s = test::randomShape(rng, 0.5, 1.0);
+        Pose p = pose(Vector3r::Zero(), test::randomRotation(rng));
+        p.centre = Vector3r(2, -0.5 * s.minSemiAxis(), 0.1 - 0.05 + s.supportFunction(p.ori.conjugate() * Vector3r(0, 0, -1)));
+        p.centroid = p.centre;
+        ScGeom g;
+        FacetFeature feat;
+        if (!Ig2_Facet_PolyEllipsoid_ScGeom::go(f, Vector3r::Zero(), s, p, g, &feat)) continue;
+        Real gMin = INFINITY;
+        for (const Vector3r& n : dirs) gMin = std::min(gMin, overlap(f, s, p, n));
+        EXPECT_LE(g.penetrationDepth, gMin + 1e-12) << k;
+        if (feat.type != FacetFeature::Edge || feat.index != 0 || !(g.penetrationDepth < f.radius)) continue;
+        ++edgeContacts;
+        // the edge's arc solve as the functor makes it: n = cos(theta) N + sin(theta) t_0, N = +z, t_0 = -y
+        const Matrix3r Rt = p.ori.toRotationMatrix().transpose();
+        const SupportGap e = minimizeSupportGapOnArc(s, Rt * (f.v[0] - p.centre), -(Rt * Vector3r::UnitZ()),
+                                                     -(Rt * Vector3r(0, -1, 0)), 0, M_PI, 9);
+        EXPECT_EQ(g.iterations, e.iterations) << k;
+        EXPECT_NEAR(g.penetrationDepth, f.radius + e.phi, 1e-15) << k;
+    }
+    EXPECT_GT(edgeContacts, 80);
 }
