@@ -90,7 +90,15 @@ bp::object contactSphere(const Vector3r& center, Real radius, const PyPolyEllips
 }
 
 bp::object contactFacet(const Vector3r& v0, const Vector3r& v1, const Vector3r& v2, Real radius,
-                        const PyPolyEllipsoid& s, const Vector3r& pos, const Eigen::Quaterniond& ori) {
+                        const PyPolyEllipsoid& s, const Vector3r& pos, const Eigen::Quaterniond& ori,
+                        const bp::object& previousNormal) {
+    Vector3r warm;
+    const bool haveWarm = !previousNormal.is_none();
+    if (haveWarm) {
+        bp::extract<Vector3r> w(previousNormal);
+        if (!w.check()) throw std::invalid_argument("previousNormal must be None or a Vector3");
+        warm = checkDirection(w(), "previousNormal").normalized();
+    }
     checkFinite(v0, "v0");
     checkFinite(v1, "v1");
     checkFinite(v2, "v2");
@@ -103,8 +111,10 @@ bp::object contactFacet(const Vector3r& v0, const Vector3r& v1, const Vector3r& 
     // branch1 from the triangle's incentre: the position utils.facet gives a YADE facet body.
     const Real a = (v2 - v1).norm(), b = (v0 - v2).norm(), cc = (v1 - v0).norm();
     const Vector3r bodyPos = (a * v0 + b * v1 + cc * v2) / (a + b + cc);
-    const bool touch =
-        Ig2_Facet_PolyEllipsoid_ScGeom::go(Facet{{v0, v1, v2}, radius}, bodyPos, s.shape, pose(s, pos, ori), g, &f);
+    // With a previous normal the solve stops at the first proof of separation (a contact is the same
+    // bits either way; a separated pair is None either way).
+    const bool touch = Ig2_Facet_PolyEllipsoid_ScGeom::go(Facet{{v0, v1, v2}, radius}, bodyPos, s.shape,
+                                                          pose(s, pos, ori), g, &f, haveWarm, haveWarm ? &warm : nullptr);
     const std::string feature = f.type == FacetFeature::Face   ? "face"
                                 : f.type == FacetFeature::Edge ? "edge" + std::to_string(f.index)
                                                                : "vertex" + std::to_string(f.index);
@@ -174,11 +184,16 @@ void exportBoundaryGeom() {
                 .c_str());
     bp::def("contactFacet", &contactFacet,
             (bp::arg("v0"), bp::arg("v1"), bp::arg("v2"), bp::arg("radius"), bp::arg("shape"), bp::arg("pos"),
-             bp::arg("ori")),
-            (std::string("contactFacet(v0, v1, v2, radius, shape, pos, ori) -> BoundaryContact or None\n\n"
+             bp::arg("ori"), bp::arg("previousNormal") = bp::object()),
+            (std::string("contactFacet(v0, v1, v2, radius, shape, pos, ori, previousNormal=None) -> BoundaryContact or None\n\n"
                          "A triangle (global vertices [m]) swept by a ball of radius [m] (0: YADE Facet, > 0: PFacet) "
                          "against a PolyEllipsoid (Ig2_Facet_PolyEllipsoid_ScGeom). One facet alone: on a mesh the "
-                         "engine keeps one contact per shared edge or vertex (geom/FacetContacts.hpp).") +
+                         "engine keeps one contact per shared edge or vertex (geom/FacetContacts.hpp). "
+                         "previousNormal (a Vector3 from the facet to the particle, e.g. the pair's last normal) is "
+                         "tried first: a pair it still separates returns None at the cost of one support function; "
+                         "a contact is the same either way.\n\n"
+                         "    >>> c = contactFacet(v0, v1, v2, 0.001, shape, pos, ori)\n"
+                         "    >>> contactFacet(v0, v1, v2, 0.001, shape, pos, ori, previousNormal=c.normal)") +
              poseDoc)
                 .c_str());
 }

@@ -141,6 +141,32 @@ def test_separated_is_none_and_box_face():
     assert f0.feature == 'face'
 
 
+def test_facet_previous_normal_changes_no_contact_and_ends_a_separated_pair():
+    """A particle moved along a PFacet's edge, outside and inside its reach: with its last normal as
+    previousNormal each contact is the same as without, and each separated pair is None."""
+    s = pe.PolyEllipsoid((0.2, 0.1, 0.15, 0.1, 0.1, 0.05))
+    v = (Vector3(0, 0, 0), Vector3(1, 0, 0), Vector3(0, 1, 0))
+    rng = random.Random(3)
+    last, contacts, separated = None, 0, 0
+    for k in range(400):
+        # beside the edge v0-v1 (y < 0), from 0.05 inside its reach to 0.05 outside
+        pos = Vector3(0.1 + 0.002 * k, -0.12 + 0.1 * math.sin(0.05 * k), 0.1 * math.cos(0.03 * k))
+        ori = Quaternion(Vector3(1, 2, 3).normalized(), 0.01 * k)
+        cold = pe.contactFacet(v[0], v[1], v[2], 0.02, s, pos, ori)
+        warm = pe.contactFacet(v[0], v[1], v[2], 0.02, s, pos, ori, previousNormal=last)
+        if cold is None:
+            assert warm is None
+            separated += 1
+            # a pair already separated by its last direction: the face normal, roughly, turned
+            last = Vector3(0, -1, 0.2 * rng.uniform(-1, 1)).normalized()
+            continue
+        contacts += 1
+        for a in ('penetrationDepth', 'normal', 'contactPoint', 'branch1', 'branch2', 'feature', 'iterations'):
+            assert getattr(warm, a) == getattr(cold, a), a
+        last = cold.normal
+    assert contacts > 50 and separated > 50
+
+
 @pytest.mark.parametrize('call, name', [
     (lambda s: pe.contactWall(3, 0, 1, s, Vector3(0, 0, 0), I), 'axis'),
     (lambda s: pe.contactWall(0, 0, 2, s, Vector3(0, 0, 0), I), 'sense'),
@@ -157,6 +183,12 @@ def test_separated_is_none_and_box_face():
      'degenerate'),
     (lambda s: pe.contactFacet(Vector3(0, 0, 0), Vector3(1, 0, 0), Vector3(0, 1, 0), 0, s, Vector3(0, 0, 0),
                                Quaternion(0.5, 0, 0, 0)), 'ori'),
+    (lambda s: pe.contactFacet(Vector3(0, 0, 0), Vector3(1, 0, 0), Vector3(0, 1, 0), 0, s, Vector3(0, 0, 0), I,
+                               previousNormal=Vector3(0, 0, 0)), 'previousNormal'),
+    (lambda s: pe.contactFacet(Vector3(0, 0, 0), Vector3(1, 0, 0), Vector3(0, 1, 0), 0, s, Vector3(0, 0, 0), I,
+                               previousNormal=Vector3(float('nan'), 0, 1)), 'previousNormal'),
+    (lambda s: pe.contactFacet(Vector3(0, 0, 0), Vector3(1, 0, 0), Vector3(0, 1, 0), 0, s, Vector3(0, 0, 0), I,
+                               previousNormal=(0, 0, 1, 0)), 'previousNormal'),
 ])
 def test_bad_arguments_name_the_value(call, name):
     s = pe.PolyEllipsoid((0.2, 0.1, 0.15, 0.1, 0.1, 0.05))
