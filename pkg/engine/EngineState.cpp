@@ -64,7 +64,7 @@ struct Reader {
 std::string PolyEllipsoidEngine::stateToText() const {
     std::ostringstream o;
     o << MAGIC << " " << VERSION << "\n";
-    o << "steps " << counters_.steps << "\n";
+    o << "steps " << stepsBefore_ + counters_.steps << "\n";
     const bool mindlin = params_.law == ContactLaw::Mindlin, rolling = params_.hasRolling();
     o << "law " << contactLawName(params_.law) << " rolling " << int(rolling) << "\n";
     o << "bodies " << bodies_.size() << "\n";
@@ -178,7 +178,8 @@ void PolyEllipsoidEngine::stateFromText(const std::string& text) {
     pairs_ = std::move(pairs);
     lawState_ = std::move(lawState);
     pairSum_.clear();  // no forces until the next step (pairForces() reads zero)
-    counters_.steps = steps;
+    // (the counters stay this engine's own: steps, pairs and seconds alike)
+    stepsBefore_ = steps - counters_.steps;
     inBroad_.clear();  // the next step sets up the broad phase afresh
     pairsValid_ = false;
     incidenceValid_ = false;

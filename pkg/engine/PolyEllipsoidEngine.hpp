@@ -57,9 +57,10 @@ struct EngineParams {
     int threads = 0;
 };
 
+// This engine object's own, from its construction: a restored state's earlier steps are not counted.
 struct EngineCounters {
     long steps = 0;
-    long pairsTested = 0;     // narrow-phase calls, cumulative
+    long pairsTested = 0;     // pairs evaluated (a pair that becomes a contact twice: warm, then cold), cumulative
     long contacts = 0;        // contacts at the last step
     long newContacts = 0;     // cumulative
     long nonConverged = 0;    // narrow-phase calls that reported no convergence, cumulative
@@ -201,6 +202,7 @@ class PolyEllipsoidEngine {
     Real pressure_ = 0;
     Vector3r pressureAxisPoint_ = Vector3r::Zero(), pressureAxisDir_ = Vector3r::UnitZ();
     EngineCounters counters_;
+    long stepsBefore_ = 0;     // steps of the run before this engine's (a restored state's), for stateToText
     std::unique_ptr<WorkerPool> pool_;  // threads > 1 only
     // One thread's counts in a loop, a cache line each (no line written by two threads).
     struct alignas(64) PerThread {

@@ -122,9 +122,16 @@ class _Handle:
         self.loadedShapes = {}  # id -> shape for bodies that came from a checkpoint
         self.seconds = 0.  # wall time of the engine's steps, exchange with YADE included [s]
         self.sub = wrapper.Subdomain()
+        self.pastCounters = {}  # the cumulative counters of the cores this handle bound before
 
     def bind(self):
         O = wrapper.Omega()
+        if self.core is not None:
+            # A rebind (triaxial.setFriction, bodies added or removed) starts a new core: its counters
+            # carry on from the old one's.
+            for k, v in self.core.counters().items():
+                if k in _CUMULATIVE:
+                    self.pastCounters[k] = self.pastCounters.get(k, 0) + v
         core = EngineCore(**self.params)
         mats = {}
         # Bodies loaded from a file are new Python objects on every access, so the registry cannot
@@ -370,19 +377,27 @@ def handle(label='polyEllipsoidEngine'):
     return h
 
 
+_CUMULATIVE = ('steps', 'pairsTested', 'newContacts', 'nonConverged', 'broadPhaseRebuilds', 'posesSeconds',
+               'broadPhaseSeconds', 'pairsSeconds', 'sumsSeconds', 'computeSeconds')
+
+
 def counters(label='polyEllipsoidEngine'):
     """The engine's counters: steps, pairsTested, contacts, newContacts, nonConverged,
     broadPhaseRebuilds, candidatePairs, stepSeconds (the engine's wall time), computeSeconds (its
     compiled work), bridgeSeconds (the rest: the exchange of states and forces with YADE), and the
     compiled work's phases: posesSeconds (states checked, poses, bounding boxes), broadPhaseSeconds
     (broad phase and pair list), pairsSeconds (contact geometry and laws, the parallel loop),
-    sumsSeconds (forces summed per body). Times are wall-clock seconds since the engine was bound.
+    sumsSeconds (forces summed per body). Times are wall-clock seconds. All of them count from the
+    engine's first step in this process (a run resumed from a checkpoint: from the load), rebinds
+    (triaxial.setFriction, bodies added or removed) included.
 
     >>> counters()['nonConverged']
     0
     """
     h = handle(label)
     c = h.core.counters()
+    for k, v in h.pastCounters.items():
+        c[k] += v
     # Everything but the compiled work is exchange with YADE: the bulk read of states in Python,
     # parsing them, and the addF/addT calls.
     c['stepSeconds'] = h.seconds

@@ -124,6 +124,12 @@ def test_set_friction_keeps_contacts_and_caps_shear():
         O.step()
     c = pe.engine.handle().core.contacts()
     assert c['shearForce'][0].norm() / c['normalForce'][0].norm() == pytest.approx(math.tan(0.5), rel=1e-9)
+    # The counters run on through the rebind: one pair, 420 steps, 420 evaluations; the saved state
+    # keeps the step count too.
+    k = pe.counters()
+    assert k['steps'] == 420 and k['pairsTested'] == 420 and k['contacts'] == 1
+    assert k['computeSeconds'] >= k['pairsSeconds'] > 0
+    assert 'steps 420\n' in pe.engine.handle().core.stateToText()
 
 
 def test_invariants_and_angles():
