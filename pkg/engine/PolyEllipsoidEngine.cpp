@@ -446,10 +446,14 @@ void PolyEllipsoidEngine::hertzRadii(const EngineContact& c, Real& r1, Real& r2)
 void PolyEllipsoidEngine::evaluate(EngineContact& c, ContactLawState* ls, Real dt, ContactForces& forces) const {
     c.created = false;
     bool touching = geometry(c);
-    if (touching && !c.real && c.hasNormal) {
-        // A new contact is solved again from a cold start, so that its geometry does not depend on
-        // whether the pair was followed (warm) while apart, which hangs on when the broad phase last
-        // rebuilt: that keeps a run resumed from a checkpoint on the very bits of the straight run.
+    // A new contact is solved again from a cold start, so that its geometry does not depend on
+    // whether the pair was followed (warm) while apart, which hangs on when the broad phase last
+    // rebuilt: that keeps a run resumed from a checkpoint on the very bits of the straight run. Only
+    // the PE-PE and sphere functors' contacts depend on the warm normal (a facet's only ends a
+    // separated pair sooner; walls and boxes take none): the others are not solved twice, which for
+    // a membrane's facet contacts that the mesh rule hands to a neighbour would be every step.
+    const BodyKind k1 = bodies_.kind[c.b1];
+    if (touching && !c.real && c.hasNormal && (k1 == BodyKind::PolyEllipsoid || k1 == BodyKind::Sphere)) {
         c.hasNormal = false;
         touching = geometry(c);
     }
@@ -472,7 +476,6 @@ void PolyEllipsoidEngine::evaluate(EngineContact& c, ContactLawState* ls, Real d
     }
     const bool isNew = !c.real;
     c.created = isNew;
-    const BodyKind k1 = bodies_.kind[c.b1];
     const Real r2 = bodies_.radius[c.b2];
     if (isNew) {
         ReferenceRadii rr{};
