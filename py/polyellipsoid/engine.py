@@ -103,7 +103,11 @@ _pendingParams = {}
 def _material(core, mats, m, what):
     if not isinstance(m, wrapper.FrictMat):
         raise ValueError('%s: material %s is not a FrictMat' % (what, type(m).__name__))
-    key = id(m)
+    # By value, not by id(m): a body loaded from a file hands out a new Python object for its
+    # material on every access, freed at once, so an id() is reused by the next body's material,
+    # whatever that is (a checkpoint of pebbles and a frictionless membrane resumed with the
+    # pebbles' friction on the membrane). Equal numbers make equal contacts, so one slot serves them.
+    key = (m.young, m.poisson, m.frictionAngle)
     if key not in mats:
         mats[key] = core.addMaterial(m.young, m.poisson, m.frictionAngle)
     return mats[key]

@@ -110,3 +110,35 @@ def test_bad_input_is_refused_with_the_value():
         membrane.cylindricalMembrane((0, 0, 0), R, H, 4, 4e-4, 100., 1e-4, sheet)
     with pytest.raises(ValueError, match='FrictMat'):
         membrane.cylindricalMembrane((0, 0, 0), R, H, 12, 4e-4, 100., 1e-4, None)
+
+
+def test_pebbles_sliding_over_the_mesh_resume_exactly_from_a_checkpoint(tmp_path):
+    """Pebbles thrown at the rigid membrane slide across its PFacets' edges (the facet contacts
+    warm-started, the mesh rule handing contacts between neighbours): a run resumed from a
+    checkpoint takes the very bits of the straight run. (Two materials: until 2026-12-18 the engine
+    told a loaded scene's materials apart by id() of short-lived Python objects, and gave the
+    frictionless membrane the pebbles' friction.)"""
+    m, sheet = _scene(nCirc=12)
+    mat = wrapper.FrictMat(young=1e7, poisson=0.3, frictionAngle=0.5, density=2650, label='grain')
+    O.materials.append(mat)
+    shape = pe.PolyEllipsoid((2e-3, 1.5e-3, 1.8e-3, 1.4e-3, 1.2e-3, 1.3e-3))
+    ids = []
+    for k in range(6):
+        a = 2 * math.pi * k / 6
+        b = O.bodies.append(pe.body(shape, mat, pos=Vector3(0.006 * math.cos(a), 0.006 * math.sin(a), 0.005 + 0.002 * k)))
+        # outwards, and along the wall: across the triangles' edges
+        O.bodies[b].state.vel = Vector3(math.cos(a) - 0.8 * math.sin(a), math.sin(a) + 0.8 * math.cos(a), 0.3)
+        ids.append(b)
+    O.run(1500, True)
+    path = str(tmp_path / 'mesh.yade.gz')
+    pe.save(path)
+    facetContacts = 0
+    for _ in range(30):
+        O.run(50, True)
+        facetContacts += sum(1 for i in pe.contacts()['id1'] if int(i) in set(m.pfacets))
+    straight = [tuple(O.bodies[i].state.pos) + tuple(O.bodies[i].state.vel) + tuple(O.bodies[i].state.angVel) for i in ids]
+    O.load(path)
+    O.run(1500, True)
+    resumed = [tuple(O.bodies[i].state.pos) + tuple(O.bodies[i].state.vel) + tuple(O.bodies[i].state.angVel) for i in ids]
+    assert resumed == straight
+    assert facetContacts > 10
