@@ -69,6 +69,17 @@ bool missesBoundingSphere(const Facet& f, const PolyEllipsoid& s, const Pose& p)
     return (p.centre - nearestOnTriangle(f, p.centre)).norm() > s.maxSemiAxis() + f.radius;
 }
 
+// The same contact to the last bit: geometry and the feature the mesh rule reads.
+void expectSameContact(const ScGeom& a, const FacetFeature& fa, const ScGeom& b, const FacetFeature& fb, int k) {
+    EXPECT_EQ(a.penetrationDepth, b.penetrationDepth) << k;
+    EXPECT_EQ(a.normal, b.normal) << k;
+    EXPECT_EQ(a.contactPoint, b.contactPoint) << k;
+    EXPECT_EQ(a.branch1, b.branch1) << k;
+    EXPECT_EQ(a.branch2, b.branch2) << k;
+    EXPECT_EQ(fa.type, fb.type) << k;
+    EXPECT_EQ(fa.index, fb.index) << k;
+}
+
 } // namespace
 
 // A random facet (every third one a PFacet of radius up to 0.05) and a particle beside it: its
@@ -209,11 +220,7 @@ TEST(Ig2_Facet_PolyEllipsoid_ScGeom, StoppingWhenSeparatedKeepsContactsAndBounds
         ASSERT_EQ(te, tf) << k;
         if (te) {
             ++contacts;
-            EXPECT_EQ(fast.penetrationDepth, exact.penetrationDepth) << k;
-            EXPECT_EQ(fast.normal, exact.normal) << k;
-            EXPECT_EQ(fast.contactPoint, exact.contactPoint) << k;
-            EXPECT_EQ(ff.type, fe.type) << k;
-            EXPECT_EQ(ff.index, fe.index) << k;
+            expectSameContact(fast, ff, exact, fe, k);
             continue;
         }
         ++separated;
@@ -268,12 +275,7 @@ TEST(Ig2_Facet_PolyEllipsoid_ScGeom, AWarmNormalThatStillSeparatesEndsTheCall) {
         EXPECT_EQ(ge.normal, exact.normal) << k;
         if (tc) {
             ++contacts;
-            EXPECT_EQ(g.penetrationDepth, cold.penetrationDepth) << k;
-            EXPECT_EQ(g.normal, cold.normal) << k;
-            EXPECT_EQ(g.contactPoint, cold.contactPoint) << k;
-            EXPECT_EQ(g.branch2, cold.branch2) << k;
-            EXPECT_EQ(fw.type, fc.type) << k;
-            EXPECT_EQ(fw.index, fc.index) << k;
+            expectSameContact(g, fw, cold, fc, k);
             continue;
         }
         ++separated;
