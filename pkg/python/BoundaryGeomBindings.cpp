@@ -93,12 +93,8 @@ bp::object contactFacet(const Vector3r& v0, const Vector3r& v1, const Vector3r& 
                         const PyPolyEllipsoid& s, const Vector3r& pos, const Eigen::Quaterniond& ori,
                         const bp::object& previousNormal) {
     Vector3r warm;
-    const bool haveWarm = !previousNormal.is_none();
-    if (haveWarm) {
-        bp::extract<Vector3r> w(previousNormal);
-        if (!w.check()) throw std::invalid_argument("previousNormal must be None or a Vector3");
-        warm = checkDirection(w(), "previousNormal").normalized();
-    }
+    const bool haveWarm = optionalDirection(previousNormal, "previousNormal", warm);
+    if (haveWarm) warm.normalize();
     checkFinite(v0, "v0");
     checkFinite(v1, "v1");
     checkFinite(v2, "v2");

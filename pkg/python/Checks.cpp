@@ -38,6 +38,14 @@ const Vector3r& checkDirection(const Vector3r& v, const char* name) {
     return v;
 }
 
+bool optionalDirection(const bp::object& v, const char* name, Vector3r& out) {
+    if (v.is_none()) return false;
+    bp::extract<Vector3r> x(v);
+    if (!x.check()) throw std::invalid_argument(std::string(name) + " must be None or a Vector3");
+    out = checkDirection(x(), name);
+    return true;
+}
+
 std::array<Real, 6> toArray6(const bp::object& seq, const char* name) {
     const std::string what = bp::extract<std::string>(bp::str(seq))();
     if (!PyObject_HasAttrString(seq.ptr(), "__len__") || bp::len(seq) != 6)

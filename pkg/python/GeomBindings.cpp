@@ -46,12 +46,7 @@ bp::object contact(const PyPolyEllipsoid& s1, const Vector3r& pos1, const Eigen:
     checkFinite(pos2, "pos2");
     checkRotation(ori2, "ori2");
     Vector3r warm;
-    const bool haveWarm = !previousNormal.is_none();
-    if (haveWarm) {
-        bp::extract<Vector3r> v(previousNormal);
-        if (!v.check()) throw std::invalid_argument("previousNormal must be None or a Vector3");
-        warm = checkDirection(v(), "previousNormal");
-    }
+    const bool haveWarm = optionalDirection(previousNormal, "previousNormal", warm);
     ScGeom g;
     const bool touch = Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom::go(s1.shape, pose(s1, pos1, ori1), s2.shape,
                                                                   pose(s2, pos2, ori2), haveWarm ? &warm : nullptr,
