@@ -11,7 +11,10 @@
 // previous separating normal turned the same way: the rejection cost); warm-dem and separated-dem
 // (newton only: the same pairs with the normal turned as far as a contact normal turns in one step of
 // the engine benchmark's deposition, scenario::demTurn, median 1e-6..1e-5 rad). failures = did not
-// converge, non-finite, wrong side, or depth off by more than 1e-4 of the scale.
+// converge, non-finite, wrong side, or depth off by more than 1e-4 of the scale. mean_iterations and
+// one_iteration_pct: Newton iterations per pair (ScGeom::iterations, each one Hessian model; 0 for a
+// pair ended by its first g) and the share of pairs done within one. A row's time is bimodal in them
+// (one model or two), so where one_iteration_pct is near 50 the median sits on the step between modes.
 // Each pair is timed over a loop of repeated calls minus the timer's own cost, once in each of
 // timingRounds rounds over every row, its fastest kept; median and 99th percentile are over pairs. The
 // sphere-sphere rows time a plain inline test in the style of YADE's Ig2_Sphere_Sphere_ScGeom (full
@@ -82,6 +85,8 @@ struct Row {
     int pairs;
     double median, p99, depthErr, normalErr;
     int failures;
+    long iterationSum = 0; // over the row's pairs (first round)
+    int oneIteration = 0;  // pairs with iterations <= 1
 };
 
 struct Case {
@@ -144,6 +149,8 @@ void peJob(std::deque<Job>& jobs, const std::string& alg, const Solver* solve, d
         if (separated && nr && g.converged)
             row->depthErr = std::max(row->depthErr, std::abs(g.penetrationDepth - k.refDepth) / scale);
         row->failures += bad;
+        row->iterationSum += g.iterations;
+        row->oneIteration += g.iterations <= 1;
         return t;
     };
 }
@@ -273,16 +280,23 @@ int main(int argc, char** argv) {
     std::filesystem::path out(csvPath);
     if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
     std::ofstream csv(csvPath);
-    csv << "algorithm,tolerance,shape_class,start,pairs,median_ns,p99_ns,max_depth_err,max_normal_err_rad,failures\n";
-    std::printf("%-15s %-8s %-19s %-10s %8s %10s %10s %10s %10s %8s\n", "algorithm", "tol", "shape_class", "start",
-                "pairs", "median_ns", "p99_ns", "depth_err", "normal_err", "failures");
+    csv << "algorithm,tolerance,shape_class,start,pairs,median_ns,p99_ns,max_depth_err,max_normal_err_rad,failures,"
+           "mean_iterations,one_iteration_pct\n";
+    std::printf("%-15s %-8s %-19s %-13s %8s %10s %10s %10s %10s %8s %6s %6s\n", "algorithm", "tol", "shape_class",
+                "start", "pairs", "median_ns", "p99_ns", "depth_err", "normal_err", "failures", "its", "its<=1");
     for (const auto& r : rows) {
+        // (the sphere and stress rows have no iterations)
+        const bool its = r.algorithm != "sphere-sphere" && r.shapeClass != "all-classes-stress";
+        const double meanIts = its ? static_cast<double>(r.iterationSum) / r.pairs : NAN;
+        const double onePct = its ? 100.0 * r.oneIteration / r.pairs : NAN;
         char line[512];
-        std::snprintf(line, sizeof line, "%s,%g,%s,%s,%d,%.1f,%.1f,%.3g,%.3g,%d", r.algorithm.c_str(), r.tolerance,
-                      r.shapeClass.c_str(), r.start.c_str(), r.pairs, r.median, r.p99, r.depthErr, r.normalErr, r.failures);
+        std::snprintf(line, sizeof line, "%s,%g,%s,%s,%d,%.1f,%.1f,%.3g,%.3g,%d,%.2f,%.1f", r.algorithm.c_str(),
+                      r.tolerance, r.shapeClass.c_str(), r.start.c_str(), r.pairs, r.median, r.p99, r.depthErr,
+                      r.normalErr, r.failures, meanIts, onePct);
         csv << line << "\n";
-        std::printf("%-15s %-8g %-19s %-10s %8d %10.1f %10.1f %10.2e %10.2e %8d\n", r.algorithm.c_str(), r.tolerance,
-                    r.shapeClass.c_str(), r.start.c_str(), r.pairs, r.median, r.p99, r.depthErr, r.normalErr, r.failures);
+        std::printf("%-15s %-8g %-19s %-13s %8d %10.1f %10.1f %10.2e %10.2e %8d %6.2f %6.1f\n", r.algorithm.c_str(),
+                    r.tolerance, r.shapeClass.c_str(), r.start.c_str(), r.pairs, r.median, r.p99, r.depthErr,
+                    r.normalErr, r.failures, meanIts, onePct);
     }
 
     const double sphereContact = rows[0].median, sphereSep = rows[1].median;
