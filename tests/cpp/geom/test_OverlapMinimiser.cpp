@@ -23,6 +23,11 @@ struct Solved {
     Real scale;
 };
 
+// One model and one evaluation: the least a warm start takes (its own evaluation, no step evaluated).
+bool inOne(const OverlapMinimiserResult& r) { return r.iterations == 1 && r.evaluations == 1; }
+// Two models and two evaluations: one Newton step evaluated.
+bool inTwo(const OverlapMinimiserResult& r) { return r.iterations == 2 && r.evaluations == 2; }
+
 Solved warmSolve(ShapeClass cls, Real angle, std::mt19937_64& rng) {
     const Config c = scenario::make(cls, scenario::logUniform(rng, 1e-9, 1e-2), rng);
     Solved s;
@@ -47,11 +52,11 @@ TEST(OverlapMinimiser, WarmStartCostsOneModelNearAndTwoFar) {
             const Solved s = warmSolve(w.cls, 1e-5, rng);
             ASSERT_EQ(s.r.status, OverlapStatus::Overlap) << scenario::name(w.cls) << " #" << i;
             EXPECT_LE(s.r.iterations, 2) << scenario::name(w.cls) << " #" << i;
-            one += s.r.iterations == 1 && s.r.evaluations == 1;
+            one += inOne(s.r);
             const Solved f = warmSolve(w.cls, 1e-3, rng);
             ASSERT_EQ(f.r.status, OverlapStatus::Overlap) << scenario::name(w.cls) << " #" << i;
             EXPECT_LE(f.r.iterations, 3) << scenario::name(w.cls) << " #" << i;
-            two += f.r.iterations == 2 && f.r.evaluations == 2;
+            two += inTwo(f.r);
         }
         std::printf("  %-14s warm 1e-5 rad: %d of %d in one model and one evaluation; 1e-3 rad: %d in two of each\n",
                     scenario::name(w.cls), one, n, two);
@@ -79,7 +84,7 @@ TEST(OverlapMinimiser, AThirdOrderLastStepMatchesAConvergedSolve) {
             minimiseOverlap(pb, scenario::perturb(c.normal, scenario::logUniform(rng, 1e-6, 3e-5), rng),
                             OverlapMinimiserParams{tol, 50, true});
         ASSERT_EQ(r.status, OverlapStatus::Overlap) << scenario::name(cls) << " #" << i;
-        if (r.iterations != 1 || r.evaluations != 1) continue;
+        if (!inOne(r)) continue;
         ++one;
         const OverlapMinimiserResult ref = minimiseOverlap(pb, r.n, OverlapMinimiserParams{1e-4 * tol, 50, true});
         OverlapPoint pt;
@@ -129,10 +134,6 @@ OverlapMinimiserResult solveConstructed(const Config& c, const Vector3r& warm, i
     EXPECT_LE((r.n - c.normal).norm(), 1e-9) << "#" << i;
     return r;
 }
-// One model and one evaluation: the least a warm start takes (its own evaluation, no step evaluated).
-bool inOne(const OverlapMinimiserResult& r) { return r.iterations == 1 && r.evaluations == 1; }
-// Two models and two evaluations: one Newton step evaluated.
-bool inTwo(const OverlapMinimiserResult& r) { return r.iterations == 2 && r.evaluations == 2; }
 
 // Ellipsoids whose contact normal lies in a principal plane of body 1 (its frame's z = 0), warm
 // started 1e-5 rad off: about half the steps cross that plane, which changes no semi-axis of an
