@@ -38,6 +38,7 @@ import polyellipsoid as pe  # noqa: E402  (imports YADE)
 from polyellipsoid import membrane, pack, triaxial, triaxrun, vtk  # noqa: E402
 from yade import wrapper, utils  # noqa: E402
 from yade.minieigenHP import Vector3  # noqa: E402
+import numpy as np  # noqa: E402
 
 SCRIPT = 'triaxialMembrane'
 P = triaxrun.params(
@@ -161,12 +162,12 @@ def sampleHeight():
 
 def measure():
     """Everything a record holds, from one contact list."""
-    c = pe.engine.handle().core.contacts()
+    c = pe.contacts()
     sTop, sBottom = platenStresses()
     V = mem.volume()
     H = sampleHeight()
     sMem = mem.contactStress(c)
-    lw = pe.stress(V)
+    lw = pe.getStress(V)
     ref = S['ref']
     ea = 1 - H / ref[0]
     ev = 1 - V / ref[1]
@@ -179,7 +180,7 @@ def measure():
     esc = mem.outside(grainIds, O.bodies[bottom].state.pos[2], O.bodies[top].state.pos[2])
     return dict(time=O.time, iter=O.iter, stage=S['stage'], axialStrain=ea, volumetricStrain=ev, sigma1=s1,
                 sigma3=P.sigma3, p=pp, q=q, qOverP=eta, porosity=1 - solidVolume / V,
-                coordination=triaxial.coordinationNumber(c, grainIds), unbalanced=pe.unbalancedForce(),
+                coordination=pe.avgNumInteractions(), unbalanced=pe.unbalancedForce(),
                 sigmaTop=sTop, sigmaBottom=sBottom, sigmaMembrane=sMem, loveWeberAxial=-lw[2, 2],
                 loveWeberRadial=-0.5 * (lw[0, 0] + lw[1, 1]), cellPressure=S['pressure'], radius=mem.innerRadius(), height=H,
                 escaped=esc[0] + esc[1])
@@ -267,11 +268,10 @@ def updatePressure(sMem=None):
 
 def measureAxialStiffness():
     """Stiffness of the top platen against the sample [N/m]: sum of Fn / depth of its contacts."""
-    c = pe.engine.handle().core.contacts()
-    k = 0.
-    for a, fn, d in zip(c['id1'], c['normalForce'], c['penetrationDepth']):
-        if a == top and d > 0:
-            k += fn.norm() / d
+    c = pe.contacts()
+    on = (c['id1'] == top) & (c['penetrationDepth'] > 0)
+    # summed in contact order, as a loop over the contacts sums
+    k = np.cumsum(pe.norms(c['normalForce'][on]) / c['penetrationDepth'][on])[-1] if on.any() else 0.
     return max(k, kContact)
 
 
@@ -306,9 +306,8 @@ def controller():
     st = S['stage']
     if st == 'compaction':
         if O.iter % 10 == 0:
-            c = pe.engine.handle().core.contacts()
             sTop, sBottom = platenStresses()
-            sMem = mem.contactStress(c)
+            sMem = mem.contactStress(pe.contacts())
             s = min(sMem, 0.5 * (sTop + sBottom))
             S['compactionStress'] = s
             # full speed while loose, slowing down as the stress nears sigma3
@@ -335,7 +334,7 @@ def controller():
                 startLoading(m)
     elif st in ('cyclic', 'shear'):
         if O.iter % 100 == 0:
-            updatePressure(mem.contactStress(pe.engine.handle().core.contacts()))
+            updatePressure(mem.contactStress(pe.contacts()))
         if st == 'cyclic' and O.iter % 10 == 0:
             cyclicControl()
         elif st == 'shear' and 1 - sampleHeight() / S['ref'][0] >= P.axialStrain:

@@ -14,7 +14,7 @@ Run:  yade -n -x scripts/triaxialPeriodic.py                 (defaults)
 Output in outDir: loading.csv (the columns of scripts/triaxialWalls.py, one line per record,
 flushed), loading.png, particles.vtk, contacts.vtk (ParaView), summary.txt.
 Signs in the output: compression positive (stresses [Pa], strains [-]); sigmaX, sigmaY, sigmaZ are
-the diagonal of polyellipsoid.stress(), the axial strain is 1 - h_yy / h_yy(start of shear) and the
+the diagonal of polyellipsoid.getStress(), the axial strain is 1 - h_yy / h_yy(start of shear) and the
 volumetric strain 1 - V / V(start of shear) (before shear: against the initial loose cell).
 """
 import math
@@ -97,13 +97,9 @@ ctrl = periodic.PeriodicStressController((-P.sigma3,) * 3, stressMask=7, maxStra
 S = {'stage': 'consolidation', 'done': False, 'ok': 0, 'ref': Matrix3(O.cell.hSize)}
 
 
-def contacts():
-    return pe.engine.handle().core.contacts()
-
-
 def cellStresses():
     """Compressive diagonal stresses of the cell [Pa] (the engine's Love-Weber tensor, sign flipped)."""
-    s = pe.stress()
+    s = pe.getStress()
     return [-s[k, k] for k in range(3)]
 
 
@@ -118,7 +114,7 @@ def controller():
     if S['stage'] == 'consolidation':
         if O.iter % 100 == 0:
             if ctrl.converged(P.consolidationTol):
-                ub = triaxial.unbalancedForce(contacts())
+                ub = pe.unbalancedForce()
                 S['ok'] = S['ok'] + 1 if ub < P.unbalancedTol else 0
                 if S['ok'] >= 3:
                     startShear()
@@ -137,9 +133,9 @@ def controller():
 def startShear():
     global ctrl
     recorder()
-    s = pe.stress()
+    s = pe.getStress()
     S['consolidated'] = dict(iter=O.iter, stress=Matrix3(s), porosity=1 - solidVolume / O.cell.volume,
-                             unbalanced=triaxial.unbalancedForce(contacts()))
+                             unbalanced=pe.unbalancedForce())
     triaxial.setFriction(math.radians(P.friction), [grains])
     S['ref'] = Matrix3(O.cell.hSize)
     # y: log strain goal beyond the end, so the cell moves at exactly -strainRate until the stop
@@ -158,13 +154,12 @@ def recorder():
     if S.get('lastRecord') == O.iter:
         return
     S['lastRecord'] = O.iter
-    c = contacts()
     s = cellStresses()
     ea, ev = strains()
     s1, s3 = s[1], 0.5 * (s[0] + s[2])
     p, q, eta = triaxial.invariants(s1, s3)
     rec.row([O.time, O.iter, S['stage'], ea, ev, s1, s3, p, q, eta, 1 - solidVolume / O.cell.volume,
-             triaxial.coordinationNumber(c, grainIds), triaxial.unbalancedForce(c), s[0], s[1], s[2]])
+             pe.avgNumInteractions(), pe.unbalancedForce(), s[0], s[1], s[2]])
 
 
 def progress():

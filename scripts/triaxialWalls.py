@@ -28,6 +28,7 @@ import polyellipsoid as pe  # noqa: E402  (imports YADE)
 from polyellipsoid import pack, triaxial, triaxrun, vtk  # noqa: E402
 from yade import wrapper, utils  # noqa: E402
 from yade.minieigenHP import Vector3  # noqa: E402
+import numpy as np  # noqa: E402
 
 # name=value arguments override the defaults (and a table line), e.g.
 #   /usr/bin/python3 scripts/triaxialWalls.py nParticles=150 outDir="'run1'"
@@ -132,14 +133,16 @@ def strains():
     return 1 - h[1] / h0[1], 1 - h[0] * h[1] * h[2] / (h0[0] * h0[1] * h0[2])
 
 
-def measureWallStiffness(contacts):
+def measureWallStiffness():
     """Largest wall stiffness [N/m]: the sum of Fn / depth (linear contacts) over each wall's contacts."""
-    k = dict.fromkeys(wallIds, 0.)
-    for a, b, fn, d in zip(contacts['id1'], contacts['id2'], contacts['normalForce'], contacts['penetrationDepth']):
-        w = a if a in k else b if b in k else None
-        if w is not None and d > 0:
-            k[w] += fn.norm() / d
-    S0['kWall'] = max(max(k.values()), P.young * 0.25 * (P.dMin + P.dMax))
+    c = pe.contacts()
+    d = c['penetrationDepth']
+    kn = pe.norms(c['normalForce']) / np.where(d > 0, d, 1.)
+    k = []
+    for w in wallIds:
+        on = ((c['id1'] == w) | (c['id2'] == w)) & (d > 0)
+        k.append(np.cumsum(kn[on])[-1] if on.any() else 0.)   # in contact order, as a loop sums
+    S0['kWall'] = max(max(k), P.young * 0.25 * (P.dMin + P.dMax))
 
 
 def adaptSpeed(errors, floor):
@@ -153,14 +156,14 @@ def adaptSpeed(errors, floor):
 
 def controller():
     if O.iter % 50 == 0:
-        measureWallStiffness(peEngine_contacts())
+        measureWallStiffness()
     s = wallStresses()
     if S['stage'] == 'consolidation':
         err = [x / P.sigma3 - 1 for x in s]
         adaptSpeed(err, 0.)
         if O.iter % 100 == 0:
             if max(abs(x) for x in err) < P.consolidationTol:
-                ub = triaxial.unbalancedForce(peEngine_contacts())
+                ub = pe.unbalancedForce()
                 S['ok'] = S['ok'] + 1 if ub < P.unbalancedTol else 0
                 if S['ok'] >= 3:
                     startShear()
@@ -178,16 +181,12 @@ def controller():
         progress()
 
 
-def peEngine_contacts():
-    return pe.engine.handle().core.contacts()
-
-
 def startShear():
     recorder()
     size = boxSize()
-    lw = pe.stress(size[0] * size[1] * size[2])
+    lw = pe.getStress(size[0] * size[1] * size[2])
     S['consolidated'] = dict(iter=O.iter, stresses=wallStresses(), porosity=triax.porosity,
-                             unbalanced=triaxial.unbalancedForce(peEngine_contacts()),
+                             unbalanced=pe.unbalancedForce(),
                              loveWeber=[-lw[k, k] for k in range(3)])
     triaxial.setFriction(math.radians(P.friction), [grains])
     S['ref'] = boxSize()
@@ -204,13 +203,12 @@ def recorder():
     if S.get('lastRecord') == O.iter:
         return
     S['lastRecord'] = O.iter
-    c = peEngine_contacts()
     s = wallStresses()
     ea, ev = strains()
     s1, s3 = s[1], 0.5 * (s[0] + s[2])
     p, q, eta = triaxial.invariants(s1, s3)
     row = [O.time, O.iter, S['stage'], ea, ev, s1, s3, p, q, eta, triax.porosity,
-           triaxial.coordinationNumber(c, grainIds), triaxial.unbalancedForce(c), s[0], s[1], s[2]]
+           pe.avgNumInteractions(), pe.unbalancedForce(), s[0], s[1], s[2]]
     rec.row(row)
 
 

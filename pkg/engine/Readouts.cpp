@@ -1,9 +1,14 @@
 #include "engine/Readouts.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 namespace pe {
+
+namespace {
+constexpr Real nan = std::numeric_limits<Real>::quiet_NaN();
+}
 
 Matrix3r loveWeberStress(const PolyEllipsoidEngine& e, Real volume) {
     Matrix3r s = Matrix3r::Zero();
@@ -12,8 +17,8 @@ Matrix3r loveWeberStress(const PolyEllipsoidEngine& e, Real volume) {
         const EngineContact& c = e.pairs()[i];
         if (!c.real) continue;
         const Vector3r& f2 = e.pairForces(i).force2;
-        if (kind[c.b1] == BodyKind::PolyEllipsoid) s -= c.geom.branch1 * f2.transpose();
-        if (kind[c.b2] == BodyKind::PolyEllipsoid) s += c.geom.branch2 * f2.transpose();
+        if (kind[c.b1] == BodyKind::PolyEllipsoid) s -= f2 * c.geom.branch1.transpose();
+        if (kind[c.b2] == BodyKind::PolyEllipsoid) s += f2 * c.geom.branch2.transpose();
     }
     return s / volume;
 }
@@ -31,22 +36,49 @@ Matrix3r fabricTensor(const PolyEllipsoidEngine& e, int* count) {
     return n ? Matrix3r(F / n) : Matrix3r(Matrix3r::Zero());
 }
 
-Real unbalancedForce(const PolyEllipsoidEngine& e, const Vector3r& gravity) {
-    Real sumF = 0, sumC = 0;
-    int nP = 0, nC = 0;
+Real coordinationNumber(const PolyEllipsoidEngine& e, bool withBoundaries, bool skipFree) {
     const EngineBodies& b = e.bodies();
+    std::vector<int> n(b.size(), 0);
+    for (const EngineContact& c : e.pairs()) {
+        if (!c.real) continue;
+        const bool p1 = b.kind[c.b1] == BodyKind::PolyEllipsoid, p2 = b.kind[c.b2] == BodyKind::PolyEllipsoid;
+        if (p1 && p2) {
+            ++n[c.b1];
+            ++n[c.b2];
+        } else if (withBoundaries) {
+            ++n[p1 ? c.b1 : c.b2];  // a pair has at least one poly-ellipsoid
+        }
+    }
+    long sum = 0, N = 0, N0 = 0, N1 = 0;
     for (int s = 0; s < b.size(); ++s) {
         if (b.kind[s] != BodyKind::PolyEllipsoid) continue;
-        sumF += (e.force(s) + b.mass[s] * gravity).norm();
-        ++nP;
+        sum += n[s];
+        ++N;
+        N0 += n[s] == 0;
+        N1 += n[s] == 1;
     }
+    if (!skipFree) return N > 0 ? Real(sum) / Real(N) : nan;
+    const long free = N - N0 - N1;
+    return free > 0 ? Real(sum - N1) / Real(free) : nan;
+}
+
+Real unbalancedForce(const PolyEllipsoidEngine& e, const std::vector<Vector3r>& resultants, bool useMaxForce) {
+    Real sumF = 0, maxF = 0;
+    for (const Vector3r& f : resultants) {
+        const Real x = f.norm();
+        sumF += x;
+        maxF = std::max(maxF, x);
+    }
+    Real sumC = 0;
+    long nC = 0;
     for (std::size_t i = 0; i < e.pairs().size(); ++i) {
         if (!e.pairs()[i].real) continue;
         sumC += e.pairForces(i).force2.norm();
         ++nC;
     }
-    if (nP == 0 || nC == 0 || sumC == 0) return std::numeric_limits<Real>::quiet_NaN();
-    return (sumF / nP) / (sumC / nC);
+    if (resultants.empty() || nC == 0 || sumC == 0) return nan;
+    const Real meanF = sumF / Real(resultants.size());
+    return (useMaxForce ? maxF : meanF) / (sumC / Real(nC));
 }
 
 } // namespace pe

@@ -11,7 +11,10 @@
 
 #include <boost/python.hpp>
 #include <cmath>
+#include <cstdint>
 #include <memory>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace bp = boost::python;
@@ -219,41 +222,65 @@ bp::dict counters(const PyEngine& e) {
     return d;
 }
 
-// Every real contact as columns: ids, contact point, normal, depth, normal and shear force on body 2,
-// and the vector between the centroids (body 2's periodic image minus body 1).
+// A new C-contiguous numpy array (numpy.empty) and its data, written from here through the buffer
+// protocol: the module needs neither numpy's headers nor boost_numpy, only numpy at run time.
+template <class T> T* newArray(const bp::object& empty, bp::dict& out, const char* key, int n, int width,
+                               const char* dtype) {
+    bp::object a = width == 1 ? empty(bp::make_tuple(n), dtype) : empty(bp::make_tuple(n, width), dtype);
+    Py_buffer view;
+    if (PyObject_GetBuffer(a.ptr(), &view, PyBUF_C_CONTIGUOUS | PyBUF_WRITABLE | PyBUF_FORMAT) != 0)
+        bp::throw_error_already_set();
+    const bool fits = view.itemsize == Py_ssize_t(sizeof(T)) && view.len == Py_ssize_t(sizeof(T)) * n * width;
+    T* data = static_cast<T*>(view.buf);
+    PyBuffer_Release(&view);  // the array, held by out, keeps its memory
+    if (!fits) throw std::logic_error(std::string("contacts: numpy gave an array of another layout for ") + key);
+    out[key] = a;
+    return data;
+}
+
+// Every real contact as columns of numpy arrays, in pair order: ids, contact point, normal, depth,
+// normal and shear force on body 2, the total force on body 2, and the vector between the centroids
+// (body 2's periodic image minus body 1).
 bp::dict contacts(const PyEngine& e) {
     const PolyEllipsoidEngine& eng = e.engine;
-    bp::list id1, id2, point, normal, depth, fn, fs, force, branch;
     const auto& yid = eng.bodies().yadeId;
-    for (std::size_t i = 0; i < eng.pairs().size(); ++i) {
-        const EngineContact& c = eng.pairs()[i];
-        if (!c.real) continue;
-        id1.append(yid[c.b1]);
-        id2.append(yid[c.b2]);
-        point.append(c.geom.contactPoint);
-        normal.append(c.geom.normal);
-        depth.append(c.geom.penetrationDepth);
-        fn.append(c.phys.normalForce);
-        fs.append(c.phys.shearForce);
-        force.append(eng.pairForces(i).force2);
-        branch.append(Vector3r(c.geom.branch1 - c.geom.branch2));
-    }
+    std::vector<std::size_t> real;
+    for (std::size_t i = 0; i < eng.pairs().size(); ++i)
+        if (eng.pairs()[i].real) real.push_back(i);
+    const int n = int(real.size());
+    const bp::object empty = bp::import("numpy").attr("empty");
     bp::dict d;
-    d["id1"] = id1;
-    d["id2"] = id2;
-    d["contactPoint"] = point;
-    d["normal"] = normal;
-    d["penetrationDepth"] = depth;
-    d["normalForce"] = fn;
-    d["shearForce"] = fs;
-    d["force"] = force;
-    d["centroidVector"] = branch;
+    std::int64_t* id1 = newArray<std::int64_t>(empty, d, "id1", n, 1, "i8");
+    std::int64_t* id2 = newArray<std::int64_t>(empty, d, "id2", n, 1, "i8");
+    double* point = newArray<double>(empty, d, "contactPoint", n, 3, "f8");
+    double* normal = newArray<double>(empty, d, "normal", n, 3, "f8");
+    double* depth = newArray<double>(empty, d, "penetrationDepth", n, 1, "f8");
+    double* fn = newArray<double>(empty, d, "normalForce", n, 3, "f8");
+    double* fs = newArray<double>(empty, d, "shearForce", n, 3, "f8");
+    double* force = newArray<double>(empty, d, "force", n, 3, "f8");
+    double* branch = newArray<double>(empty, d, "centroidVector", n, 3, "f8");
+    const auto put = [](double* row, const Vector3r& v) {
+        for (int k = 0; k < 3; ++k) row[k] = v[k];
+    };
+    for (int k = 0; k < n; ++k) {
+        const std::size_t i = real[k];
+        const EngineContact& c = eng.pairs()[i];
+        id1[k] = yid[c.b1];
+        id2[k] = yid[c.b2];
+        put(point + 3 * k, c.geom.contactPoint);
+        put(normal + 3 * k, c.geom.normal);
+        depth[k] = c.geom.penetrationDepth;
+        put(fn + 3 * k, c.phys.normalForce);
+        put(fs + 3 * k, c.phys.shearForce);
+        put(force + 3 * k, eng.pairForces(i).force2);
+        put(branch + 3 * k, c.geom.branch1 - c.geom.branch2);
+    }
     return d;
 }
 
 Matrix3r stress(const PyEngine& e, Real volume) {
     if (!(std::isfinite(volume) && volume > 0))
-        throw std::invalid_argument("stress: volume = " + std::to_string(volume) + " must be > 0");
+        throw std::invalid_argument("getStress: volume = " + std::to_string(volume) + " must be > 0");
     return loveWeberStress(e.engine, volume);
 }
 bp::tuple fabric(const PyEngine& e) {
@@ -261,7 +288,33 @@ bp::tuple fabric(const PyEngine& e) {
     const Matrix3r F = fabricTensor(e.engine, &n);
     return bp::make_tuple(F, n);
 }
-Real unbalanced(const PyEngine& e, const Vector3r& g) { return unbalancedForce(e.engine, g); }
+Real coordination(const PyEngine& e, bool withBoundaries, bool skipFree) {
+    return coordinationNumber(e.engine, withBoundaries, skipFree);
+}
+// ids: YADE ids of the dynamic poly-ellipsoids; their resultant is O.forces (forces) plus mass
+// times gravity, as YADE's Shop::unbalancedForce makes it.
+Real unbalanced(const PyEngine& e, const bp::object& forces, const bp::object& ids, const Vector3r& gravity,
+                bool useMaxForce) {
+    const EngineBodies& b = e.engine.bodies();
+    std::vector<int> slotOf;
+    for (int s = 0; s < b.size(); ++s) {
+        const int id = b.yadeId[s];
+        if (id >= int(slotOf.size())) slotOf.resize(id + 1, -1);
+        slotOf[id] = s;
+    }
+    const bp::object f = forces.attr("f");
+    const int n = int(bp::len(ids));
+    std::vector<Vector3r> resultants;
+    resultants.reserve(n);
+    for (int k = 0; k < n; ++k) {
+        const int id = bp::extract<int>(ids[k])();
+        const int s = 0 <= id && id < int(slotOf.size()) ? slotOf[id] : -1;
+        if (s < 0 || b.kind[s] != BodyKind::PolyEllipsoid)
+            throw std::invalid_argument("unbalancedForce: body " + std::to_string(id) + " is not a poly-ellipsoid of the engine");
+        resultants.push_back(bp::extract<Vector3r>(f(id))() + b.mass[s] * gravity);
+    }
+    return unbalancedForce(e.engine, resultants, useMaxForce);
+}
 bp::list forcesOf(const PyEngine& e) {
     bp::list l;
     for (int s = 0; s < e.engine.bodies().size(); ++s) l.append(bp::make_tuple(e.engine.force(s), e.engine.torque(s)));
@@ -308,10 +361,14 @@ void exportEngine() {
         .def("stateIds", &stateIds, "YADE ids of the bodies whose states step() takes, in that order.")
         .def("step", &step, (bp::arg("states"), bp::arg("dt"), bp::arg("forces"), bp::arg("hSize"), bp::arg("velGrad"), bp::arg("prevHSize")))
         .def("counters", &counters)
-        .def("contacts", &contacts)
+        .def("contacts", &contacts, "{column: numpy array} of the real contacts (polyellipsoid.contacts).")
         .def("stress", &stress, bp::arg("volume"), "Love-Weber stress [Pa], compression negative.")
         .def("fabric", &fabric, "(fabric tensor, number of particle-particle contacts)")
-        .def("unbalancedForce", &unbalanced, bp::arg("gravity"))
+        .def("coordinationNumber", &coordination, (bp::arg("withBoundaries"), bp::arg("skipFree")),
+             "Contacts per poly-ellipsoid (polyellipsoid.avgNumInteractions).")
+        .def("unbalancedForce", &unbalanced,
+             (bp::arg("forces"), bp::arg("ids"), bp::arg("gravity"), bp::arg("useMaxForce")),
+             "YADE's unbalanced force over the bodies ids (polyellipsoid.unbalancedForce).")
         .def("forces", &forcesOf, "[(force, torque)] per slot, this step's contact sums.")
         .def("stateToText", &stateToText)
         .def("stateFromText", &stateFromText)

@@ -12,6 +12,17 @@ Example (inside ``yade -n -x script.py`` or plain ``/usr/bin/python3``)::
     bid = O.bodies.append(pe.body(shape, mat, pos=Vector3(0, 0, 0.01)))
 
 Units are SI throughout (m, kg, s, Pa, rad).
+
+Process-wide, on import: from plain /usr/bin/python3 (YADE not yet loaded) the package sets
+OMP_NUM_THREADS=1 unless it is set already, before it loads YADE, so that YADE's own OpenMP loops
+run on one thread as under the yade launcher without -j (on all cores they made NewtonIntegrator
+500x slower on a loaded 2-core machine; OpenMP reads the variable once, when YADE loads it). Set
+OMP_NUM_THREADS before the import to choose another count. Inside ``yade`` nothing is set.
+``Engine()`` lowers sys.setswitchinterval (see its docstring).
+
+Read-outs of the engine's contacts (which are not in O.interactions): ``getStress``,
+``fabricTensor``, ``avgNumInteractions``, ``unbalancedForce``, ``contacts`` (numpy arrays),
+``counters``.
 """
 from . import _yade  # noqa: F401  (must come first: registers YADE's converters)
 from ._polyellipsoid import PolyEllipsoid  # noqa: F401
@@ -19,8 +30,8 @@ from ._polyellipsoid import contact, contactWall, contactBox, contactSphere, con
 from .body import body, shapePose, shapeOf, isPolyEllipsoid, setAngularVelocity  # noqa: F401
 
 __all__ = ['PolyEllipsoid', 'contact', 'contactWall', 'contactBox', 'contactSphere', 'contactFacet', 'body', 'shapePose', 'shapeOf', 'isPolyEllipsoid', 'setAngularVelocity']
-from .engine import Engine, save, counters, criticalTimeStep, stress, fabric, unbalancedForce, contacts  # noqa: E402,F401
-from .engine import setMembranePressure, setThreads  # noqa: E402,F401
+from .engine import Engine, save, counters, criticalTimeStep, getStress, fabricTensor, avgNumInteractions  # noqa: E402,F401
+from .engine import unbalancedForce, contacts, CONTACT_COLUMNS, norms, setMembranePressure, setThreads  # noqa: E402,F401
 
-__all__ += ['Engine', 'save', 'counters', 'criticalTimeStep', 'stress', 'fabric', 'unbalancedForce', 'contacts',
-            'setMembranePressure']
+__all__ += ['Engine', 'save', 'counters', 'criticalTimeStep', 'getStress', 'fabricTensor', 'avgNumInteractions',
+            'unbalancedForce', 'contacts', 'CONTACT_COLUMNS', 'norms', 'setMembranePressure', 'setThreads']

@@ -71,6 +71,12 @@ def Engine(label='polyEllipsoidEngine', verletFraction=0.1, tolerance=1e-12, nor
     :param ktwist: twisting stiffness [N m/rad], 0 = none.
     :param rollingFriction: plastic limit of the rolling moment [-] (needs krot > 0), 0 = no limit.
 
+    Process-wide: it lowers Python's thread switch interval (sys.setswitchinterval) to 1e-5 s if it
+    is longer, for the rest of the process. YADE runs its engines in a worker thread while the
+    script's thread waits in O.run, and this PyRunner must take the GIL from the waiting thread,
+    which by default lets go only every 5 ms: 5 ms per step for a two-particle scene, 0.05 ms at
+    1e-5 s (measured). Other Python threads of the process then switch more often too.
+
     >>> O.engines = [ForceResetter(), Engine(), NewtonIntegrator(damping=.3, gravity=(0, 0, -9.81))]
     >>> Engine(law='Mindlin', betan=0.2, krot=1e-3, rollingFriction=0.1)
     """
@@ -85,9 +91,6 @@ def Engine(label='polyEllipsoidEngine', verletFraction=0.1, tolerance=1e-12, nor
     defaults = dict(law='CundallStrack', betan=0., betas=0., krot=0., ktwist=0., rollingFriction=0.)
     params.update({k: v for k, v in extra.items() if v != defaults[k]})
     EngineCore(**params)  # checks every value now, with an error that names it
-    # YADE runs its engines in a worker thread while the script's thread waits in O.run/O.step; a
-    # PyRunner must get the GIL from the waiting thread, which by default lets go only every 5 ms
-    # (sys.getswitchinterval): measured here, 5 ms per step for a two-particle scene, 0.05 ms at 1e-5.
     sys.setswitchinterval(min(sys.getswitchinterval(), 1e-5))
     if not isinstance(label, str) or not label.isidentifier():
         raise ValueError('label = %r must be a Python identifier' % (label,))
@@ -417,8 +420,10 @@ def setThreads(threads, label='polyEllipsoidEngine'):
     parameters (and in checkpoints).
 
     :param threads: number of threads [-], >= 0.
+    :param label: the engine's label.
 
     >>> setThreads(2)
+    >>> counters()['pairsSeconds']   # the parallel loop's wall time [s]
     """
     if int(threads) != threads:
         raise ValueError('setThreads: threads = %r must be an integer >= 0' % (threads,))
@@ -454,58 +459,132 @@ def criticalTimeStep():
     return dt
 
 
-def stress(volume=None, label='polyEllipsoidEngine'):
-    """Love-Weber stress tensor of the poly-ellipsoid contacts [Pa], compression negative (YADE's
-    utils.getStress convention), as a Matrix3.
+def getStress(volume=0, label='polyEllipsoidEngine'):
+    """Love-Weber stress tensor of the poly-ellipsoids' contacts [Pa], as YADE's utils.getStress:
+    sigma = (1/V) sum over the contacts of f (x) l, compression negative, a Matrix3. Each contact
+    counts on each poly-ellipsoid side, l from that particle's centroid to the contact point, f the
+    force on it; a contact with a wall, box, facet or sphere counts its particle's side only. For a
+    packing of spheres this is YADE's number (sum f (x) l over centroid-to-centroid branches).
 
-    :param volume: the volume it is averaged over [m^3]; default O.cell.volume in a periodic scene.
+    :param volume: the volume it is averaged over [m^3]; 0 = O.cell.volume, which only a periodic
+        scene has (YADE would take utils.aabbDim() of the spheres otherwise: give the sample's
+        volume instead, the proxy spheres' box is not the sample's).
 
-    >>> s = stress()            # periodic
-    >>> s = stress(0.1 * 0.1 * 0.2)   # a sample in a box
+    >>> s = getStress()                    # periodic: over the cell
+    >>> s = getStress(0.1 * 0.1 * 0.2)     # a sample in a box
+    >>> p = -s.trace() / 3                 # mean stress, compression positive [Pa]
     """
     O = wrapper.Omega()
-    if volume is None:
+    volume = float(volume)
+    if volume == 0:
         if not O.periodic:
-            raise ValueError('stress: give the volume [m^3] of a non-periodic sample')
+            raise ValueError('getStress: give the volume [m^3] of a non-periodic sample')
         volume = O.cell.volume
-    return handle(label).core.stress(float(volume))
+    return handle(label).core.stress(volume)
 
 
-def fabric(label='polyEllipsoidEngine'):
-    """(F, n): fabric tensor (1/n) sum of normal (x) normal over the n particle-particle contacts.
+def fabricTensor(label='polyEllipsoidEngine'):
+    """(F, n): the fabric tensor F_ij = (1/n) sum over the n real contacts between two
+    poly-ellipsoids of n_i n_j (Satake 1982; YADE's utils.fabricTensor, which counts every
+    interaction, walls included: here contacts with walls, boxes, facets and spheres are left out),
+    n the unit contact normal. F is a symmetric Matrix3 of trace 1 [-]; zero, and n = 0, without
+    contacts.
 
-    >>> F, n = fabric()
+    >>> F, n = fabricTensor()
+    >>> anisotropy = F[1, 1] - 0.5 * (F[0, 0] + F[2, 2])   # y against the lateral axes [-]
     """
     return handle(label).core.fabric()
 
 
-def unbalancedForce(gravity=None, label='polyEllipsoidEngine'):
-    """YADE's unbalanced force of the poly-ellipsoids [-]: mean |sum of contact forces + m g| per
-    particle over the mean contact force; gravity [m/s^2] defaults to the NewtonIntegrator's.
+def avgNumInteractions(skipFree=False, withBoundaries=False, label='polyEllipsoidEngine'):
+    """Coordination number of the poly-ellipsoids [-], YADE's utils.avgNumInteractions over them:
+    Z = 2 C / N, C the real contacts between two poly-ellipsoids, N the poly-ellipsoids in the
+    engine. With ``skipFree``, Thornton's (2000) mechanical coordination number
+    (2 C - N1) / (N - N0 - N1), N0 and N1 the particles with no and with exactly one contact (as
+    YADE's skipFree). With ``withBoundaries`` a particle's contacts with walls, boxes, facets and
+    spheres count too (each once, for the particle: (2 C + C_b) / N). nan without particles (or,
+    skipFree, without particles of two or more contacts).
 
-    >>> unbalancedForce() < 0.01
+    YADE's own avgNumInteractions() without skipFree divides 2 O.interactions.countReal() by
+    len(O.bodies), boundaries included; its skipFree counts interactions per body from
+    O.interactions. Neither sees these contacts, which live in the engine.
+
+    >>> Z = avgNumInteractions()
+    >>> Zm = avgNumInteractions(skipFree=True)
+    """
+    return handle(label).core.coordinationNumber(bool(withBoundaries), bool(skipFree))
+
+
+def unbalancedForce(useMaxForce=False, label='polyEllipsoidEngine'):
+    """YADE's utils.unbalancedForce for the poly-ellipsoids [-]: the mean (``useMaxForce``: the
+    largest) magnitude of the resultant force on the dynamic poly-ellipsoids, over the mean
+    magnitude of the contact forces (normal + shear) of the engine's real contacts, those with walls,
+    boxes, facets and spheres included. As in YADE, a body's resultant is O.forces.f(id) plus its
+    mass times the gravity of the first NewtonIntegrator in O.engines (O.forces holds no gravity:
+    a sphere resting on a wall gives 1e-13 in YADE, not 1), and bodies that are not dynamic are
+    left out. A scene of spheres (six equal semi-axes) gives YADE's own number for the same run of
+    YADE spheres (tests/python/test_readouts.py); nan without dynamic poly-ellipsoids or contacts.
+
+    Call it between steps (after O.step() or O.run(n, True)), when O.forces holds the last step's
+    forces.
+
+    :param useMaxForce: the largest resultant instead of the mean.
+
+    >>> unbalancedForce() < 0.01        # settled
+    >>> unbalancedForce(useMaxForce=True)
     """
     O = wrapper.Omega()
-    if gravity is None:
-        gravity = next((e.gravity for e in O.engines if isinstance(e, wrapper.NewtonIntegrator)), Vector3(0, 0, 0))
-    return handle(label).core.unbalancedForce(Vector3(gravity))
+    h = handle(label)
+    gravity = next((e.gravity for e in O.engines if isinstance(e, wrapper.NewtonIntegrator)), Vector3(0, 0, 0))
+    ids = [i for i in sorted(h.shapes) if O.bodies[i].dynamic]
+    return h.core.unbalancedForce(O.forces, ids, Vector3(gravity), bool(useMaxForce))
+
+
+CONTACT_COLUMNS = ('id1', 'id2', 'contactPoint', 'normal', 'penetrationDepth', 'normalForce', 'shearForce',
+                   'force', 'centroidVector')
 
 
 def contacts(label='polyEllipsoidEngine'):
-    """The engine's contacts as numpy arrays: id1, id2 (int), contactPoint, normal (1 -> 2),
-    normalForce, shearForce, force (on body 2) [N], centroidVector (body 2 minus body 1) [m] (n x 3),
-    penetrationDepth [m] (n).
+    """The engine's real contacts (YADE's real interactions: touching, or kept by neverErase) as a
+    dict of numpy arrays, one row per contact, in the engine's pair order, made in compiled code:
 
-    >>> c = contacts(); c['id1'].shape
+    - ``id1``, ``id2``: O.bodies ids (int64, n); a boundary (wall, box, facet, sphere, PFacet) is
+      id1, as in YADE's Ig2 functors;
+    - ``contactPoint`` [m], ``normal`` (unit, from 1 to 2) [-] (n x 3 float64);
+    - ``penetrationDepth`` [m] (n), positive in contact;
+    - ``normalForce``, ``shearForce``: the law's forces on body 2 [N] (n x 3), as YADE's
+      FrictPhys.normalForce and shearForce;
+    - ``force``: the force on body 2 [N] (n x 3), normal + shear (plus viscous damping if any);
+      body 1 gets its opposite;
+    - ``centroidVector``: body 2's centroid minus body 1's [m] (n x 3); in a periodic cell, of the
+      image of body 2 that touches body 1.
+
+    The keys are CONTACT_COLUMNS. The arrays are the caller's (a copy of this step's state).
+
+    >>> c = contacts()
+    >>> fn = norms(c['normalForce'])   # [N]
+    >>> c['id1'][fn > 0]
+    """
+    return handle(label).core.contacts()
+
+
+def norms(vectors):
+    """Row magnitudes of an n x 3 array (e.g. a column of ``contacts()``) as a numpy array [the rows'
+    unit], summed as YADE's Vector3.norm() sums, sqrt(x^2 + (y^2 + z^2)), so that they are the bits a
+    loop over Vector3s gives (numpy.linalg.norm sums in another order: 3 % of them differ in the
+    last bit, enough to move a controller that sums them).
+
+    >>> fn = norms(contacts()['normalForce'])   # [N]
     """
     import numpy as np
-    c = handle(label).core.contacts()
-    out = {}
-    for k, v in c.items():
-        if k in ('id1', 'id2'):
-            out[k] = np.array(v, dtype=int)
-        elif k == 'penetrationDepth':
-            out[k] = np.array(v, dtype=float)
-        else:
-            out[k] = np.array([list(x) for x in v], dtype=float).reshape(-1, 3)
-    return out
+    v = np.asarray(vectors, dtype=float).reshape(-1, 3)
+    return np.sqrt(v[:, 0] * v[:, 0] + (v[:, 1] * v[:, 1] + v[:, 2] * v[:, 2]))
+
+
+def _rebindWithState(rewrite, label='polyEllipsoidEngine'):
+    """Rebind the engine (it then reads materials and bodies anew) and restore its contact state,
+    first passed through rewrite(text, ids) with ids the YADE ids in the engine's slot order."""
+    h = handle(label)
+    text = h.core.stateToText()
+    h.bind()
+    h.core.stateFromText(rewrite(text, h.ids))

@@ -52,6 +52,10 @@ class Membrane:
     Attributes: ``nodes`` (O.bodies ids, ring by ring, bottom first), ``rings`` (lists of node ids),
     ``connections``, ``pfacets`` (ids), ``triangles`` (node-id triples of the PFacets),
     ``thickness`` [m] (twice the PFacet radius), ``centre`` (x, y of the axis) [m].
+    Made by ``cylindricalMembrane``.
+
+    >>> m = cylindricalMembrane((0, 0, 0), 0.01, 0.04, 24, 2e-4, 100., 1e-5, sheetMat)
+    >>> pe.setMembranePressure(m.pfacets, 100e3)
     """
 
     def __init__(self, rings, connections, pfacets, triangles, thickness, centre):
@@ -67,7 +71,10 @@ class Membrane:
         return p[0] - self.centre[0], p[1] - self.centre[1]
 
     def nodeRadii(self):
-        """Distance of each node from the axis [m], in ``nodes`` order."""
+        """Distance of each node from the axis [m], in ``nodes`` order.
+
+        >>> rMax = max(m.nodeRadii())
+        """
         O = wrapper.Omega()
         out = []
         for i in self.nodes:
@@ -121,7 +128,10 @@ class Membrane:
         return abs(v) - 0.5 * self.thickness * self.lateralArea()
 
     def height(self):
-        """Distance between the mean heights of the top and bottom rings [m]."""
+        """Distance between the mean heights of the top and bottom rings [m].
+
+        >>> H = m.height()
+        """
         O = wrapper.Omega()
         z = [sum(O.bodies[i].state.pos[2] for i in r) / len(r) for r in (self.rings[0], self.rings[-1])]
         return z[1] - z[0]
@@ -129,15 +139,15 @@ class Membrane:
     def contactStress(self, contacts):
         """Mean radial stress the particles exert on the membrane [Pa], compression positive: the
         outward radial components of the PFacet contact forces over the lateral area.
-        ``contacts`` is polyellipsoid.contacts() (or the engine core's contacts()).
+        ``contacts`` is polyellipsoid.contacts() (a PFacet is a contact's id1).
 
         >>> s = m.contactStress(pe.contacts())
         """
-        facets = set(self.pfacets)
+        import numpy as np
+        on = np.isin(contacts['id1'], np.asarray(self.pfacets, dtype=np.int64))
         total = 0.
-        for a, f, x in zip(contacts['id1'], contacts['force'], contacts['contactPoint']):
-            if int(a) not in facets:
-                continue
+        # in contact order, as Python floats: the sum is the bits of a loop over all contacts
+        for f, x in zip(contacts['force'][on].tolist(), contacts['contactPoint'][on].tolist()):
             rx, ry = self._radial(x)
             r = math.hypot(rx, ry)
             if r > 0:

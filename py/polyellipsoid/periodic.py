@@ -11,7 +11,7 @@ particles' affine motion. Each axis i is either
   the strain increment that would cancel the error, damped by ``growDamping`` and capped at
   ``maxStrainRate[i] * dt``.
 
-Stresses come from the engine's Love-Weber tensor (polyellipsoid.stress over O.cell.volume); signs
+Stresses come from the engine's Love-Weber tensor (polyellipsoid.getStress over O.cell.volume); signs
 are YADE's: tension positive, so a confining stress is a negative goal, and compression a negative
 strain. The stiffness on axis i is K_i = (1/V) sum over contacts of k_n (l_i n_i)^2 [Pa], l the
 branch vector and n the contact normal, k_n = |F_n| / depth (the linear contact law), the stress
@@ -28,7 +28,9 @@ Example::
 """
 import math
 
-from ._yade import Vector3, Matrix3, wrapper
+import numpy as np
+
+from ._yade import Matrix3, wrapper
 from . import engine as _engine
 
 __all__ = ['PeriodicStressController', 'cellStiffness', 'cellStrain']
@@ -63,32 +65,38 @@ def cellStiffness(label='polyEllipsoidEngine', shearRatio=None):
     >>> K = cellStiffness(); K[1][1]
     """
     O = wrapper.Omega()
-    c = _engine.handle(label).core.contacts()
-    poisson = {}
-
-    def ratio(a, b):
-        if shearRatio is not None:
-            return shearRatio
-        for i in (a, b):
-            if i not in poisson:
-                poisson[i] = O.bodies[i].material.poisson
+    c = _engine.contacts(label)
+    d = c['penetrationDepth']
+    on = d > 0
+    a, b, d = c['id1'][on], c['id2'][on], d[on]
+    fn, n, l = c['normalForce'][on], c['normal'][on], c['centroidVector'][on]
+    # The same bits as a loop over Vector3s: |F_n| as Vector3.norm() sums it, squares by pow as
+    # Python's x ** 2 (numpy's ** 2 multiplies, which differs in the last bit now and then), every
+    # sum in contact order (np.cumsum, not np.sum's pairwise order).
+    kn = _engine.norms(fn) / d
+    if shearRatio is not None:
+        ks = shearRatio * kn
+    else:
+        bodies = np.unique(np.concatenate((a, b)))
+        poisson = np.zeros(int(bodies.max()) + 1 if len(bodies) else 0)
+        for i in bodies.tolist():
+            poisson[i] = O.bodies[i].material.poisson
         pa, pb = poisson[a], poisson[b]
-        return pa if pa == pb else (2 * pa * pb / (pa + pb) if pa + pb > 0 else 0.)
+        with np.errstate(invalid='ignore', divide='ignore'):
+            harmonic = np.where(pa + pb > 0, 2 * pa * pb / (pa + pb), 0.)
+        ks = np.where(pa == pb, pa, harmonic) * kn
+
+    def total(x):
+        return float(np.cumsum(x)[-1]) if len(x) else 0.
     K = [[0.] * 3 for _ in range(3)]
-    pairs = ((0, 1), (0, 2), (1, 2))
-    for a, b, fn, d, n, l in zip(c['id1'], c['id2'], c['normalForce'], c['penetrationDepth'], c['normal'],
-                                 c['centroidVector']):
-        if d > 0:
-            kn = fn.norm() / d
-            ks = ratio(a, b) * kn
-            for i in range(3):
-                K[i][i] += l[i] ** 2 * (kn * n[i] ** 2 + ks * (1 - n[i] ** 2))
-            for i, j in pairs:
-                K[i][j] += 0.5 * (l[j] ** 2 * (kn * n[i] ** 2 + ks * (1 - n[i] ** 2))
-                                  + (kn - ks) * n[i] * n[j] * l[i] * l[j])
-    V = O.cell.volume
-    for i, j in pairs:
+    n2, l2 = np.power(n, 2.), np.power(l, 2.)
+    for i in range(3):
+        K[i][i] = total(l2[:, i] * (kn * n2[:, i] + ks * (1 - n2[:, i])))
+    for i, j in _PAIRS:
+        K[i][j] = total(0.5 * (l2[:, j] * (kn * n2[:, i] + ks * (1 - n2[:, i]))
+                               + (kn - ks) * n[:, i] * n[:, j] * l[:, i] * l[:, j]))
         K[j][i] = K[i][j]
+    V = O.cell.volume
     return [[x / V for x in row] for row in K]
 
 
@@ -175,7 +183,7 @@ class PeriodicStressController:
         >>> ctrl.step()
         """
         O = wrapper.Omega()
-        s = _engine.stress(label=self.label)
+        s = _engine.getStress(label=self.label)
         self.stress = [s[i, i] for i in range(3)]
         self.shearStress = [0.5 * (s[i, j] + s[j, i]) for i, j in _PAIRS]
         self.strain = cellStrain(self.h0)
@@ -242,7 +250,7 @@ class PeriodicStressController:
         if self.shearControl and not all(e <= relTol for e in self.shearErrors()):
             return False
         if maxUnbalanced is not None:
-            ub = _engine.unbalancedForce(Vector3(0, 0, 0), label=self.label)
+            ub = _engine.unbalancedForce(label=self.label)
             if not ub < maxUnbalanced:
                 return False
         return True

@@ -1,5 +1,7 @@
 """Bookkeeping for triaxial tests on poly-ellipsoid samples: friction changes that keep the contacts,
-unbalanced force and coordination number from the engine, and the usual soil-mechanics invariants.
+and the usual soil-mechanics invariants. The engine's read-outs (unbalanced force, coordination
+number, stress, fabric) are polyellipsoid's own: ``unbalancedForce``, ``avgNumInteractions``,
+``getStress``, ``fabricTensor``.
 
 Signs: YADE's (tension positive) inside; the ``invariants`` function takes compression positive
 stresses and strains as soil mechanics does.
@@ -8,9 +10,8 @@ import math
 
 from ._yade import wrapper
 from . import engine as _engine
-from . import registry
 
-__all__ = ['setFriction', 'unbalancedForce', 'coordinationNumber', 'invariants', 'frictionAngles']
+__all__ = ['setFriction', 'invariants', 'frictionAngles']
 
 
 def setFriction(frictionAngle, materials, label='polyEllipsoidEngine'):
@@ -26,72 +27,27 @@ def setFriction(frictionAngle, materials, label='polyEllipsoidEngine'):
     O = wrapper.Omega()
     for m in materials:
         m.frictionAngle = frictionAngle
-    h = _engine.handle(label)
-    text = h.core.stateToText()
-    h.bind()
-    phi = [O.bodies[i].material.frictionAngle for i in h.ids]
-    lines = text.split('\n')
-    out, inPairs = [], False
-    for ln in lines:
-        if ln.startswith('pairs '):
-            inPairs = True
+
+    def rewrite(text, ids):
+        phi = [O.bodies[i].material.frictionAngle for i in ids]
+        lines = text.split('\n')
+        out, inPairs = [], False
+        for ln in lines:
+            if ln.startswith('pairs '):
+                inPairs = True
+                out.append(ln)
+                continue
+            if inPairs and ln and ln != 'end':
+                w = ln.split()
+                s1, s2 = int(w[0]), int(w[1])
+                # fields: b1 b2 cellDist(3) real hasNormal normal(3) kn ks tan ...
+                w[12] = repr(math.tan(min(phi[s1], phi[s2])))
+                ln = ' '.join(w)
+            elif ln == 'end':
+                inPairs = False
             out.append(ln)
-            continue
-        if inPairs and ln and ln != 'end':
-            w = ln.split()
-            s1, s2 = int(w[0]), int(w[1])
-            # fields: b1 b2 cellDist(3) real hasNormal normal(3) kn ks tan ...
-            w[12] = repr(math.tan(min(phi[s1], phi[s2])))
-            ln = ' '.join(w)
-        elif ln == 'end':
-            inPairs = False
-        out.append(ln)
-    h.core.stateFromText('\n'.join(out))
-
-
-def _forceNorms(contacts):
-    f = contacts['force']
-    return [v.norm() for v in f]
-
-
-def unbalancedForce(contacts, label=None):
-    """YADE's unbalanced force from the engine: mean |resultant force| over the poly-ellipsoids over
-    mean |contact force| over the contacts [-]. ``contacts`` is ``handle().core.contacts()``.
-    Gravity is not included (O.forces holds contact forces only). Returns nan without contacts.
-
-    >>> unbalancedForce(polyellipsoid.engine.handle().core.contacts())
-    """
-    O = wrapper.Omega()
-    norms = [x for x in _forceNorms(contacts) if x > 0]
-    if not norms:
-        return float('nan')
-    mean = sum(norms) / len(norms)
-    ids = list(registry.inScene(O.bodies).keys())
-    if not ids:
-        return float('nan')
-    res = sum(O.forces.f(i).norm() for i in ids) / len(ids)
-    return res / mean
-
-
-def coordinationNumber(contacts, particleIds, withWalls=False):
-    """Mean number of force-carrying contacts per particle [-]: 2 N_pp / N_p, or with withWalls
-    (2 N_pp + N_pw) / N_p. Contacts with zero normal force do not count.
-
-    >>> coordinationNumber(polyellipsoid.engine.handle().core.contacts(), ids)
-    """
-    pid = set(particleIds)
-    if not pid:
-        return float('nan')
-    n = 0
-    for a, b, fn in zip(contacts['id1'], contacts['id2'], contacts['normalForce']):
-        if fn.norm() <= 0:
-            continue
-        k = (a in pid) + (b in pid)
-        if k == 2:
-            n += 2
-        elif k == 1 and withWalls:
-            n += 1
-    return n / len(pid)
+        return '\n'.join(out)
+    _engine._rebindWithState(rewrite, label)
 
 
 def invariants(s1, s3):

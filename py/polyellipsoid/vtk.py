@@ -6,7 +6,7 @@ half-written file.
 """
 import os
 
-from ._yade import wrapper
+from ._yade import Vector3, wrapper
 from .body import shapePose
 
 
@@ -82,31 +82,36 @@ def writeContacts(path, label='polyEllipsoidEngine', boundaries=False):
     >>> writeContacts('/tmp/contacts.vtk')
     '/tmp/contacts.vtk'
     """
-    from .engine import handle, sceneShapes
+    from .engine import contacts, norms, sceneShapes
     bodies = wrapper.Omega().bodies
-    c = handle(label).core.contacts()
+    c = contacts(label)
     pe = sceneShapes()
+    fnAll, fsAll = norms(c['normalForce']), norms(c['shearForce'])
+    carrying = fnAll > 0
+    i1s, i2s = c['id1'][carrying].tolist(), c['id2'][carrying].tolist()
+    cps, ds = c['contactPoint'][carrying].tolist(), c['centroidVector'][carrying].tolist()
+    fns, fss = fnAll[carrying].tolist(), fsAll[carrying].tolist()
+    kind = {}
 
     def particle(i):
-        return i in pe or _isParticle(bodies[i])
+        if i not in kind:
+            kind[i] = i in pe or _isParticle(bodies[i])
+        return kind[i]
     pts, lines = [], []
     data = {'normalForce': [], 'shearForce': [], 'id1': [], 'id2': [], 'boundary': []}
-    for i1, i2, cp, fn, fs, d in zip(c['id1'], c['id2'], c['contactPoint'], c['normalForce'],
-                                     c['shearForce'], c['centroidVector']):
-        if fn.norm() <= 0:
-            continue
+    for i1, i2, cp, fn, fs, d in zip(i1s, i2s, cps, fns, fss, ds):
         p1, p2 = particle(i1), particle(i2)
         if p1 and p2:
             a = bodies[i1].state.pos
-            b = a + d
+            b = a + Vector3(*d)
         elif boundaries and (p1 or p2):
-            a, b = bodies[i1 if p1 else i2].state.pos, cp
+            a, b = bodies[i1 if p1 else i2].state.pos, Vector3(*cp)
         else:
             continue
         lines.append((len(pts), len(pts) + 1))
         pts.extend((a, b))
-        data['normalForce'].append(fn.norm())
-        data['shearForce'].append(fs.norm())
+        data['normalForce'].append(fn)
+        data['shearForce'].append(fs)
         data['id1'].append(i1)
         data['id2'].append(i2)
         data['boundary'].append(0 if p1 and p2 else 1)

@@ -7,7 +7,7 @@ stress (YADE's signs: compression negative), and held there until the packing is
 (unbalanced force below 1e-3). The cell is then frozen for 2000 more steps (it must stay at rest:
 a packing still settling would shed part of the stress). Then
 
-1. the engine's Love-Weber tensor polyellipsoid.stress() (a volume average over every contact's
+1. the engine's Love-Weber tensor polyellipsoid.getStress() (a volume average over every contact's
    force and branch vector) must equal the applied tensor: each diagonal term within 1 % of its
    target, each off-diagonal term within 1 % of p;
 2. the traction the packing carries across a cell face, -(1/V) F H^T with F_k the sum of the
@@ -30,7 +30,7 @@ sys.path.insert(0, os.path.join(HERE, '..', '..', 'py'))
 import polyellipsoid as pe  # noqa: E402
 from polyellipsoid import pack, periodic  # noqa: E402
 from yade import wrapper  # noqa: E402
-from yade.minieigenHP import Matrix3  # noqa: E402
+from yade.minieigenHP import Matrix3, Vector3  # noqa: E402
 
 TARGET = (-80e3, -120e3, -100e3)   # [Pa]
 DIAG_TOL = 0.01                    # relative, diagonal
@@ -76,11 +76,11 @@ def planeStress(c):
     """Stress from the forces across the planes s_k = c (k = 0, 1, 2) of the cell [Pa]."""
     H = O.cell.hSize
     Hi = H.inverse()
-    cs = pe.engine.handle().core.contacts()
+    cs = pe.contacts()
     F = Matrix3(Matrix3.Zero)
-    for i1, f, l in zip(cs['id1'], cs['force'], cs['centroidVector']):
+    for i1, f, l in zip(cs['id1'].tolist(), cs['force'].tolist(), cs['centroidVector'].tolist()):
         s1 = Hi * O.bodies[i1].state.pos
-        dl = Hi * l
+        dl = Hi * Vector3(*l)
         for k in range(3):
             n = math.floor(s1[k] + dl[k] - c) - math.floor(s1[k] - c)
             if n:
@@ -91,7 +91,7 @@ def planeStress(c):
 
 target = Matrix3(TARGET[0], 0, 0, 0, TARGET[1], 0, 0, 0, TARGET[2])
 p = -sum(TARGET) / 3
-measures = [('Love-Weber pe.stress()', pe.stress()), ('cell faces, c = 0', planeStress(0.)),
+measures = [('Love-Weber pe.getStress()', pe.getStress()), ('cell faces, c = 0', planeStress(0.)),
             ('mid-planes, c = 0.5', planeStress(0.5))]
 print('periodicStaticStress: %d pebbles at rest from step %d, cell frozen since; unbalanced %.2g at step %d, '
       '%.0f s; p = %.0f Pa' % (len(O.bodies), atRest, ub, O.iter, time.time() - t0, p))

@@ -101,7 +101,7 @@ def test_deposition_settles_and_walls_carry_the_weight():
     cc = pe.contacts()
     assert cc['penetrationDepth'].max() < 0.5 * min(SHAPE)
     # The Love-Weber stress of a settled heap is compressive vertically.
-    s = pe.stress(volume=(2 * half) ** 2 * 0.05)
+    s = pe.getStress(volume=(2 * half) ** 2 * 0.05)
     assert s[2, 2] < 0
 
 

@@ -183,7 +183,7 @@ def test_random_packing_no_overlap_inside_box():
     O.engines = [wrapper.ForceResetter(), pe.Engine(), wrapper.NewtonIntegrator()]
     O.dt = 1e-7
     O.step()
-    assert len(pe.engine.handle().core.contacts()['id1']) == 0
+    assert len(pe.contacts()['id1']) == 0
     assert pe.counters()['pairsTested'] > 0
 
 

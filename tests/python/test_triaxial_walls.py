@@ -95,7 +95,7 @@ def test_used_out_dir_is_refused(small_run):
     assert (out / 'loading.csv').read_text() == before
 
 
-def test_set_friction_keeps_contacts_and_caps_shear():
+def test_set_friction_keeps_contacts_and_caps_shear(tmp_path):
     import math
     import polyellipsoid as pe
     from polyellipsoid import triaxial
@@ -115,21 +115,22 @@ def test_set_friction_keeps_contacts_and_caps_shear():
     O.dt = 1e-7
     for _ in range(20):
         O.step()
-    before = pe.engine.handle().core.contacts()
-    assert before['shearForce'][0].norm() == 0 and before['normalForce'][0].norm() > 1
+    before = pe.contacts()
+    assert pe.norms(before['shearForce'])[0] == 0 and pe.norms(before['normalForce'])[0] > 1
     triaxial.setFriction(0.5, [m])
-    after = pe.engine.handle().core.contacts()
-    assert (after['normalForce'][0] - before['normalForce'][0]).norm() == 0   # the contact survived
+    after = pe.contacts()
+    assert (after['normalForce'][0] == before['normalForce'][0]).all()   # the contact survived
     for _ in range(400):
         O.step()
-    c = pe.engine.handle().core.contacts()
-    assert c['shearForce'][0].norm() / c['normalForce'][0].norm() == pytest.approx(math.tan(0.5), rel=1e-9)
+    c = pe.contacts()
+    assert pe.norms(c['shearForce'])[0] / pe.norms(c['normalForce'])[0] == pytest.approx(math.tan(0.5), rel=1e-9)
     # The counters run on through the rebind: one pair, 420 steps, 420 evaluations; the saved state
     # keeps the step count too.
     k = pe.counters()
     assert k['steps'] == 420 and k['pairsTested'] == 420 and k['contacts'] == 1
     assert k['computeSeconds'] >= k['pairsSeconds'] > 0
-    assert 'steps 420\n' in pe.engine.handle().core.stateToText()
+    pe.save(str(tmp_path / 'rebound.yade.gz'))
+    assert 'steps 420\n' in O.tags['polyellipsoid.engine.polyEllipsoidEngine.state']
 
 
 def test_invariants_and_angles():

@@ -156,7 +156,7 @@ def test_write_contacts_two_particles_through_the_periodic_boundary(tmp_path):
     assert math.dist(p[0], p[1]) == pytest.approx(1.9e-3, rel=1e-9)
     assert lines[k + 3] == 'LINES 1 3'
     fn = float(lines[lines.index('SCALARS normalForce double 1') + 2])
-    assert fn == pytest.approx(pe.engine.handle().core.contacts()['normalForce'][0].norm(), rel=1e-12)
+    assert fn == pytest.approx(pe.norms(pe.contacts()['normalForce'])[0], rel=1e-12)
     assert fn > 0
     surf = open(vtk.writeSurfaces(str(tmp_path / 'p.vtk'), shapeIds={a: 7})).read().splitlines()
     assert 'VECTORS velocity double' in surf and 'SCALARS shapeId int 1' in surf
@@ -189,7 +189,7 @@ def test_vtk_files_read_back_with_vtk(tmp_path):
     O.engines = [wrapper.ForceResetter(), pe.Engine(), wrapper.NewtonIntegrator(damping=0)]
     O.dt = 1e-7
     O.step()
-    n = sum(1 for f in pe.engine.handle().core.contacts()['normalForce'] if f.norm() > 0)
+    n = int((pe.norms(pe.contacts()['normalForce']) > 0).sum())
     for path, cells, arrays in ((vtk.writeContacts(str(tmp_path / 'c.vtk'), boundaries=True), n,
                                  ['normalForce', 'shearForce', 'id1', 'id2', 'boundary']),
                                 (vtk.writeSurfaces(str(tmp_path / 's.vtk')), None, ['id', 'velocity'])):
