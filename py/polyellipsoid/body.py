@@ -119,7 +119,10 @@ def shapeOf(b):
 
 
 def isPolyEllipsoid(b):
-    """True when the body (or id) was made by ``body()``."""
+    """True when the body (or its O.bodies id) was made by ``body()``.
+
+    >>> [b.id for b in O.bodies if isPolyEllipsoid(b)]
+    """
     return shapeOf(b) is not None
 
 

@@ -83,7 +83,13 @@ def sample(P):
 
 
 class OutDirInUse(FileExistsError):
-    """The output folder already holds a run (its loading.csv) and overwrite was not asked for."""
+    """The output folder already holds a run (its loading.csv) and overwrite was not asked for.
+
+    >>> try:
+    ...     rec = Recorder(P.outDir, COLUMNS, P.overwrite)
+    ... except OutDirInUse as err:
+    ...     sys.exit(str(err))
+    """
 
 
 def guardOutDir(outDir, overwrite, scriptName, fileName='loading.csv'):
