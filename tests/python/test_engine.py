@@ -118,22 +118,54 @@ def test_checkpoint_resumes_exactly(tmp_path):
     assert np.max(np.abs(np.array(straight) - np.array(resumed))) <= 1e-12 * np.max(np.abs(straight))
 
 
+def lattice(side, pitch=0.012, threads=1, seed=5):
+    """side**3 particles on a cubic lattice above a floor wall, pitch so close that the boxes of
+    neighbours overlap: many pairs, some contacts."""
+    O.reset()
+    mat = O.materials.append(W.FrictMat(young=5e6, poisson=0.3, frictionAngle=0.4, density=2600))
+    rng = random.Random(seed)
+    shapes = [pe.PolyEllipsoid(tuple(a * rng.uniform(0.8, 1.2) for a in SHAPE)) for _ in range(8)]
+    ids = []
+    for k in range(side ** 3):
+        i, j, l = k % side, (k // side) % side, k // side ** 2
+        q = Quaternion(Vector3(rng.gauss(0, 1), rng.gauss(0, 1), rng.gauss(0, 1)).normalized(), rng.uniform(0, 6.28))
+        ids.append(O.bodies.append(pe.body(shapes[k % 8], mat, pos=Vector3(pitch * i, pitch * j, 0.012 + pitch * l), ori=q)))
+    O.bodies.append(utils.wall(0, axis=2, sense=1, material=mat))
+    O.engines = [W.ForceResetter(), pe.Engine(threads=threads), W.NewtonIntegrator(damping=0.4, gravity=(0, 0, -9.81))]
+    O.dt = 0.5 * pe.criticalTimeStep()
+    return ids
+
+
+def processThreads():
+    return len(os.listdir('/proc/self/task'))
+
+
 def test_thread_count_changes_nothing_but_speed(tmp_path):
-    ids, walls, half = deposit(64, steps=500)
+    """From one checkpoint, 1 and 2 threads give the same bits, in a scene above every parallel
+    threshold of the engine: >= 256 bodies (poses and boxes, sums per body), >= 512 pairs (pair
+    list, pairs), >= 4096 pairs (the incidence's blocks). With 2 the engine runs its worker: the
+    process has one thread more than with 1 (the only sign of the pool the public surface shows;
+    that the worker took chunks is not observable from here)."""
+    ids = lattice(10, pitch=0.011)
+    O.run(20, True)
     path = str(tmp_path / 'run.yade.gz')
     pe.save(path)
-    runs = []
-    for threads in (1, 2):
+    runs, threads = [], []
+    for n in (1, 2):
         O.load(path)
-        pe.setThreads(threads)
-        O.run(300, True)
-        runs.append([tuple(O.bodies[i].state.pos) + tuple(O.bodies[i].state.vel) for i in ids])
+        pe.setThreads(n)
+        O.run(60, True)
+        threads.append(processThreads())
+        c = pe.counters()
+        assert len(ids) >= 256 and c['candidatePairs'] >= 4096, c   # the pair list: candidates + wall pairs
+        assert c['pairsTested'] / c['steps'] >= 4096 and c['contacts'] > 100 and c['nonConverged'] == 0, c
+        runs.append([tuple(O.bodies[i].state.pos) + tuple(O.bodies[i].state.angVel) for i in ids])
+        # The phases' times are parts of the compiled work's.
+        phases = [c[k] for k in ('posesSeconds', 'broadPhaseSeconds', 'pairsSeconds', 'sumsSeconds')]
+        assert min(phases) >= 0 and c['pairsSeconds'] > 0
+        assert sum(phases) <= c['computeSeconds']
     assert runs[0] == runs[1]
-    # The phases' times are parts of the compiled work's.
-    c = pe.counters()
-    phases = [c[k] for k in ('posesSeconds', 'broadPhaseSeconds', 'pairsSeconds', 'sumsSeconds')]
-    assert min(phases) >= 0 and c['pairsSeconds'] > 0
-    assert sum(phases) <= c['computeSeconds']
+    assert threads[1] == threads[0] + 1, threads
     with pytest.raises(ValueError, match='threads = -1'):
         pe.setThreads(-1)
     with pytest.raises(ValueError, match='threads = 1.5'):
@@ -145,19 +177,7 @@ def test_two_threads_inside_yade_give_the_bits_of_one():
     pairs), inside YADE's own simulation thread, with the count changed between steps."""
     runs = []
     for threads in ((1, 1), (2, 1), (2, 2)):
-        O.reset()
-        mat = O.materials.append(W.FrictMat(young=5e6, poisson=0.3, frictionAngle=0.4, density=2600))
-        rng = random.Random(5)
-        shapes = [pe.PolyEllipsoid(tuple(a * rng.uniform(0.8, 1.2) for a in SHAPE)) for _ in range(8)]
-        pitch, side = 0.012, 9  # boxes of neighbours overlap: many pairs, some contacts
-        ids = []
-        for k in range(side ** 3):
-            i, j, l = k % side, (k // side) % side, k // side ** 2
-            q = Quaternion(Vector3(rng.gauss(0, 1), rng.gauss(0, 1), rng.gauss(0, 1)).normalized(), rng.uniform(0, 6.28))
-            ids.append(O.bodies.append(pe.body(shapes[k % 8], mat, pos=Vector3(pitch * i, pitch * j, 0.012 + pitch * l), ori=q)))
-        O.bodies.append(utils.wall(0, axis=2, sense=1, material=mat))
-        O.engines = [W.ForceResetter(), pe.Engine(threads=threads[0]), W.NewtonIntegrator(damping=0.4, gravity=(0, 0, -9.81))]
-        O.dt = 0.5 * pe.criticalTimeStep()
+        ids = lattice(9, threads=threads[0])
         O.run(20, True)
         pe.setThreads(threads[1])
         O.run(20, True)

@@ -12,6 +12,11 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 SCRIPT = os.path.join(HERE, '..', '..', 'scripts', 'triaxialMembrane.py')
 SIGMA3 = 80e3
 TOL = 0.01
+# scripts/triaxialMembrane.py's loading.csv: the walls script's first 13 columns, then the platens'
+# and the membrane's stresses, the Love-Weber stress, the cell pressure and the sample's size.
+COLUMNS = ['time', 'iter', 'stage', 'axialStrain', 'volumetricStrain', 'sigma1', 'sigma3', 'p', 'q', 'qOverP',
+           'porosity', 'coordination', 'unbalanced', 'sigmaTop', 'sigmaBottom', 'sigmaMembrane',
+           'loveWeberAxial', 'loveWeberRadial', 'cellPressure', 'radius', 'height', 'escaped']
 
 
 def _run(tmp_path, outDir, extra=''):
@@ -36,14 +41,26 @@ def small_run(tmp_path_factory):
 
 def test_stages_run_and_csv_parses(small_run):
     _, out, _, rows = small_run
+    with open(out / 'loading.csv') as f:
+        assert f.readline().rstrip('\n').split(',') == COLUMNS
+    from polyellipsoid import triaxrun
+    assert COLUMNS[:13] == triaxrun.COLUMNS[:13]
     stages = [r['stage'] for r in rows]
-    assert stages[0] == 'compaction' and 'consolidation' in stages and stages[-1] == 'shear'
+    # compaction, consolidation, shear, in that order, each once
+    order = [s for k, s in enumerate(stages) if k == 0 or s != stages[k - 1]]
+    assert order == ['compaction', 'consolidation', 'shear'], order
     for r in rows:
+        assert None not in r and len(r) == len(COLUMNS)
         for c, v in r.items():
             if c != 'stage':
                 float(v)
-    for name in ('loading.png', 'particles.vtk', 'contacts.vtk', 'membrane.vtk', 'summary.txt'):
-        assert (out / name).stat().st_size > 0, name
+    # each stage's end leaves its snapshot (particles, contacts, membrane) beside the final ones
+    for stage in ('compaction', 'consolidation', ''):
+        for kind in ('particles', 'contacts', 'membrane'):
+            name = '%s%s.vtk' % (kind, '-' + stage if stage else '')
+            assert (out / name).read_text().startswith('# vtk DataFile Version 3.0\n'), name
+    summary = (out / 'summary.txt').read_text()
+    assert 'particles outside the membrane or past a platen: at most 0 at any record' in summary
 
 
 def test_consolidated_to_sigma3_on_platens_and_membrane(small_run):
@@ -59,7 +76,19 @@ def test_shear_follows_the_platen_and_nothing_escapes(small_run):
     _, _, _, rows = small_run
     shear = [r for r in rows if r['stage'] == 'shear']
     assert float(shear[-1]['axialStrain']) >= 0.01
-    assert float(shear[-1]['q']) > 0  # compression raises the deviator
+    # the top platen moves at strainRate (10/s) times the consolidated height: the axial strain
+    # grows at exactly that rate
+    t = [float(r['time']) for r in shear]
+    ea = [float(r['axialStrain']) for r in shear]
+    assert len(shear) >= 3
+    for k in range(1, len(shear)):
+        assert (ea[k] - ea[0]) / (t[k] - t[0]) == pytest.approx(10.0, rel=1e-6), k
+    # the height column is that of the strain
+    h0 = float(shear[0]['height']) / (1 - ea[0])
+    assert [float(r['height']) for r in shear] == pytest.approx([h0 * (1 - e) for e in ea], rel=1e-8)
+    # compression raises the deviator well above the consolidated one
+    qc = float([r for r in rows if r['stage'] == 'consolidation'][-1]['q'])
+    assert max(float(r['q']) for r in shear) > qc + 0.5 * SIGMA3
     assert all(int(float(r['escaped'])) == 0 for r in rows)
 
 

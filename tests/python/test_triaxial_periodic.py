@@ -1,5 +1,5 @@
 """scripts/triaxialPeriodic.py end to end on a small sample, and polyellipsoid.periodic's
-controller: consolidation reaches sigma3 on all three axes of polyellipsoid.stress(), the axial
+controller: consolidation reaches sigma3 on all three axes of polyellipsoid.getStress(), the axial
 axis follows the requested strain rate, the lateral axes keep sigma3, the CSV and the VTK parse."""
 import csv
 import math
@@ -37,7 +37,11 @@ def small_run(tmp_path_factory):
 
 def test_csv_parses_with_both_stages(small_run):
     out, rows, r = small_run
-    assert rows and list(rows[0].keys()) == COLUMNS
+    with open(out / 'loading.csv') as f:
+        header = f.readline().rstrip('\n').split(',')
+    from polyellipsoid import triaxrun
+    assert header == COLUMNS == triaxrun.COLUMNS   # the walls script's columns, as its docstring says
+    assert all(None not in row and len(row) == len(COLUMNS) for row in rows)
     for row in rows:
         for c in COLUMNS:
             if c != 'stage':
@@ -45,13 +49,28 @@ def test_csv_parses_with_both_stages(small_run):
                 # before the first contact q/p and the unbalanced force are undefined (nan)
                 assert math.isfinite(v) or (c in ('qOverP', 'unbalanced') and float(row['p']) == 0), (c, row)
     stages = [row['stage'] for row in rows]
-    assert 'consolidation' in stages and stages[-1] == 'shear'
+    k = stages.index('shear')
+    assert k > 0 and set(stages[:k]) == {'consolidation'} and set(stages[k:]) == {'shear'}
     assert 'maxSteps' not in r.stdout
     shear = [row for row in rows if row['stage'] == 'shear']
     assert float(shear[-1]['axialStrain']) >= 0.02
     assert float(shear[-1]['sigma1']) > 1.2 * SIGMA3   # the sample carries deviatoric load
-    for name in ('loading.png', 'particles.vtk', 'contacts.vtk', 'summary.txt'):
-        assert (out / name).stat().st_size > 0
+
+
+def test_shear_q_peaks_above_the_consolidated_q(small_run):
+    out, rows, _ = small_run
+    qc = float([row for row in rows if row['stage'] == 'consolidation'][-1]['q'])
+    shear = [row for row in rows if row['stage'] == 'shear']
+    q = [float(row['q']) for row in shear]
+    ea = [float(row['axialStrain']) for row in shear]
+    assert abs(qc) < 2 * TOL * SIGMA3   # isotropic within the consolidation tolerance
+    k = max(range(len(q)), key=lambda i: q[i])
+    assert k > 0 and ea[k] > 0.005 and q[k] > qc + SIGMA3, (k, ea[k], q[k], qc)
+    eta = [float(row['qOverP']) for row in shear]
+    j = max(range(len(eta)), key=lambda i: eta[i])
+    assert 'peak q/p %.4f at axial strain %.4f' % (eta[j], ea[j]) in (out / 'summary.txt').read_text()
+    png = (out / 'loading.png').read_bytes()
+    assert png[:8] == b'\x89PNG\r\n\x1a\n'
 
 
 def test_consolidation_reaches_sigma3_on_all_three_axes(small_run):

@@ -41,19 +41,53 @@ def small_run(tmp_path_factory):
 def test_csv_parses_with_columns_and_both_stages(small_run):
     _, out, _ = small_run
     with open(out / 'loading.csv') as f:
+        header = f.readline().rstrip('\n').split(',')
+    # the header is the recorder's documented column list, in its order
+    from polyellipsoid import triaxrun
+    assert header == COLUMNS == triaxrun.COLUMNS
+    with open(out / 'loading.csv') as f:
         rows = list(csv.DictReader(f))
-        assert rows and list(rows[0].keys()) == COLUMNS
+    assert len(rows) >= 10
     for r in rows:
+        assert None not in r and len(r) == len(COLUMNS)   # no row longer or shorter than the header
         for c in COLUMNS:
             if c != 'stage':
                 float(r[c])
     stages = [r['stage'] for r in rows]
-    assert 'consolidation' in stages and stages[-1] == 'shear'
+    # consolidation, then shear, each once: the stages do not interleave
+    k = stages.index('shear')
+    assert k > 0 and set(stages[:k]) == {'consolidation'} and set(stages[k:]) == {'shear'}
+    iters = [int(r['iter']) for r in rows]
+    assert iters == sorted(iters) and len(set(iters)) == len(iters)
     shear = [r for r in rows if r['stage'] == 'shear']
     assert float(shear[-1]['axialStrain']) >= 0.02
     assert float(shear[-1]['sigma1']) > 1.2 * SIGMA3  # the sample carries deviatoric load
-    for name in ('loading.png', 'particles.vtk', 'summary.txt'):
-        assert (out / name).stat().st_size > 0
+
+
+def test_shear_q_peaks_above_the_consolidated_q_and_the_summary_says_where(small_run):
+    _, out, _ = small_run
+    with open(out / 'loading.csv') as f:
+        rows = list(csv.DictReader(f))
+    qc = float([r for r in rows if r['stage'] == 'consolidation'][-1]['q'])
+    shear = [r for r in rows if r['stage'] == 'shear']
+    q = [float(r['q']) for r in shear]
+    ea = [float(r['axialStrain']) for r in shear]
+    assert abs(qc) < 0.01 * SIGMA3   # isotropic at the end of consolidation
+    k = max(range(len(q)), key=lambda i: q[i])
+    assert k > 0 and ea[k] > 0.005 and q[k] > qc + SIGMA3, (k, ea[k], q[k], qc)
+    # q rises from the consolidated state to its peak
+    assert all(a < b for a, b in zip(q[:k], q[1:k + 1])), q
+    eta = [float(r['qOverP']) for r in shear]
+    j = max(range(len(eta)), key=lambda i: eta[i])
+    assert 'peak q/p %.4f at axial strain %.4f' % (eta[j], ea[j]) in (out / 'summary.txt').read_text()
+
+
+def test_loading_plot_is_a_png(small_run):
+    _, out, _ = small_run
+    png = (out / 'loading.png').read_bytes()
+    assert png[:8] == b'\x89PNG\r\n\x1a\n' and png[12:16] == b'IHDR'
+    # triaxrun.plotLoading: 6 x 7 inches at 100 dpi, two panels (no cyclic stage)
+    assert (int.from_bytes(png[16:20], 'big'), int.from_bytes(png[20:24], 'big')) == (600, 700)
 
 
 def test_consolidation_reaches_sigma3_on_every_wall(small_run):
