@@ -134,13 +134,18 @@ class Recorder:
         self.plot = bool(plot)
         self.codes = {}
         self.rows = 0
-        self._file = open(self.path, 'w')
-        self._file.write(','.join(self.columns) + '\n')
+        self._file = open(self.path, 'w', newline='')
+        # '\n' line ends, not csv's default '\r\n': a loading CSV is a Unix text file, which line tools
+        # and byte-for-byte comparisons of runs take as it is
+        self._writer = csv.writer(self._file, lineterminator='\n')
+        self._writer.writerow(self.columns)
         self._file.flush()
 
     def row(self, values):
         """Write one record: a dict with exactly the columns as keys, or a list in column order.
-        Numbers are written with 10 significant digits, text as it is (no commas).
+        Numbers are written with 10 significant digits, text as it is: a comma or a newline in it
+        is refused (csv.writer would quote it, and loading CSVs stay unquoted for tools that split
+        lines at commas).
 
         >>> rec.row({'iter': 10, 'stage': 'shear', 'q': 2e3})
         """
@@ -159,12 +164,12 @@ class Recorder:
         text = []
         for c, v in zip(self.columns, values):
             if isinstance(v, str):
-                if ',' in v or '\n' in v:
+                if ',' in v or '\n' in v or '\r' in v:
                     raise ValueError('row: column %s = %r holds a comma or a newline' % (c, v))
                 text.append(v)
             else:
                 text.append('%.10g' % v)
-        self._file.write(','.join(text) + '\n')
+        self._writer.writerow(text)
         self._file.flush()
         self.rows += 1
         if self.plot:
