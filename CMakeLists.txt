@@ -28,6 +28,14 @@ add_library(pe_core STATIC ${CORE_SOURCES})
 target_include_directories(pe_core PUBLIC pkg)
 target_link_libraries(pe_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX Boost::headers)
 
+# Code that verifies the product (random contact scenarios, the long-double brute-force reference,
+# the paper's Newton-Raphson baseline): for the tests and bench_contact, never in pe_core or the
+# Python module. It depends on pe_core, never the other way round.
+file(GLOB_RECURSE VERIFICATION_SOURCES CONFIGURE_DEPENDS verification/*.cpp)
+add_library(pe_verification STATIC ${VERIFICATION_SOURCES})
+target_include_directories(pe_verification PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pe_verification PUBLIC pe_core)
+
 # The Python module goes straight into the package folder, so py/ is all a .pth file must name.
 file(GLOB_RECURSE PY_SOURCES CONFIGURE_DEPENDS pkg/python/*.cpp)
 add_library(_polyellipsoid MODULE ${PY_SOURCES})
@@ -39,7 +47,7 @@ enable_testing()
 file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS tests/cpp/*.cpp)
 add_executable(pe_tests ${TEST_SOURCES})
 target_include_directories(pe_tests PRIVATE tests/cpp)
-target_link_libraries(pe_tests PRIVATE pe_core GTest::gtest GTest::gtest_main)
+target_link_libraries(pe_tests PRIVATE pe_core pe_verification GTest::gtest GTest::gtest_main)
 include(GoogleTest)
 # A hung test (a lost worker wake-up, say) fails after 5 minutes instead of stalling CI.
 gtest_discover_tests(pe_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
@@ -50,3 +58,4 @@ foreach(src ${BENCH_SOURCES})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE pe_core)
 endforeach()
+target_link_libraries(bench_contact PRIVATE pe_verification)

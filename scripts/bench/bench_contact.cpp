@@ -2,9 +2,9 @@
 //
 //   bench_contact [csv = build/bench/contact.csv] [pairs per class = 2000]
 //
-// Pairs come from geom/ContactScenarios.hpp (overlaps 1e-9..0.5 of the least semi-axis, log-uniform;
-// separated pairs with gaps 1e-9..1e-1 of it). Errors are against geom/ContactReference.hpp (long-double
-// brute force) for overlaps and against the exact construction for gaps, relative to the smaller
+// Pairs come from verification/ContactScenarios.hpp (overlaps 1e-9..0.5 of the least semi-axis,
+// log-uniform; separated pairs with gaps 1e-9..1e-1 of it). Errors are against
+// verification/ContactReference.hpp (long-double brute force) for overlaps and against the exact construction for gaps, relative to the smaller
 // particle's least semi-axis; normals are compared only where the minimum is unique (second minimum
 // more than 1e-8 of the scale above). Starts: cold (no previous normal); warm (the reference normal
 // turned by 1e-6..1e-2 rad, log-uniform, as after one DEM step); separated (a separated pair with its
@@ -20,9 +20,10 @@
 // sphere-sphere rows time a plain inline test in the style of YADE's Ig2_Sphere_Sphere_ScGeom (full
 // ScGeom fill for contacts) in the same rounds, as the yardstick.
 // Then a stress run: 1e6 configurations (all classes), cold and warm, default tolerance, failures only.
-#include "geom/ContactReference.hpp"
-#include "geom/ContactScenarios.hpp"
 #include "geom/Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom.hpp"
+#include "verification/ContactNewtonRaphson.hpp"
+#include "verification/ContactReference.hpp"
+#include "verification/ContactScenarios.hpp"
 
 #include <algorithm>
 #include <chrono>

@@ -1,9 +1,10 @@
 // Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom against an independent long-double brute-force reference
-// (geom/ContactReference.hpp), the definition of penetration depth, invariances, and the sphere formula.
-#include "support/PePeCases.hpp"
-#include "geom/ContactReference.hpp"
-#include "geom/ContactScenarios.hpp"
+// (verification/ContactReference.hpp), the definition of penetration depth, invariances, and the
+// sphere formula.
 #include "geom/Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom.hpp"
+#include "support/PePeCases.hpp"
+#include "verification/ContactReference.hpp"
+#include "verification/ContactScenarios.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,10 +1,10 @@
 // Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom: the definition of penetration depth, invariances (swap, scale,
 // rigid motion), curvature radii, and a 2e5-configuration stress run with exact sides (the benchmark
 // runs the full 1e6).
-#include "support/PePeCases.hpp"
-#include "geom/ContactReference.hpp"
-#include "geom/ContactScenarios.hpp"
 #include "geom/Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom.hpp"
+#include "support/PePeCases.hpp"
+#include "verification/ContactReference.hpp"
+#include "verification/ContactScenarios.hpp"
 
 #include <gtest/gtest.h>
 

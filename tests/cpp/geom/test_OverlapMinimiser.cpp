@@ -2,8 +2,8 @@
 // must not regress: it is the contact's run time), and the last step taken on the model, to second or
 // third order (the support points, their rotated sum and g), against a full evaluation at the normal
 // it returns and against a solve converged far below the tolerance.
-#include "geom/ContactScenarios.hpp"
 #include "geom/OverlapMinimiser.hpp"
+#include "verification/ContactScenarios.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 #pragma once
-// Shorthands the PE-PE contact tests share over scenario::Config (geom/ContactScenarios.hpp).
-#include "geom/ContactScenarios.hpp"
+// Shorthands the PE-PE contact tests share over scenario::Config (verification/ContactScenarios.hpp).
 #include "geom/Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom.hpp"
+#include "verification/ContactScenarios.hpp"
 
 namespace pe::test {
 

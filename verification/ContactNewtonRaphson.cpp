@@ -1,11 +1,11 @@
-// The paper's Newton-Raphson baseline (declared in Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom.hpp).
+// The paper's Newton-Raphson baseline (declared in ContactNewtonRaphson.hpp).
 // Unknowns z = (x1, x2, mu, nu), global frame; equations
 //     grad F1(x1) + nu grad F2(x2) = 0     normals anti-parallel (nu > 0 at a true contact)
 //     x2 - x1 - mu grad F1(x1)     = 0     the points lie on a common normal line
 //     F1(x1) = 0,  F2(x2) = 0              both on their surfaces
 // Depth = -mu |grad F1(x1)|. Plain Newton steps on the 8x8 system, no line search: this is the method
 // whose trouble at sharp edges the paper reports, measured as it is.
-#include "geom/Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom.hpp"
+#include "verification/ContactNewtonRaphson.hpp"
 
 #include <Eigen/LU>
 #include <cmath>

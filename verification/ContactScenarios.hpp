@@ -118,8 +118,8 @@ inline Real randomDelta(std::mt19937_64& rng) {
 }
 
 // How far a contact normal turns in one step of a DEM run [rad], drawn from the decades that
-// scripts/bench/warm_angles.py measured on the engine benchmark's deposition (N = 1000, 0.16 s,
-// 2026-12-15: median in [1e-6, 1e-5), 1 % above 1e-3), log-uniform within a decade.
+// scripts/bench/warm_angles.py measured on the engine benchmark's deposition (N = 1000, 0.16 s:
+// median in [1e-6, 1e-5), 1 % above 1e-3), log-uniform within a decade.
 inline Real demTurn(std::mt19937_64& rng) {
     // decades [1e-9, 1e-8) ... [1e-2, 1e-1)
     static const double fraction[] = {0.0008, 0.0402, 0.1306, 0.3466, 0.3593, 0.1112, 0.0111, 0.0001};

@@ -1,6 +1,6 @@
 // The benchmark's DEM-like warm turns (scenario::demTurn) against the decades warm_angles.py measured:
 // median in [1e-6, 1e-5) rad, 1.1 % above 1e-3, none outside [1e-9, 1e-1).
-#include "geom/ContactScenarios.hpp"
+#include "verification/ContactScenarios.hpp"
 
 #include <gtest/gtest.h>
 
