@@ -4,12 +4,16 @@
 
 #include <atomic>
 #include <chrono>
+#include <future>
+#include <memory>
 #include <numeric>
 #include <stdexcept>
 #include <thread>
 #include <vector>
 
+#include <pthread.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 using namespace pe;
@@ -74,14 +78,89 @@ TEST(WorkerPool, BlocksPartitionTheRangeInOrderAsEvenlyAsPossible) {
     }
 }
 
+namespace {
+using namespace std::chrono_literals;
+
+// CPU time a thread has used [s].
+double cpuSeconds(clockid_t thread) {
+    timespec ts{};
+    clock_gettime(thread, &ts);
+    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+// A job of 40 items on a 2-thread pool, slow on the caller (5 ms a chunk) so that the worker takes
+// some; every item must run once. True when the worker took part; `worker` is then its CPU clock.
+// The caller's own time is long enough that a worker taken off its core for a moment does not cost
+// more than half of it (which would send the worker to rest).
+bool jobTheWorkerJoins(WorkerPool& pool, clockid_t& worker) {
+    std::vector<int> runs(40, 0);
+    bool joined = false;
+    clockid_t clock{};
+    pool.forChunks(40, 1, [&](int lo, int hi, int t) {
+        if (t == 0) std::this_thread::sleep_for(5ms);
+        else if (!joined) joined = pthread_getcpuclockid(pthread_self(), &clock) == 0;
+        for (int i = lo; i < hi; ++i) ++runs[i];
+    });
+    for (int i = 0; i < 40; ++i) EXPECT_EQ(runs[i], 1) << "item " << i;
+    if (joined) worker = clock;
+    return joined;
+}
+
+// A polling worker uses CPU time: most of a core on an idle machine, and still some 30 us in every
+// 50 ms on one whose cores are taken (it yields at every turn). A sleeping one uses none at all.
+bool polls(clockid_t thread) {
+    const double c0 = cpuSeconds(thread);
+    for (const auto end = std::chrono::steady_clock::now() + 1s; std::chrono::steady_clock::now() < end;) {
+        if (cpuSeconds(thread) - c0 >= 10e-6) return true;
+        std::this_thread::sleep_for(1ms);
+    }
+    return false;
+}
+
+// Whether the thread is seen using no CPU time over 50 ms within the next two seconds.
+bool fallsAsleep(clockid_t thread) {
+    for (const auto end = std::chrono::steady_clock::now() + 2s; std::chrono::steady_clock::now() < end;) {
+        const double c0 = cpuSeconds(thread);
+        std::this_thread::sleep_for(50ms);
+        if (cpuSeconds(thread) - c0 < 1e-6) return true;
+    }
+    return false;
+}
+
+// Destroys the pool on a thread of its own: true when the destructor returned within `bound`. If it
+// did not, the pool and that thread are abandoned, so that the test fails instead of hanging.
+bool closesWithin(std::unique_ptr<WorkerPool> pool, std::chrono::milliseconds bound) {
+    auto returned = std::make_shared<std::promise<void>>();
+    std::future<void> done = returned->get_future();
+    std::thread([p = pool.release(), returned] {
+        delete p;
+        returned->set_value();
+    }).detach();
+    return done.wait_for(bound) == std::future_status::ready;
+}
+} // namespace
+
 TEST(WorkerPool, ClosesWhetherItsWorkersSpinOrSleep) {
-    {
-        WorkerPool spinning(2, 10.0);
-        spinning.forChunks(10, 1, [](int, int, int) {});
-    }  // joined while spinning: must not wait the 10 s out
-    WorkerPool sleeping(2, 1e-4);
-    sleeping.forChunks(10, 1, [](int, int, int) {});
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    // Polling: the worker would poll for 10 s after a job; the destructor must stop it now, not
+    // when that spell is over. A job after a costly wait for the worker (a loaded machine) leaves it
+    // resting instead, so jobs run until the worker is seen polling.
+    auto spinning = std::make_unique<WorkerPool>(2, 10.0);
+    clockid_t worker{};
+    ASSERT_TRUE(jobTheWorkerJoins(*spinning, worker)) << "the worker never took part";
+    bool polling = polls(worker);
+    for (int job = 0; job < 8 && !polling; ++job) {
+        jobTheWorkerJoins(*spinning, worker);
+        polling = polls(worker);
+    }
+    ASSERT_TRUE(polling) << "the worker was never seen polling between jobs";
+    // 2 s: far short of the 10 s spell, far beyond a join.
+    EXPECT_TRUE(closesWithin(std::move(spinning), 2s)) << "the destructor waited for a polling worker";
+
+    // Asleep: the worker stops polling 1e-4 s after a job; the destructor must wake it to join it.
+    auto sleeping = std::make_unique<WorkerPool>(2, 1e-4);
+    ASSERT_TRUE(jobTheWorkerJoins(*sleeping, worker)) << "the worker never took part";
+    ASSERT_TRUE(fallsAsleep(worker)) << "the worker never went to sleep";
+    EXPECT_TRUE(closesWithin(std::move(sleeping), 2s)) << "the destructor never woke a sleeping worker";
 }
 
 TEST(WorkerPool, RefusesFewerThanOneThread) {
