@@ -2,8 +2,9 @@
 // PFacet membranes (YADE's gridpfacet): a PFacet is a triangle spanned by three GridNodes and swept by
 // a ball of the PFacet's radius. Its mass and motion are the nodes'; so a force on the facet is shared
 // out among the nodes, and a confining pressure acts on each facet along its current inward normal.
-#include "shape/PolyEllipsoid.hpp"
+#include "base/Types.hpp"
 
+#include <Eigen/Geometry>
 #include <array>
 
 namespace pe {

@@ -11,9 +11,10 @@
 // (YADE's Interaction::cellDist and Cell::intrShiftPos).
 //
 // The cell's matrix is public and may change every step (a deforming cell); nothing is cached.
-#include "shape/PolyEllipsoid.hpp"
+#include "base/Types.hpp"
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 
 namespace pe {
 

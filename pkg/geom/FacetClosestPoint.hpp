@@ -2,7 +2,7 @@
 // Closest point of a triangle to a point, by the Voronoi regions of its vertices, edges and face
 // (barycentric tests, as in Ericson, Real-Time Collision Detection, 5.1.5). Used for cheap early
 // exits; exact to rounding.
-#include "shape/PolyEllipsoid.hpp"
+#include "base/Types.hpp"
 
 namespace pe {
 

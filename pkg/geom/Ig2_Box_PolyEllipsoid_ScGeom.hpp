@@ -20,6 +20,7 @@
 // radius), contactPoint in the middle of the overlap along the normal.
 #include "geom/ScGeom.hpp"
 #include "shape/Boundaries.hpp"
+#include "shape/PolyEllipsoid.hpp"
 
 namespace pe {
 

@@ -25,6 +25,7 @@
 #include "geom/FacetContacts.hpp"
 #include "geom/ScGeom.hpp"
 #include "shape/Boundaries.hpp"
+#include "shape/PolyEllipsoid.hpp"
 
 namespace pe {
 

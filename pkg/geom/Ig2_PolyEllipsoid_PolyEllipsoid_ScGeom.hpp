@@ -19,6 +19,7 @@
 // (tested against a brute-force search in tests/cpp/geom). A call that did not converge says so in
 // ScGeom::converged and is never reported as a contact.
 #include "geom/ScGeom.hpp"
+#include "shape/PolyEllipsoid.hpp"
 
 namespace pe {
 

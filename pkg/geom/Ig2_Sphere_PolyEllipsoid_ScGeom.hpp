@@ -14,6 +14,7 @@
 // result is the sphere-sphere one.
 #include "geom/ScGeom.hpp"
 #include "shape/Boundaries.hpp"
+#include "shape/PolyEllipsoid.hpp"
 
 namespace pe {
 

@@ -16,6 +16,7 @@
 // contactPoint - thatPosition; walls rarely rotate, so torque on them is rarely used).
 #include "geom/ScGeom.hpp"
 #include "shape/Boundaries.hpp"
+#include "shape/PolyEllipsoid.hpp"
 
 namespace pe {
 

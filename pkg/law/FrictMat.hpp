@@ -1,6 +1,6 @@
 #pragma once
 // FrictMat: the material numbers YADE's Ip2_FrictMat_FrictMat_FrictPhys reads (pkg/dem/FrictPhys.cpp).
-#include "shape/PolyEllipsoid.hpp"
+#include "base/Types.hpp"
 
 namespace pe {
 

@@ -4,7 +4,7 @@
 // YADE splits this between FrictPhys (stiffnesses, forces) and ScGeom (the previous normal and the
 // reference radii that ScGeom::precompute reads); here it is one flat, trivially copyable struct so
 // that the engine can keep all contacts in one array. Made by Ip2_FrictMat_FrictMat_FrictPhys::go.
-#include "shape/PolyEllipsoid.hpp"
+#include "base/Types.hpp"
 
 namespace pe {
 

@@ -2,7 +2,7 @@
 // MindlinPhys: per-contact state of the Hertz-Mindlin law (YADE's MindlinPhys, pkg/dem/HertzMindlin.hpp),
 // plus the previous normal and reference radii YADE keeps in ScGeom. Made by
 // Ip2_FrictMat_FrictMat_MindlinPhys, stepped by Law2_ScGeom_MindlinPhys_Mindlin.
-#include "shape/PolyEllipsoid.hpp"
+#include "base/Types.hpp"
 
 namespace pe {
 

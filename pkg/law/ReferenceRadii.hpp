@@ -18,7 +18,7 @@
 // kinematics and sphericalBodies = false: the radii then only set the stiffness.
 // Also from YADE's Law2 (pkg/dem/ElasticContactLaw.cpp): sphericalBodies = true uses these radii as
 // torque lever arms in periodic and non-periodic scenes alike.
-#include "shape/PolyEllipsoid.hpp"
+#include "base/Types.hpp"
 
 namespace pe {
 

@@ -2,7 +2,7 @@
 // YADE's boundary shapes as plain data in global coordinates: what a poly-ellipsoid meets besides
 // other poly-ellipsoids. The engine fills them from YADE's bodies each step (shape + state), so
 // they carry position and orientation, unlike PolyEllipsoid which lives in its own frame.
-#include "shape/PolyEllipsoid.hpp"
+#include "base/Types.hpp"
 
 #include <Eigen/Geometry>
 

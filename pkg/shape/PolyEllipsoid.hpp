@@ -8,15 +8,13 @@
 // The octant of a point or direction follows the paper's rule after eq 15: a coordinate > 0 picks
 // the + semi-axis, anything else (including 0) picks the - one. Position and normal are continuous
 // across the principal planes, so the choice matters only for the Hessian and the curvatures there.
+#include "base/Types.hpp"
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
 
 namespace pe {
-
-using Vector3r = Eigen::Vector3d;
-using Matrix3r = Eigen::Matrix3d;
-using Real = double;
 
 class PolyEllipsoid {
   public:
