@@ -6,6 +6,9 @@
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace pe {
 
@@ -67,13 +70,15 @@ std::string PolyEllipsoidEngine::stateToText() const {
     o << "steps " << stepsBefore_ + counters_.steps << "\n";
     const bool mindlin = params_.law == ContactLaw::Mindlin, rolling = params_.hasRolling();
     o << "law " << contactLawName(params_.law) << " rolling " << int(rolling) << "\n";
-    o << "bodies " << bodies_.size() << "\n";
-    for (int s = 0; s < bodies_.size(); ++s) o << bodies_.yadeId[s] << " " << int(bodies_.kind[s]) << "\n";
+    o << "bodies " << bodies().size() << "\n";
+    for (int s = 0; s < bodies().size(); ++s) o << bodies().yadeId[s] << " " << int(bodies().kind[s]) << "\n";
+    const std::vector<EngineContact>& pairs = pairList_.pairs();
+    const std::vector<ContactLawState>& lawStates = pairList_.lawStates();
     long n = 0;
-    for (const EngineContact& c : pairs_) n += c.real || c.hasNormal;
+    for (const EngineContact& c : pairs) n += c.real || c.hasNormal;
     o << "pairs " << n << "\n";
-    for (std::size_t i = 0; i < pairs_.size(); ++i) {
-        const EngineContact& c = pairs_[i];
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+        const EngineContact& c = pairs[i];
         if (!(c.real || c.hasNormal)) continue;
         o << c.b1 << " " << c.b2 << " " << c.cellDist[0] << " " << c.cellDist[1] << " " << c.cellDist[2] << " "
           << int(c.real) << " " << int(c.hasNormal);
@@ -85,13 +90,13 @@ std::string PolyEllipsoidEngine::stateToText() const {
         put(o, p.normal);
         put(o, p.shearInc);
         if (mindlin) {
-            const MindlinPhys& m = lawState_[i].mindlin;
+            const MindlinPhys& m = lawStates[i].mindlin;
             for (Real x : {m.kno, m.kso, m.tangensOfFrictionAngle, m.betan, m.betas, m.mbar, m.radius1, m.radius2, m.kn, m.ks})
                 put(o, x);
             for (const Vector3r* v : {&m.normalForce, &m.shearForce, &m.shearElastic, &m.normal}) put(o, *v);
         }
         if (rolling) {
-            const RollingResistance& r = lawState_[i].rolling;
+            const RollingResistance& r = lawStates[i].rolling;
             for (Real x : {r.kr, r.ktw, r.maxBendPl}) put(o, x);
             put(o, r.momentBend);
             put(o, r.momentTwist);
@@ -127,15 +132,15 @@ void PolyEllipsoidEngine::stateFromText(const std::string& text) {
     const bool mindlin = params_.law == ContactLaw::Mindlin, rolling = params_.hasRolling();
     r.expect("bodies");
     const long nb = r.integer();
-    if (nb != bodies_.size())
-        r.fail("it has " + std::to_string(nb) + " bodies, the engine " + std::to_string(bodies_.size()));
+    if (nb != bodies().size())
+        r.fail("it has " + std::to_string(nb) + " bodies, the engine " + std::to_string(bodies().size()));
     for (int s = 0; s < nb; ++s) {
         r.line = s + 1;
         const long id = r.integer(), kind = r.integer();
-        if (id != bodies_.yadeId[s] || kind != int(bodies_.kind[s]))
+        if (id != bodies().yadeId[s] || kind != int(bodies().kind[s]))
             r.fail("slot " + std::to_string(s) + " is body " + std::to_string(id) + " of kind " + std::to_string(kind) +
-                   ", the engine has body " + std::to_string(bodies_.yadeId[s]) + " of kind " +
-                   std::to_string(int(bodies_.kind[s])));
+                   ", the engine has body " + std::to_string(bodies().yadeId[s]) + " of kind " +
+                   std::to_string(int(bodies().kind[s])));
     }
     r.expect("pairs");
     const long np = r.integer();
@@ -175,14 +180,12 @@ void PolyEllipsoidEngine::stateFromText(const std::string& text) {
     }
     r.expect("end");
     // All read and checked: only now is anything replaced.
-    pairs_ = std::move(pairs);
-    lawState_ = std::move(lawState);
+    pairList_.restore(std::move(pairs), std::move(lawState));
     pairSum_.clear();  // no forces until the next step (pairForces() reads zero)
     // (the counters stay this engine's own: steps, pairs and seconds alike)
     stepsBefore_ = steps - counters_.steps;
-    inBroad_.clear();  // the next step sets up the broad phase afresh
-    pairsValid_ = false;
-    incidenceValid_ = false;
+    registry_.forgetRoles();  // the next step sets up the broad phase afresh
+    pairsChanged();
 }
 
 } // namespace pe

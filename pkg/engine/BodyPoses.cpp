@@ -1,0 +1,85 @@
+#include "engine/BodyPoses.hpp"
+
+#include <array>
+#include <limits>
+
+namespace pe {
+
+Pose poseOf(const EngineBodies& bodies, int s) {
+    const ShapeEntry& e = bodies.shapes[bodies.shape[s]];
+    const BodyState& st = bodies.state[s];
+    Pose p;
+    p.ori = (st.ori * e.mass.principalOrientation.conjugate()).normalized();
+    p.centroid = st.pos;
+    p.centre = st.pos - p.ori * e.mass.centroid;
+    return p;
+}
+
+bool isFinite(const BodyState& st) {
+    return st.pos.allFinite() && st.vel.allFinite() && st.angVel.allFinite() && st.ori.coeffs().allFinite();
+}
+
+bool BodyPoses::update(const EngineBodies& bodies, WorkerPool* pool) {
+    const int n = bodies.size();
+    pose_.resize(n);
+    boxes_.resize(n);
+    facet_.resize(n);
+    // One parallel pass: a few hundred bodies already pay for the workers.
+    clearCounts(bad_, pool);
+    forChunks(pool, n, 256, [&](int lo, int hi, int t) {
+        for (int s = lo; s < hi; ++s) place(bodies, s, bad_[t].count);
+    });
+    for (const ThreadCounts& b : bad_)
+        if (b.count) return false;
+    return true;
+}
+
+void BodyPoses::place(const EngineBodies& bodies, int s, long& bad) {
+    const BodyState& st = bodies.state[s];
+    if (!isFinite(st)) {
+        bad = 1;  // named after the loop: nothing may be thrown out of a worker
+        return;
+    }
+    Aabb& b = boxes_[s];
+    switch (bodies.kind[s]) {
+    case BodyKind::PolyEllipsoid:
+        pose_[s] = poseOf(bodies, s);
+        b = Bo1_PolyEllipsoid_Aabb::go(bodies.shapes[bodies.shape[s]].shape, pose_[s].centre, pose_[s].ori);
+        break;
+    case BodyKind::Sphere:
+        b.min = st.pos.array() - bodies.radius[s];
+        b.max = st.pos.array() + bodies.radius[s];
+        break;
+    case BodyKind::Box: {
+        const Vector3r h = st.ori.toRotationMatrix().cwiseAbs() * bodies.extents[s];
+        b.min = st.pos - h;
+        b.max = st.pos + h;
+        break;
+    }
+    case BodyKind::Facet: {
+        b.min = Vector3r::Constant(std::numeric_limits<Real>::infinity());
+        b.max = -b.min;
+        Facet& f = facet_[s];
+        f.radius = bodies.radius[s];
+        const std::array<int, 3>& nodes = bodies.facetNodes[s];
+        for (int k = 0; k < 3; ++k) {
+            // A PFacet's triangle is where its nodes are now.
+            const Vector3r x = nodes[0] >= 0 ? bodies.state[nodes[k]].pos
+                                             : Vector3r(st.pos + st.ori * bodies.facetVertices[s][k]);
+            f.v[k] = x;
+            b.min = b.min.cwiseMin(x);
+            b.max = b.max.cwiseMax(x);
+        }
+        b.min.array() -= bodies.radius[s];
+        b.max.array() += bodies.radius[s];
+        break;
+    }
+    case BodyKind::Wall:
+    case BodyKind::Node:
+        // Not in the broad phase; a finite stand-in keeps the box array valid.
+        b.min = b.max = st.pos;
+        break;
+    }
+}
+
+} // namespace pe

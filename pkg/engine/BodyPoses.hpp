@@ -1,0 +1,42 @@
+#pragma once
+// BodyPoses: where every body is this step, in the forms the later phases read: a poly-ellipsoid's
+// shape-frame pose (YADE integrates its principal frame and centroid; the geometry works from the
+// geometric centre and the octant axes), every body's tight box for the broad phase, and each
+// facet's triangle in global coordinates (a PFacet's where its nodes are now).
+#include "base/Types.hpp"
+#include "bound/Bo1_PolyEllipsoid_Aabb.hpp"
+#include "engine/EngineBodies.hpp"
+#include "engine/EngineThreads.hpp"
+#include "geom/ScGeom.hpp"
+#include "shape/Boundaries.hpp"
+
+#include <vector>
+
+namespace pe {
+
+// Shape-frame pose of poly-ellipsoid slot s (geometric centre, shape -> global, centroid).
+Pose poseOf(const EngineBodies& bodies, int s);
+// All of pos, ori, vel, angVel finite.
+bool isFinite(const BodyState& st);
+
+class BodyPoses {
+  public:
+    // Poses, boxes and triangles of the bodies' current states, in one pass on the pool's threads;
+    // false if some state is not finite (which one is for the caller to name).
+    bool update(const EngineBodies& bodies, WorkerPool* pool);
+
+    // Per slot: the pose (poly-ellipsoids only), the tight box, the triangle (facets only).
+    const std::vector<Pose>& poses() const { return pose_; }
+    const std::vector<Aabb>& boxes() const { return boxes_; }
+    const std::vector<Facet>& facets() const { return facet_; }
+
+  private:
+    void place(const EngineBodies& bodies, int s, long& bad);
+
+    std::vector<Pose> pose_;
+    std::vector<Aabb> boxes_;
+    std::vector<Facet> facet_;
+    std::vector<ThreadCounts> bad_;  // per thread: a state that is not finite was met
+};
+
+} // namespace pe

@@ -1,0 +1,54 @@
+#pragma once
+// BodyRegistry: the bodies an engine is given, each checked where it enters (an error names the
+// value it refuses), and the part each one plays in a step, sorted out once: poly-ellipsoids,
+// walls (met by a sweep, not the broad phase), passive boundaries (in the broad phase, but their
+// mutual pairs are YADE's business), membrane nodes (no geometry of their own).
+#include "base/Types.hpp"
+#include "engine/EngineBodies.hpp"
+#include "law/FrictMat.hpp"
+#include "shape/PolyEllipsoid.hpp"
+
+#include <array>
+#include <vector>
+
+namespace pe {
+
+// Everything but a poly-ellipsoid: a body only poly-ellipsoids are paired with.
+inline bool isBoundary(BodyKind k) { return k != BodyKind::PolyEllipsoid; }
+
+class BodyRegistry {
+  public:
+    // PolyEllipsoidEngine's add* (its header documents them): each returns the body's slot.
+    int addMaterial(const FrictMat& m);
+    int addPolyEllipsoid(int id, const PolyEllipsoid& shape, int material, Real mass);
+    int addSphere(int id, Real radius, int material, Real mass);
+    int addBox(int id, const Vector3r& extents, int material);
+    int addFacet(int id, const std::array<Vector3r, 3>& vertices, Real radius, int material);
+    int addWall(int id, int axis, int sense, int material);
+    int addNode(int id, Real mass);
+    int addPFacet(int id, const std::array<int, 3>& nodeSlots, Real radius, int material);
+
+    void setState(int slot, const BodyState& s) { bodies_.state[slot] = s; }
+    const EngineBodies& bodies() const { return bodies_; }
+    // Smallest least semi-axis (or sphere radius) of the particles [length]; +inf without any.
+    Real smallestSize() const;
+
+    // The roles below are sorted out by sortRoles, and current while no body was added since.
+    void sortRoles();
+    bool rolesCurrent() const { return int(inBroad_.size()) == bodies_.size(); }
+    // Makes the next step sort the roles out again (a restored state).
+    void forgetRoles() { inBroad_.clear(); }
+    // Per slot: 0 not in the broad phase (walls, nodes), 1 a particle, 2 a passive boundary.
+    const std::vector<char>& inBroad() const { return inBroad_; }
+    const std::vector<int>& particles() const { return particles_; }
+    const std::vector<int>& walls() const { return walls_; }
+    bool hasFacets() const { return hasFacets_; }
+
+  private:
+    EngineBodies bodies_;
+    std::vector<char> inBroad_;
+    std::vector<int> particles_, walls_;
+    bool hasFacets_ = false;
+};
+
+} // namespace pe
