@@ -3,7 +3,7 @@ PY      := /usr/bin/python3
 BUILD   := build
 JOBS    ?= 2
 
-.PHONY: all deps build test test-cpp test-python demo demo-walls demo-periodic demo-cyclic paper bench bench-contact bench-engine stress clean
+.PHONY: all deps build format test test-cpp test-python demo demo-walls demo-periodic demo-cyclic paper bench bench-contact bench-engine stress clean
 
 all: build
 
@@ -16,6 +16,7 @@ build: deps
 	@bash tools/install-pth.sh
 
 test: build
+	@bash tools/check-format.sh
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 	@$(PY) -m pytest -q tests/python
 
@@ -57,6 +58,10 @@ stress: build
 	@$(PY) scripts/checks/periodicStaticStress.py
 	@$(PY) scripts/checks/deposition1000.py
 	@$(PY) scripts/checks/densePacking1e5.py
+
+# Rewrites the C++ files as the committed .clang-format says (make test fails where one differs).
+format: deps
+	@bash tools/check-format.sh --fix
 
 clean:
 	rm -rf $(BUILD) py/polyellipsoid/_polyellipsoid.so

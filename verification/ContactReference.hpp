@@ -29,7 +29,8 @@ struct Body {
 
 inline Body makeBody(const PolyEllipsoid& s, const Pose& p) {
     Body b;
-    for (int i = 0; i < 6; ++i) b.a[i] = s.semiAxes()[i];
+    for (int i = 0; i < 6; ++i)
+        b.a[i] = s.semiAxes()[i];
     const Eigen::Quaternion<LD> q(p.ori.w(), p.ori.x(), p.ori.y(), p.ori.z());
     b.R = q.normalized().toRotationMatrix();
     b.c = p.centre.cast<LD>();
@@ -134,14 +135,17 @@ struct Result {
 
 // Signed distance of the pair; starts are extra directions (global) to refine besides the grid's.
 inline Result signedDistance(const PolyEllipsoid& s1, const Pose& p1, const PolyEllipsoid& s2, const Pose& p2,
-                             const std::vector<Vector3r>& starts = {}, int gridPoints = 4000, int refined = 8) {
+                             const std::vector<Vector3r>& starts = {}, int gridPoints = 4000,
+                             int refined = 8) {
     const Body b1 = makeBody(s1, p1), b2 = makeBody(s2, p2);
     const auto& grid = fibonacciGrid(gridPoints);
     std::vector<std::pair<LD, int>> vals(grid.size());
-    for (size_t i = 0; i < grid.size(); ++i) vals[i] = {evaluate(b1, b2, grid[i]).g, static_cast<int>(i)};
+    for (size_t i = 0; i < grid.size(); ++i)
+        vals[i] = {evaluate(b1, b2, grid[i]).g, static_cast<int>(i)};
     std::sort(vals.begin(), vals.end());
     std::vector<V3> seeds;
-    for (const auto& s : starts) seeds.push_back(s.cast<LD>().normalized());
+    for (const auto& s : starts)
+        seeds.push_back(s.cast<LD>().normalized());
     int picked = 0;
     for (size_t i = 0; i < vals.size() && picked < refined; ++i) {
         const V3& n = grid[vals[i].second];
@@ -153,7 +157,8 @@ inline Result signedDistance(const PolyEllipsoid& s1, const Pose& p1, const Poly
         ++picked;
     }
     std::vector<Point> mins;
-    for (const auto& s : seeds) mins.push_back(refine(b1, b2, s));
+    for (const auto& s : seeds)
+        mins.push_back(refine(b1, b2, s));
     std::sort(mins.begin(), mins.end(), [](const Point& a, const Point& b) { return a.g < b.g; });
     Result r;
     r.best = mins.front();

@@ -21,7 +21,8 @@ enum class ShapeClass { Ellipsoid, PolyEllipsoid, Needle, Disc, HalfDome, FlatFa
 constexpr int numShapeClasses = 7;
 
 inline const char* name(ShapeClass c) {
-    static const char* const names[] = {"ellipsoid", "polyellipsoid", "needle", "disc", "halfdome", "flatfaces", "mixed"};
+    static const char* const names[] = {"ellipsoid", "polyellipsoid", "needle", "disc",
+                                        "halfdome",  "flatfaces",     "mixed"};
     return names[static_cast<int>(c)];
 }
 
@@ -33,8 +34,12 @@ struct Config {
     Real scale;      // least semi-axis of the smaller particle [length]
 };
 
-inline Real uniform(std::mt19937_64& rng, Real lo, Real hi) { return std::uniform_real_distribution<Real>(lo, hi)(rng); }
-inline Real logUniform(std::mt19937_64& rng, Real lo, Real hi) { return std::exp(uniform(rng, std::log(lo), std::log(hi))); }
+inline Real uniform(std::mt19937_64& rng, Real lo, Real hi) {
+    return std::uniform_real_distribution<Real>(lo, hi)(rng);
+}
+inline Real logUniform(std::mt19937_64& rng, Real lo, Real hi) {
+    return std::exp(uniform(rng, std::log(lo), std::log(hi)));
+}
 
 inline Eigen::Quaterniond randomRotation(std::mt19937_64& rng) {
     std::normal_distribution<Real> g;
@@ -57,20 +62,31 @@ inline PolyEllipsoid randomShape(ShapeClass c, std::mt19937_64& rng) {
         break;
     }
     case ShapeClass::PolyEllipsoid:
-        for (auto& v : a) v = logUniform(rng, 0.1, 1);
+        for (auto& v : a)
+            v = logUniform(rng, 0.1, 1);
         break;
     case ShapeClass::Needle:
-        a = {1, uniform(rng, 0.6, 1), uniform(rng, 0.1, 0.12), uniform(rng, 0.1, 0.12), uniform(rng, 0.1, 0.12),
+        a = {1,
+             uniform(rng, 0.6, 1),
+             uniform(rng, 0.1, 0.12),
+             uniform(rng, 0.1, 0.12),
+             uniform(rng, 0.1, 0.12),
              uniform(rng, 0.1, 0.12)};
         break;
     case ShapeClass::Disc: {
         const Real r = uniform(rng, 0.9, 1);
-        a = {r, uniform(rng, 0.9, 1) * r, uniform(rng, 0.9, 1) * r, uniform(rng, 0.9, 1) * r, 0.05 * r, 0.05 * r};
+        a = {r,       uniform(rng, 0.9, 1) * r, uniform(rng, 0.9, 1) * r, uniform(rng, 0.9, 1) * r, 0.05 * r,
+             0.05 * r};
         break;
     }
     case ShapeClass::HalfDome: {
         const Real h = uniform(rng, 0.6, 1);
-        a = {uniform(rng, 0.6, 1), uniform(rng, 0.6, 1), uniform(rng, 0.6, 1), uniform(rng, 0.6, 1), h, 0.02 * h};
+        a = {uniform(rng, 0.6, 1),
+             uniform(rng, 0.6, 1),
+             uniform(rng, 0.6, 1),
+             uniform(rng, 0.6, 1),
+             h,
+             0.02 * h};
         break;
     }
     case ShapeClass::FlatFaces:
@@ -78,17 +94,20 @@ inline PolyEllipsoid randomShape(ShapeClass c, std::mt19937_64& rng) {
     case ShapeClass::Mixed:
         return randomShape(static_cast<ShapeClass>(std::uniform_int_distribution<int>(0, 4)(rng)), rng);
     }
-    for (auto& v : a) v *= size;
+    for (auto& v : a)
+        v *= size;
     return PolyEllipsoid(a);
 }
 
 // Places body 2 against body 1 (centre c1, rotations given) along n with signed distance delta.
 inline Config assemble(const PolyEllipsoid& s1, const PolyEllipsoid& s2, const Vector3r& c1,
-                       const Eigen::Quaterniond& q1, const Eigen::Quaterniond& q2, const Vector3r& n, Real delta) {
+                       const Eigen::Quaterniond& q1, const Eigen::Quaterniond& q2, const Vector3r& n,
+                       Real delta) {
     const Matrix3r R1 = q1.toRotationMatrix(), R2 = q2.toRotationMatrix();
     const Vector3r P1 = c1 + R1 * s1.support(R1.transpose() * n);
     const Vector3r c2 = P1 - R2 * s2.support(-(R2.transpose() * n)) - delta * n;
-    Config cf{s1, s2, Pose{c1, q1, c1}, Pose{c2, q2, c2}, n, delta, std::min(s1.minSemiAxis(), s2.minSemiAxis())};
+    Config cf{
+        s1, s2, Pose{c1, q1, c1}, Pose{c2, q2, c2}, n, delta, std::min(s1.minSemiAxis(), s2.minSemiAxis())};
     // Centroids off the geometric centre, as for real asymmetric particles (only branches depend on them).
     cf.p1.centroid = c1 + R1 * Vector3r(0.01, -0.02, 0.03);
     cf.p2.centroid = c2 + R2 * Vector3r(-0.03, 0.01, 0.02);
@@ -105,8 +124,9 @@ inline Config make(ShapeClass c, Real deltaRelative, std::mt19937_64& rng) {
         return assemble(s1, s2, c1, q1, randomRotation(rng), randomUnit(rng), deltaRelative * scale);
     // Flat side of 1 (its -z) facing flat side of 2, tilted by up to 1e-2 rad, anywhere from 1e-8.
     const Vector3r n = -(q1 * Vector3r::UnitZ());
-    const Eigen::Quaterniond face = Eigen::Quaterniond::FromTwoVectors(Vector3r::UnitZ(), n) *
-                                    Eigen::Quaterniond(Eigen::AngleAxisd(uniform(rng, 0, 6.283185307179586), Vector3r::UnitZ()));
+    const Eigen::Quaterniond face =
+        Eigen::Quaterniond::FromTwoVectors(Vector3r::UnitZ(), n) *
+        Eigen::Quaterniond(Eigen::AngleAxisd(uniform(rng, 0, 6.283185307179586), Vector3r::UnitZ()));
     const Eigen::Quaterniond tilt(Eigen::AngleAxisd(logUniform(rng, 1e-8, 1e-2), n.unitOrthogonal()));
     return assemble(s1, s2, c1, q1, (tilt * face).normalized(), n, deltaRelative * scale);
 }

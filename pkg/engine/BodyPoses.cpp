@@ -27,7 +27,8 @@ bool BodyPoses::update(const EngineBodies& bodies, WorkerPool* pool) {
     // One parallel pass: a few hundred bodies already pay for the workers.
     clearCounts(bad_, pool);
     forChunks(pool, n, 256, [&](int lo, int hi, int t) {
-        for (int s = lo; s < hi; ++s) place(bodies, s, bad_[t].count);
+        for (int s = lo; s < hi; ++s)
+            place(bodies, s, bad_[t].count);
     });
     for (const ThreadCounts& b : bad_)
         if (b.count) return false;
@@ -37,7 +38,7 @@ bool BodyPoses::update(const EngineBodies& bodies, WorkerPool* pool) {
 void BodyPoses::place(const EngineBodies& bodies, int s, long& bad) {
     const BodyState& st = bodies.state[s];
     if (!isFinite(st)) {
-        bad = 1;  // named after the loop: nothing may be thrown out of a worker
+        bad = 1; // named after the loop: nothing may be thrown out of a worker
         return;
     }
     Aabb& b = boxes_[s];

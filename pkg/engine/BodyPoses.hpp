@@ -36,7 +36,7 @@ class BodyPoses {
     std::vector<Pose> pose_;
     std::vector<Aabb> boxes_;
     std::vector<Facet> facet_;
-    std::vector<ThreadCounts> bad_;  // per thread: a state that is not finite was met
+    std::vector<ThreadCounts> bad_; // per thread: a state that is not finite was met
 };
 
 } // namespace pe

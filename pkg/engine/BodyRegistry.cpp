@@ -9,7 +9,9 @@
 namespace pe {
 
 namespace {
-bool inBroadPhase(BodyKind k) { return k != BodyKind::Wall && k != BodyKind::Node; }
+bool inBroadPhase(BodyKind k) {
+    return k != BodyKind::Wall && k != BodyKind::Node;
+}
 
 void checkMaterialIndex(int mat, const EngineBodies& b) {
     if (mat < 0 || mat >= int(b.materials.size()))
@@ -104,8 +106,8 @@ int BodyRegistry::addPFacet(int id, const std::array<int, 3>& nodes, Real radius
     for (int k = 0; k < 3; ++k) {
         const int n = nodes[k];
         if (n < 0 || n >= bodies_.size() || bodies_.kind[n] != BodyKind::Node)
-            throw std::invalid_argument("pfacet " + std::to_string(id) + ": node slot " +
-                                        std::to_string(n) + " is not a node added with addNode");
+            throw std::invalid_argument("pfacet " + std::to_string(id) + ": node slot " + std::to_string(n) +
+                                        " is not a node added with addNode");
         for (int j = 0; j < k; ++j)
             if (nodes[j] == n)
                 throw std::invalid_argument("pfacet " + std::to_string(id) + ": node slot " +

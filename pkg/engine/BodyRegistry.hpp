@@ -14,7 +14,9 @@
 namespace pe {
 
 // Everything but a poly-ellipsoid: a body only poly-ellipsoids are paired with.
-inline bool isBoundary(BodyKind k) { return k != BodyKind::PolyEllipsoid; }
+inline bool isBoundary(BodyKind k) {
+    return k != BodyKind::PolyEllipsoid;
+}
 
 class BodyRegistry {
   public:

@@ -69,7 +69,9 @@ template <class F> void BroadPhase::forChunks(int n, int chunk, F&& f) const {
     if (failed) throw std::bad_alloc();
 }
 
-int BroadPhase::threads() const { return pool_ ? pool_->size() : 1; }
+int BroadPhase::threads() const {
+    return pool_ ? pool_->size() : 1;
+}
 
 void BroadPhase::setPeriodic(const PeriodicCell* cell) {
     cell_ = cell;
@@ -107,7 +109,8 @@ bool BroadPhase::needsRebuild(const std::vector<Aabb>& boxes, const std::vector<
         forChunks(n, 512, [&](int lo, int hi, int) {
             for (int i = lo; i < hi && !out.load(std::memory_order_relaxed); ++i) {
                 const char a = all ? 1 : std::min<char>(active[i], 2);
-                if (a != activeAtBuild_[i] || (a && !inside(boxes[i].min, boxes[i].max, stored_[i]))) out = true;
+                if (a != activeAtBuild_[i] || (a && !inside(boxes[i].min, boxes[i].max, stored_[i])))
+                    out = true;
             }
         });
         return out;
@@ -203,7 +206,8 @@ void BroadPhase::rebuild(const std::vector<Aabb>& boxes, const std::vector<char>
         hi = hi.cwiseMax(s.max);
     }
     found_.resize(threads());
-    for (FoundList& f : found_) f.pairs.clear();
+    for (FoundList& f : found_)
+        f.pairs.clear();
     largeList_.clear();
     stats_.gridEntries = 0;
     const int count = static_cast<int>(activeList_.size());
@@ -369,7 +373,7 @@ void BroadPhase::findGridPairs(std::uint32_t first, std::uint32_t last, std::vec
                 // body starts: test the pair only there. (In a cell both entries are the same wrapped
                 // cell, so B's image is shifted by A.g - B.g cells, and the same rule holds.)
                 if ((A.first | B.first) != 7 || A.body == B.body) continue;
-                if (activeAtBuild_[A.body] == 2 && activeAtBuild_[B.body] == 2) continue;  // both passive
+                if (activeAtBuild_[A.body] == 2 && activeAtBuild_[B.body] == 2) continue; // both passive
                 Eigen::Vector3i shift = Eigen::Vector3i::Zero();
                 Vector3r d = Vector3r::Zero();
                 if (periodic) {
@@ -428,7 +432,8 @@ void BroadPhase::sortPairs(std::size_t nSlots) {
     };
     forChunks(int(nSlots), 256, [&](int lo, int hi, int) {
         for (int i = lo; i < hi; ++i) {
-            const auto first = pairs_.begin() + (i == 0 ? 0 : byId1_[i - 1]), last = pairs_.begin() + byId1_[i];
+            const auto first = pairs_.begin() + (i == 0 ? 0 : byId1_[i - 1]),
+                       last = pairs_.begin() + byId1_[i];
             if (last - first <= 16) {
                 for (auto it = first + (first != last); it < last; ++it)
                     for (auto jt = it; jt > first && before(*jt, *(jt - 1)); --jt)

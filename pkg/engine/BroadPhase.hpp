@@ -104,9 +104,10 @@ class BroadPhase {
 
     // One step. tightBoxes[i]: the current tight box of body slot i, in global coordinates, not
     // wrapped into the cell [length]. active[i] != 0: slot i takes part (2: as a passive body, never
-    // paired with another passive one, e.g. two facets of a mesh); an empty vector means all do; otherwise its size must equal tightBoxes.size(). Returns the candidate pairs sorted by
-    // (id1, id2), rebuilt if the Verlet margin is used up (or slots, mask or cell mode changed), the
-    // previous list otherwise. The reference stays valid until the next update.
+    // paired with another passive one, e.g. two facets of a mesh); an empty vector means all do; otherwise
+    // its size must equal tightBoxes.size(). Returns the candidate pairs sorted by (id1, id2), rebuilt if the
+    // Verlet margin is used up (or slots, mask or cell mode changed), the previous list otherwise. The
+    // reference stays valid until the next update.
     const std::vector<CandidatePair>& update(const std::vector<Aabb>& tightBoxes,
                                              const std::vector<char>& active = {});
 
@@ -134,7 +135,8 @@ class BroadPhase {
     void gridRange(int slot, Eigen::Vector3i& lo, Eigen::Vector3i& hi) const;
     std::uint32_t bucketOf(const Eigen::Vector3i& g) const;
     void findGridPairs();
-    void findGridPairs(std::uint32_t firstBucket, std::uint32_t lastBucket, std::vector<FoundPair>& found) const;
+    void findGridPairs(std::uint32_t firstBucket, std::uint32_t lastBucket,
+                       std::vector<FoundPair>& found) const;
     // f(lo, hi, thread) over [0, n) in chunks of `chunk` items on the pool's threads (on this one
     // alone below 4 chunks).
     template <class F> void forChunks(int n, int chunk, F&& f) const;
@@ -158,12 +160,13 @@ class BroadPhase {
     Matrix3r hBuild_ = Matrix3r::Identity(), hBuildInv_ = Matrix3r::Identity();
 
     // Grid of the last rebuild.
-    Eigen::Vector3i nCells_ = Eigen::Vector3i::Ones(); // periodic: slices along each base vector; open, dense: cells
-    Vector3r origin_ = Vector3r::Zero();               // open space: corner of cell (0, 0, 0) [length]
-    Real invCellSize_ = 1;                             // open space: 1 / h [1/length]
-    bool dense_ = false;                               // open space: nCells_ cells from denseLo_, not hashed
+    Eigen::Vector3i nCells_ =
+        Eigen::Vector3i::Ones();         // periodic: slices along each base vector; open, dense: cells
+    Vector3r origin_ = Vector3r::Zero(); // open space: corner of cell (0, 0, 0) [length]
+    Real invCellSize_ = 1;               // open space: 1 / h [1/length]
+    bool dense_ = false;                 // open space: nCells_ cells from denseLo_, not hashed
     Eigen::Vector3i denseLo_ = Eigen::Vector3i::Zero();
-    int hashShift_ = 0;                                // open space, hashed: 64 - log2(bucket count)
+    int hashShift_ = 0; // open space, hashed: 64 - log2(bucket count)
     std::uint32_t nBuckets_ = 0;
 
     // Buffers reused from rebuild to rebuild, so that a warmed-up step allocates nothing.
@@ -178,7 +181,7 @@ class BroadPhase {
     struct alignas(64) FoundList {
         std::vector<FoundPair> pairs;
     };
-    std::vector<FoundList> found_;  // per thread
+    std::vector<FoundList> found_; // per thread
     std::vector<std::uint32_t> byId1_;
     std::vector<CandidatePair> pairs_;
 };

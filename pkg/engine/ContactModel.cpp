@@ -55,7 +55,7 @@ ContactCounts ContactModel::evaluate(std::vector<EngineContact>& pairs,
         for (int i = lo; i < hi; ++i) {
             EngineContact& c = pairs[i];
             ContactLawState* ls = lawStates.empty() ? nullptr : &lawStates[i];
-            evaluate(c, ls, scene, dt, forces[i]);  // zero unless real
+            evaluate(c, ls, scene, dt, forces[i]); // zero unless real
             real[i] = c.real;
             nonConverged += !c.geom.converged;
             contacts += c.real;
@@ -120,7 +120,8 @@ bool ContactModel::geometry(EngineContact& c, const ContactScene& scene) const {
         touching = Ig2_Facet_PolyEllipsoid_ScGeom::go(scene.poses.facets()[c.b1], st1.pos, s2, p2, c.geom,
                                                       &c.feature, true, warm);
         break;
-    case BodyKind::Node: break;  // never paired: not in the broad phase
+    case BodyKind::Node:
+        break; // never paired: not in the broad phase
     }
     // Functors report touching at depth 0 too; a contact needs overlap, as YADE's Law2 (un < 0 erases).
     return touching && c.geom.converged && c.geom.penetrationDepth >= 0;
@@ -135,7 +136,7 @@ void ContactModel::hertzRadii(const EngineContact& c, const ContactScene& scene,
     if (e2.isSphere) {
         r2 = bodies.radius[c.b2];
     } else if (k1 == BodyKind::PolyEllipsoid) {
-        r2 = hertzRadius(c.geom.radii2);  // the Ig2 filled them (ig2Radii_)
+        r2 = hertzRadius(c.geom.radii2); // the Ig2 filled them (ig2Radii_)
     } else {
         const Vector3r x = e2.shape.support(scene.poses.poses()[c.b2].ori.conjugate() * (-c.geom.normal));
         const PolyEllipsoid::Curvatures k = e2.shape.curvatures(x);
@@ -145,7 +146,9 @@ void ContactModel::hertzRadii(const EngineContact& c, const ContactScene& scene,
     case BodyKind::PolyEllipsoid:
         r1 = bodies.shapes[bodies.shape[c.b1]].isSphere ? bodies.radius[c.b1] : hertzRadius(c.geom.radii1);
         break;
-    case BodyKind::Sphere: r1 = bodies.radius[c.b1]; break;
+    case BodyKind::Sphere:
+        r1 = bodies.radius[c.b1];
+        break;
     case BodyKind::Facet:
         // A PFacet's vertex is a sphere of its radius; its edges (cylinders, radii r and inf: geometric
         // mean inf) and faces are flat. A plain facet's edges and corners are taken as flat too: Hertz
@@ -154,7 +157,9 @@ void ContactModel::hertzRadii(const EngineContact& c, const ContactScene& scene,
         break;
     case BodyKind::Wall:
     case BodyKind::Box:
-    case BodyKind::Node: r1 = inf; break;
+    case BodyKind::Node:
+        r1 = inf;
+        break;
     }
 }
 
@@ -164,11 +169,20 @@ void ContactModel::makePhysics(EngineContact& c, ContactLawState* ls, const Cont
     ReferenceRadii rr{};
     switch (bodies.kind[c.b1]) {
     case BodyKind::PolyEllipsoid:
-    case BodyKind::Sphere: rr = refRadiiSphereSphere(bodies.radius[c.b1], r2); break;
-    case BodyKind::Wall: rr = refRadiiWallSphere(r2); break;
-    case BodyKind::Box: rr = refRadiiBoxSphere(r2); break;
-    case BodyKind::Facet: rr = refRadiiFacetSphere(r2); break;
-    case BodyKind::Node: break;
+    case BodyKind::Sphere:
+        rr = refRadiiSphereSphere(bodies.radius[c.b1], r2);
+        break;
+    case BodyKind::Wall:
+        rr = refRadiiWallSphere(r2);
+        break;
+    case BodyKind::Box:
+        rr = refRadiiBoxSphere(r2);
+        break;
+    case BodyKind::Facet:
+        rr = refRadiiFacetSphere(r2);
+        break;
+    case BodyKind::Node:
+        break;
     }
     const FrictMat& m1 = bodies.materials[bodies.material[c.b1]];
     const FrictMat& m2 = bodies.materials[bodies.material[c.b2]];

@@ -26,7 +26,7 @@ namespace pe {
 struct ContactScene {
     const EngineBodies& bodies;
     const BodyPoses& poses;
-    const PeriodicCell* cell;  // nullptr: none
+    const PeriodicCell* cell; // nullptr: none
     // Periodic only: an image moves at velGrad * prevHSize * cellDist relative to its body.
     const Matrix3r& velGrad;
     const Matrix3r& prevHSize;
@@ -34,9 +34,9 @@ struct ContactScene {
 
 // This step's counts over the pairs.
 struct ContactCounts {
-    long nonConverged = 0;  // narrow-phase calls that reported no convergence
-    long contacts = 0;      // pairs in contact
-    long created = 0;       // of which became contacts this step
+    long nonConverged = 0; // narrow-phase calls that reported no convergence
+    long contacts = 0;     // pairs in contact
+    long created = 0;      // of which became contacts this step
 };
 
 class ContactModel {
@@ -63,9 +63,9 @@ class ContactModel {
 
     // The contact settings of the engine's parameters (its thread count is not read here).
     EngineParams params_;
-    Ig2Params ig2Radii_;  // params_.ig2 with wantRadii: for pairs that may become Mindlin contacts
+    Ig2Params ig2Radii_; // params_.ig2 with wantRadii: for pairs that may become Mindlin contacts
     Law2_ScGeom_FrictPhys_CundallStrack lawSpheres_, lawShapes_;
-    std::vector<ThreadCounts> counts_;  // per thread, of evaluate's loop
+    std::vector<ThreadCounts> counts_; // per thread, of evaluate's loop
 };
 
 } // namespace pe

@@ -19,37 +19,36 @@ enum class BodyKind : std::uint8_t { PolyEllipsoid, Sphere, Box, Facet, Wall, No
 // One body's YADE state: State.pos (the centroid), State.ori (for a poly-ellipsoid its principal
 // frame), State.vel, State.angVel, all global.
 struct BodyState {
-    Vector3r pos = Vector3r::Zero();                          // [length]
-    Eigen::Quaterniond ori = Eigen::Quaterniond::Identity();  // body frame -> global
-    Vector3r vel = Vector3r::Zero();                          // [length/time]
-    Vector3r angVel = Vector3r::Zero();                       // [rad/time]
+    Vector3r pos = Vector3r::Zero();                         // [length]
+    Eigen::Quaterniond ori = Eigen::Quaterniond::Identity(); // body frame -> global
+    Vector3r vel = Vector3r::Zero();                         // [length/time]
+    Vector3r angVel = Vector3r::Zero();                      // [rad/time]
 };
 
 // A shape with what the engine derives from it once: mass properties and the constant map from the
 // principal frame YADE integrates to the shape frame the geometry works in.
 struct ShapeEntry {
     PolyEllipsoid shape;
-    MassProperties mass;  // unit density
+    MassProperties mass; // unit density
     // Sphere limit: all six semi-axes equal; contacts then use YADE's sphere conventions.
     bool isSphere;
     explicit ShapeEntry(const PolyEllipsoid& s)
-        : shape(s), mass(massProperties(s)),
-          isSphere(s.maxSemiAxis() == s.minSemiAxis()) {}
+        : shape(s), mass(massProperties(s)), isSphere(s.maxSemiAxis() == s.minSemiAxis()) {}
 };
 
 struct EngineBodies {
     // Per slot.
-    std::vector<int> yadeId;        // id in O.bodies
+    std::vector<int> yadeId; // id in O.bodies
     std::vector<BodyKind> kind;
-    std::vector<int> material;      // index into materials
-    std::vector<int> shape;         // PolyEllipsoid: index into shapes; else -1
-    std::vector<Real> radius;       // Sphere: radius; Facet: thickness radius (PFacet) [length]
-    std::vector<Vector3r> extents;  // Box: half-sizes [length]
-    std::vector<int> wallAxis;      // Wall: 0, 1, 2
-    std::vector<int> wallSense;     // Wall: -1, 0, +1
-    std::vector<std::array<Vector3r, 3>> facetVertices;  // Facet: in the body's frame [length]
-    std::vector<std::array<int, 3>> facetNodes;          // PFacet: slots of its three nodes; else -1
-    std::vector<Real> mass;         // [mass] (0 for fixed boundaries: only damping reads it)
+    std::vector<int> material;     // index into materials
+    std::vector<int> shape;        // PolyEllipsoid: index into shapes; else -1
+    std::vector<Real> radius;      // Sphere: radius; Facet: thickness radius (PFacet) [length]
+    std::vector<Vector3r> extents; // Box: half-sizes [length]
+    std::vector<int> wallAxis;     // Wall: 0, 1, 2
+    std::vector<int> wallSense;    // Wall: -1, 0, +1
+    std::vector<std::array<Vector3r, 3>> facetVertices; // Facet: in the body's frame [length]
+    std::vector<std::array<int, 3>> facetNodes;         // PFacet: slots of its three nodes; else -1
+    std::vector<Real> mass; // [mass] (0 for fixed boundaries: only damping reads it)
     std::vector<BodyState> state;
     // Shape library (shared by bodies of equal semi-axes) and materials.
     std::vector<ShapeEntry> shapes;

@@ -15,15 +15,17 @@
 namespace pe {
 
 // The identity of the pair of slots (b1, b2), independent of their order: sorts pairs by lower slot.
-inline long long pairKey(int b1, int b2) { return (long long)std::min(b1, b2) << 32 | (unsigned)std::max(b1, b2); }
+inline long long pairKey(int b1, int b2) {
+    return (long long)std::min(b1, b2) << 32 | (unsigned)std::max(b1, b2);
+}
 
 struct EngineContact {
     // Slots in functor order: body 1 is the boundary (wall, box, sphere, facet) when there is one,
     // as in YADE's Ig2_Wall_Sphere & co.; for two poly-ellipsoids the lower slot.
     int b1 = -1, b2 = -1;
-    Eigen::Vector3i cellDist = Eigen::Vector3i::Zero();  // body 2 taken at pos2 + hSize * cellDist
-    bool real = false;       // in contact this step (forces applied)
-    bool hasNormal = false;  // geom.normal holds a warm start from an earlier step
+    Eigen::Vector3i cellDist = Eigen::Vector3i::Zero(); // body 2 taken at pos2 + hSize * cellDist
+    bool real = false;                                  // in contact this step (forces applied)
+    bool hasNormal = false;                             // geom.normal holds a warm start from an earlier step
     bool sphereLike = false; // both bodies spheres: YADE's sphere kinematics and torque arms
     bool created = false;    // became a contact this step
     FacetFeature feature;    // facet contacts: the triangle feature touched (face, edge, vertex)
@@ -40,8 +42,8 @@ struct EngineContact {
 // order) only when a scene selects the Mindlin law or rolling resistance, so that the default
 // EngineContact stays as small as it was. Meaningful while the pair is real.
 struct ContactLawState {
-    MindlinPhys mindlin;        // law Mindlin: the Hertz-Mindlin state (FrictPhys mirrors its forces)
-    RollingResistance rolling;  // krot or ktwist > 0: bending and twisting moments
+    MindlinPhys mindlin;       // law Mindlin: the Hertz-Mindlin state (FrictPhys mirrors its forces)
+    RollingResistance rolling; // krot or ktwist > 0: bending and twisting moments
 };
 
 } // namespace pe

@@ -38,8 +38,8 @@ void checkEngineParams(const EngineParams& p) {
                                     "Mindlin law takes betan, betas "
                                     "(YADE's Ip2_FrictMat_FrictMat_MindlinPhys)");
     if (p.law == ContactLaw::CundallStrack && (p.betan > 0 || p.betas > 0))
-        throw std::invalid_argument("betan = " + std::to_string(p.betan) + ", betas = " +
-                                    std::to_string(p.betas) +
+        throw std::invalid_argument("betan = " + std::to_string(p.betan) +
+                                    ", betas = " + std::to_string(p.betas) +
                                     " are the Mindlin law's damping; with CundallStrack use "
                                     "normalDamping/shearDamping");
     if (p.rollingFriction > 0 && !(p.krot > 0))

@@ -23,7 +23,8 @@ void put(std::ostream& o, Real x) {
     o << buf;
 }
 void put(std::ostream& o, const Vector3r& v) {
-    for (int i = 0; i < 3; ++i) put(o, v[i]);
+    for (int i = 0; i < 3; ++i)
+        put(o, v[i]);
 }
 
 struct Reader {
@@ -31,7 +32,8 @@ struct Reader {
     int line = 0;
     explicit Reader(const std::string& s) : in(s) {}
     [[noreturn]] void fail(const std::string& what) const {
-        throw std::invalid_argument("engine state is corrupt: " + what + " (record " + std::to_string(line) + ")");
+        throw std::invalid_argument("engine state is corrupt: " + what + " (record " + std::to_string(line) +
+                                    ")");
     }
     std::string word() {
         std::string w;
@@ -54,7 +56,8 @@ struct Reader {
     }
     Vector3r vec() {
         Vector3r v;
-        for (int i = 0; i < 3; ++i) v[i] = real();
+        for (int i = 0; i < 3; ++i)
+            v[i] = real();
         return v;
     }
     void expect(const std::string& w) {
@@ -71,33 +74,39 @@ std::string PolyEllipsoidEngine::stateToText() const {
     const bool mindlin = params_.law == ContactLaw::Mindlin, rolling = params_.hasRolling();
     o << "law " << contactLawName(params_.law) << " rolling " << int(rolling) << "\n";
     o << "bodies " << bodies().size() << "\n";
-    for (int s = 0; s < bodies().size(); ++s) o << bodies().yadeId[s] << " " << int(bodies().kind[s]) << "\n";
+    for (int s = 0; s < bodies().size(); ++s)
+        o << bodies().yadeId[s] << " " << int(bodies().kind[s]) << "\n";
     const std::vector<EngineContact>& pairs = pairList_.pairs();
     const std::vector<ContactLawState>& lawStates = pairList_.lawStates();
     long n = 0;
-    for (const EngineContact& c : pairs) n += c.real || c.hasNormal;
+    for (const EngineContact& c : pairs)
+        n += c.real || c.hasNormal;
     o << "pairs " << n << "\n";
     for (std::size_t i = 0; i < pairs.size(); ++i) {
         const EngineContact& c = pairs[i];
         if (!(c.real || c.hasNormal)) continue;
-        o << c.b1 << " " << c.b2 << " " << c.cellDist[0] << " " << c.cellDist[1] << " " << c.cellDist[2] << " "
-          << int(c.real) << " " << int(c.hasNormal);
+        o << c.b1 << " " << c.b2 << " " << c.cellDist[0] << " " << c.cellDist[1] << " " << c.cellDist[2]
+          << " " << int(c.real) << " " << int(c.hasNormal);
         put(o, c.geom.normal);
         const FrictPhys& p = c.phys;
-        for (Real x : {p.kn, p.ks, p.tangensOfFrictionAngle, p.cn, p.cs, p.radius1, p.radius2}) put(o, x);
+        for (Real x : {p.kn, p.ks, p.tangensOfFrictionAngle, p.cn, p.cs, p.radius1, p.radius2})
+            put(o, x);
         put(o, p.normalForce);
         put(o, p.shearForce);
         put(o, p.normal);
         put(o, p.shearInc);
         if (mindlin) {
             const MindlinPhys& m = lawStates[i].mindlin;
-            for (Real x : {m.kno, m.kso, m.tangensOfFrictionAngle, m.betan, m.betas, m.mbar, m.radius1, m.radius2, m.kn, m.ks})
+            for (Real x : {m.kno, m.kso, m.tangensOfFrictionAngle, m.betan, m.betas, m.mbar, m.radius1,
+                           m.radius2, m.kn, m.ks})
                 put(o, x);
-            for (const Vector3r* v : {&m.normalForce, &m.shearForce, &m.shearElastic, &m.normal}) put(o, *v);
+            for (const Vector3r* v : {&m.normalForce, &m.shearForce, &m.shearElastic, &m.normal})
+                put(o, *v);
         }
         if (rolling) {
             const RollingResistance& r = lawStates[i].rolling;
-            for (Real x : {r.kr, r.ktw, r.maxBendPl}) put(o, x);
+            for (Real x : {r.kr, r.ktw, r.maxBendPl})
+                put(o, x);
             put(o, r.momentBend);
             put(o, r.momentTwist);
         }
@@ -125,10 +134,11 @@ void PolyEllipsoidEngine::stateFromText(const std::string& text) {
     }
     // Not corrupt, but another model: its per-contact state would mean something else here.
     if (law != contactLawName(params_.law) || (withRolling != 0) != params_.hasRolling())
-        throw std::invalid_argument(std::string("engine state was saved with law ") + law +
-                                    (withRolling ? " and" : " without") + " rolling resistance; this engine has law " +
-                                    contactLawName(params_.law) + (params_.hasRolling() ? " and" : " without") +
-                                    " rolling resistance (krot, ktwist): make it with the parameters of the saved run");
+        throw std::invalid_argument(
+            std::string("engine state was saved with law ") + law + (withRolling ? " and" : " without") +
+            " rolling resistance; this engine has law " + contactLawName(params_.law) +
+            (params_.hasRolling() ? " and" : " without") +
+            " rolling resistance (krot, ktwist): make it with the parameters of the saved run");
     const bool mindlin = params_.law == ContactLaw::Mindlin, rolling = params_.hasRolling();
     r.expect("bodies");
     const long nb = r.integer();
@@ -138,9 +148,9 @@ void PolyEllipsoidEngine::stateFromText(const std::string& text) {
         r.line = s + 1;
         const long id = r.integer(), kind = r.integer();
         if (id != bodies().yadeId[s] || kind != int(bodies().kind[s]))
-            r.fail("slot " + std::to_string(s) + " is body " + std::to_string(id) + " of kind " + std::to_string(kind) +
-                   ", the engine has body " + std::to_string(bodies().yadeId[s]) + " of kind " +
-                   std::to_string(int(bodies().kind[s])));
+            r.fail("slot " + std::to_string(s) + " is body " + std::to_string(id) + " of kind " +
+                   std::to_string(kind) + ", the engine has body " + std::to_string(bodies().yadeId[s]) +
+                   " of kind " + std::to_string(int(bodies().kind[s])));
     }
     r.expect("pairs");
     const long np = r.integer();
@@ -153,26 +163,30 @@ void PolyEllipsoidEngine::stateFromText(const std::string& text) {
         c.b1 = int(r.integer());
         c.b2 = int(r.integer());
         if (c.b1 < 0 || c.b2 < 0 || c.b1 >= nb || c.b2 >= nb || c.b1 == c.b2) r.fail("bad body slots");
-        for (int k = 0; k < 3; ++k) c.cellDist[k] = int(r.integer());
+        for (int k = 0; k < 3; ++k)
+            c.cellDist[k] = int(r.integer());
         c.real = r.integer() != 0;
         c.hasNormal = r.integer() != 0;
         c.geom.normal = r.vec();
         FrictPhys& p = c.phys;
-        for (Real* x : {&p.kn, &p.ks, &p.tangensOfFrictionAngle, &p.cn, &p.cs, &p.radius1, &p.radius2}) *x = r.real();
+        for (Real* x : {&p.kn, &p.ks, &p.tangensOfFrictionAngle, &p.cn, &p.cs, &p.radius1, &p.radius2})
+            *x = r.real();
         p.normalForce = r.vec();
         p.shearForce = r.vec();
         p.normal = r.vec();
         p.shearInc = r.vec();
         if (mindlin) {
             MindlinPhys& m = lawState[i].mindlin;
-            for (Real* x : {&m.kno, &m.kso, &m.tangensOfFrictionAngle, &m.betan, &m.betas, &m.mbar, &m.radius1,
-                            &m.radius2, &m.kn, &m.ks})
+            for (Real* x : {&m.kno, &m.kso, &m.tangensOfFrictionAngle, &m.betan, &m.betas, &m.mbar,
+                            &m.radius1, &m.radius2, &m.kn, &m.ks})
                 *x = r.real();
-            for (Vector3r* v : {&m.normalForce, &m.shearForce, &m.shearElastic, &m.normal}) *v = r.vec();
+            for (Vector3r* v : {&m.normalForce, &m.shearForce, &m.shearElastic, &m.normal})
+                *v = r.vec();
         }
         if (rolling) {
             RollingResistance& rr = lawState[i].rolling;
-            for (Real* x : {&rr.kr, &rr.ktw, &rr.maxBendPl}) *x = r.real();
+            for (Real* x : {&rr.kr, &rr.ktw, &rr.maxBendPl})
+                *x = r.real();
             rr.momentBend = r.vec();
             rr.momentTwist = r.vec();
         }
@@ -181,10 +195,10 @@ void PolyEllipsoidEngine::stateFromText(const std::string& text) {
     r.expect("end");
     // All read and checked: only now is anything replaced.
     pairList_.restore(std::move(pairs), std::move(lawState));
-    pairSum_.clear();  // no forces until the next step (pairForces() reads zero)
+    pairSum_.clear(); // no forces until the next step (pairForces() reads zero)
     // (the counters stay this engine's own: steps, pairs and seconds alike)
     stepsBefore_ = steps - counters_.steps;
-    registry_.forgetRoles();  // the next step sets up the broad phase afresh
+    registry_.forgetRoles(); // the next step sets up the broad phase afresh
     pairsChanged();
 }
 

@@ -9,8 +9,10 @@ WorkerPool* EngineThreads::forStep(int requested) {
     // A pool made before a fork has no workers in the child, and cannot even be destroyed there:
     // let it go (a few bytes) and make a new one.
     if (pool_ && !pool_->inThisProcess()) (void)pool_.release();
-    if (threads == 1) pool_.reset();
-    else if (!pool_ || pool_->size() != threads) pool_ = std::make_unique<WorkerPool>(threads);
+    if (threads == 1)
+        pool_.reset();
+    else if (!pool_ || pool_->size() != threads)
+        pool_ = std::make_unique<WorkerPool>(threads);
     return pool_.get();
 }
 

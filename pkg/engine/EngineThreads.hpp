@@ -13,8 +13,10 @@ namespace pe {
 // f(lo, hi, t) over chunks of [0, n) on the pool's threads (WorkerPool::forChunks); on the calling
 // thread alone when pool is nullptr or there are fewer than `least` items.
 template <class F> void forChunks(WorkerPool* pool, int n, int least, F&& f) {
-    if (!pool || n < least) f(0, n, 0);
-    else pool->forChunks(n, 64, f);
+    if (!pool || n < least)
+        f(0, n, 0);
+    else
+        pool->forChunks(n, 64, f);
 }
 
 // One thread's counts in a loop.
@@ -35,7 +37,7 @@ class EngineThreads {
     WorkerPool* pool() const { return pool_.get(); }
 
   private:
-    std::unique_ptr<WorkerPool> pool_;  // threads > 1 only
+    std::unique_ptr<WorkerPool> pool_; // threads > 1 only
 };
 
 } // namespace pe

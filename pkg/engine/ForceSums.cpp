@@ -23,10 +23,11 @@ void ForceSums::buildIncidence(const std::vector<EngineContact>& pairs, const En
             for (int b = lo; b < hi; ++b) {
                 int* at = blockAt_.data() + std::size_t(b) * n;
                 const std::pair<int, int> r = WorkerPool::block(m, b, B);
-                for (int i = r.first; i < r.second; ++i) perPair(at, i, pairs[i]);
+                for (int i = r.first; i < r.second; ++i)
+                    perPair(at, i, pairs[i]);
             }
         };
-        forChunks(pool, B, 2, run);  // (B is the pool's size: each thread starts on a block of its own)
+        forChunks(pool, B, 2, run); // (B is the pool's size: each thread starts on a block of its own)
     };
     blocks([&](int* at, int, const EngineContact& c) {
         if (!bodies.isPFacet(c.b1)) ++at[c.b1];

@@ -44,11 +44,11 @@ class ForceSums {
                         WorkerPool* pool);
 
     std::vector<Vector3r> force_, torque_;
-    std::vector<char> hit_;  // per slot: got a force this step
+    std::vector<char> hit_; // per slot: got a force this step
     std::vector<int> loaded_;
     // Per slot, its pairs (entries 2 * pair + side, in pair order) from incStart_[s] to incStart_[s + 1].
     std::vector<int> incStart_, incEntry_;
-    std::vector<int> blockAt_;  // buildIncidence: per block of pairs and body, count then position
+    std::vector<int> blockAt_; // buildIncidence: per block of pairs and body, count then position
     bool valid_ = false;
 };
 

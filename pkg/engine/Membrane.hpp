@@ -14,7 +14,7 @@ namespace pe {
 Vector3r triangleWeights(const Vector3r& p, const std::array<Vector3r, 3>& v);
 
 struct NodeLoads {
-    std::array<Vector3r, 3> force, torque;  // [force], [force*length]
+    std::array<Vector3r, 3> force, torque; // [force], [force*length]
 };
 
 // A force F applied at p on the facet, as forces and torques on its nodes with the same resultant and
@@ -25,7 +25,9 @@ NodeLoads splitOnNodes(const std::array<Vector3r, 3>& v, const Vector3r& p, cons
 
 // The area vector (v1 - v0) x (v2 - v0) / 2: normal by the winding of the nodes, times the area
 // [length^2].
-inline Vector3r areaVector(const std::array<Vector3r, 3>& v) { return 0.5 * (v[1] - v[0]).cross(v[2] - v[0]); }
+inline Vector3r areaVector(const std::array<Vector3r, 3>& v) {
+    return 0.5 * (v[1] - v[0]).cross(v[2] - v[0]);
+}
 
 // +1 if the facet's area vector points away from the axis through axisPoint along axisDir, -1 if
 // towards it, 0 if it cannot tell (centroid on the axis, or the facet seen edge-on). Taken once, when

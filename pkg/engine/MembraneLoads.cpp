@@ -64,7 +64,8 @@ void MembraneLoads::addPressure(const EngineBodies& bodies, const std::vector<Fa
         if (pressureSense_[i] == 0) pressureSense_[i] = outwardSense(v, pressureAxisPoint_, pressureAxisDir_);
         // Inward: against the outward area vector; a third on each node (the pressure is uniform).
         const Vector3r f3 = (-pressure_ * pressureSense_[i] / 3.0) * areaVector(v);
-        for (int k = 0; k < 3; ++k) sums.addForce(bodies.facetNodes[s][k], f3);
+        for (int k = 0; k < 3; ++k)
+            sums.addForce(bodies.facetNodes[s][k], f3);
     }
 }
 

@@ -32,12 +32,12 @@ class MembraneLoads {
                     const std::vector<Facet>& facets, ForceSums& sums) const;
     void addPressure(const EngineBodies& bodies, const std::vector<Facet>& facets, ForceSums& sums);
 
-    std::vector<int> facetPairs_;  // the pairs whose body 1 is a PFacet, while valid_
+    std::vector<int> facetPairs_; // the pairs whose body 1 is a PFacet, while valid_
     bool valid_ = false;
     // The pressure's facets, their outward sense (0 until the first step fixes it), the axis.
     std::vector<int> pressureFacets_;
     std::vector<int> pressureSense_;
-    Real pressure_ = 0;  // [force/length^2]
+    Real pressure_ = 0; // [force/length^2]
     Vector3r pressureAxisPoint_ = Vector3r::Zero(), pressureAxisDir_ = Vector3r::UnitZ();
 };
 

@@ -18,7 +18,8 @@ void MeshContacts::select(std::vector<EngineContact>& pairs, const EngineBodies&
     });
     for (std::size_t g = 0; g < idx.size();) {
         std::size_t e = g;
-        while (e < idx.size() && pairs[idx[e]].b2 == pairs[idx[g]].b2) ++e;
+        while (e < idx.size() && pairs[idx[e]].b2 == pairs[idx[g]].b2)
+            ++e;
         if (e - g > 1) {
             refs_.clear();
             for (std::size_t k = g; k < e; ++k) {

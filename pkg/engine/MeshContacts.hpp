@@ -25,9 +25,9 @@ class MeshContacts {
                 ContactCounts& counts);
 
   private:
-    std::vector<int> byParticle_;         // the facet contacts, by particle then pair order
-    std::vector<FacetContactRef> refs_;   // one particle's facet contacts
-    std::unique_ptr<bool[]> keep_;        // beside refs_: whether each one is kept
+    std::vector<int> byParticle_;       // the facet contacts, by particle then pair order
+    std::vector<FacetContactRef> refs_; // one particle's facet contacts
+    std::unique_ptr<bool[]> keep_;      // beside refs_: whether each one is kept
     std::size_t keepSize_ = 0;
 };
 

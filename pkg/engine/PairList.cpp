@@ -32,7 +32,8 @@ bool PairList::update(const std::vector<CandidatePair>& candidates, bool rebuilt
     // Between broad-phase rebuilds the candidates are the same list; if the particles near walls are
     // too, the pair records are already right and merging them again would only copy them.
     wallKeys_.clear();
-    for (const PairIdentity& c : wallIds_) wallKeys_.push_back(c.key());
+    for (const PairIdentity& c : wallIds_)
+        wallKeys_.push_back(c.key());
     if (!rebuilt && valid_ && wallKeys_ == lastWallKeys_) return false;
     std::swap(wallKeys_, lastWallKeys_);
     valid_ = true;
@@ -48,7 +49,8 @@ void PairList::merge(const std::vector<CandidatePair>& candidates, const EngineB
     nextIds_.clear();
     std::size_t iw = 0;
     auto pushWallsBefore = [&](long long key) {
-        while (iw < wallIds_.size() && wallIds_[iw].key() < key) nextIds_.push_back(wallIds_[iw++]);
+        while (iw < wallIds_.size() && wallIds_[iw].key() < key)
+            nextIds_.push_back(wallIds_[iw++]);
     };
     for (const CandidatePair& cp : candidates) {
         const bool bd1 = isBoundary(kind[cp.id1]), bd2 = isBoundary(kind[cp.id2]);
@@ -76,7 +78,8 @@ void PairList::merge(const std::vector<CandidatePair>& candidates, const EngineB
             const PairIdentity& id = nextIds_[i];
             EngineContact& c = next_[i];
             const long long k = id.key();
-            while (io < pairs_.size() && pairs_[io].key() < k) ++io;
+            while (io < pairs_.size() && pairs_[io].key() < k)
+                ++io;
             const bool old = io < pairs_.size() && pairs_[io].key() == k;
             if (old) {
                 // What a pair carries: whether it touched, its normal (warm start), geometry and

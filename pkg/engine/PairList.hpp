@@ -53,7 +53,7 @@ class PairList {
     std::vector<ContactLawState> lawState_, nextLawState_;
     std::vector<PairIdentity> wallIds_, nextIds_;
     std::vector<long long> wallKeys_, lastWallKeys_;
-    bool valid_ = false;  // pairs_ matches the broad phase's current list and the wall pairs
+    bool valid_ = false; // pairs_ matches the broad phase's current list and the wall pairs
 };
 
 } // namespace pe

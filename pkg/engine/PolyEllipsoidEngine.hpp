@@ -45,10 +45,11 @@ namespace pe {
 // This engine object's own, from its construction: a restored state's earlier steps are not counted.
 struct EngineCounters {
     long steps = 0;
-    long pairsTested = 0;     // pairs evaluated (a pair that becomes a contact twice: warm, then cold), cumulative
-    long contacts = 0;        // contacts at the last step
-    long newContacts = 0;     // cumulative
-    long nonConverged = 0;    // narrow-phase calls that reported no convergence, cumulative
+    long pairsTested =
+        0;             // pairs evaluated (a pair that becomes a contact twice: warm, then cold), cumulative
+    long contacts = 0; // contacts at the last step
+    long newContacts = 0;  // cumulative
+    long nonConverged = 0; // narrow-phase calls that reported no convergence, cumulative
     long broadRebuilds = 0;
     // Wall time of step()'s phases, cumulative [s]: states checked, poses and boxes; broad phase and
     // pair list; the pairs' geometry and laws (the parallel loop); the sums per body.
@@ -155,13 +156,13 @@ class PolyEllipsoidEngine {
     Matrix3r prevHSize_ = Matrix3r::Identity();
     PairList pairList_;
     ContactModel model_;
-    std::vector<ContactForces> pairSum_;  // per pair, this step: its forces (zero unless real)
-    std::vector<char> pairReal_;          // per pair, this step: in contact
+    std::vector<ContactForces> pairSum_; // per pair, this step: its forces (zero unless real)
+    std::vector<char> pairReal_;         // per pair, this step: in contact
     MeshContacts mesh_;
     ForceSums sums_;
     MembraneLoads membrane_;
     EngineCounters counters_;
-    long stepsBefore_ = 0;  // steps of the run before this engine's (a restored state's), for stateToText
+    long stepsBefore_ = 0; // steps of the run before this engine's (a restored state's), for stateToText
     EngineThreads threads_;
 };
 

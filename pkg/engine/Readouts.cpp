@@ -46,7 +46,7 @@ Real coordinationNumber(const PolyEllipsoidEngine& e, bool withBoundaries, bool 
             ++n[c.b1];
             ++n[c.b2];
         } else if (withBoundaries) {
-            ++n[p1 ? c.b1 : c.b2];  // a pair has at least one poly-ellipsoid
+            ++n[p1 ? c.b1 : c.b2]; // a pair has at least one poly-ellipsoid
         }
     }
     long sum = 0, N = 0, N0 = 0, N1 = 0;
@@ -62,7 +62,8 @@ Real coordinationNumber(const PolyEllipsoidEngine& e, bool withBoundaries, bool 
     return free > 0 ? Real(sum - N1) / Real(free) : nan;
 }
 
-Real unbalancedForce(const PolyEllipsoidEngine& e, const std::vector<Vector3r>& resultants, bool useMaxForce) {
+Real unbalancedForce(const PolyEllipsoidEngine& e, const std::vector<Vector3r>& resultants,
+                     bool useMaxForce) {
     Real sumF = 0, maxF = 0;
     for (const Vector3r& f : resultants) {
         const Real x = f.norm();

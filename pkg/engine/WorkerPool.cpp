@@ -10,10 +10,12 @@
 namespace pe {
 
 WorkerPool::WorkerPool(int threads, double spinSeconds) : spinSeconds_(spinSeconds), pid_(getpid()) {
-    if (threads < 1) throw std::invalid_argument("WorkerPool: threads = " + std::to_string(threads) + " must be >= 1");
+    if (threads < 1)
+        throw std::invalid_argument("WorkerPool: threads = " + std::to_string(threads) + " must be >= 1");
     cursor_.reset(new Cursor[threads]);
     workers_.reserve(threads - 1);
-    for (int t = 1; t < threads; ++t) workers_.emplace_back([this, t] { work(t); });
+    for (int t = 1; t < threads; ++t)
+        workers_.emplace_back([this, t] { work(t); });
 }
 
 WorkerPool::~WorkerPool() {
@@ -22,10 +24,13 @@ WorkerPool::~WorkerPool() {
         stop_ = true;
     }
     wake_.notify_all();
-    for (std::thread& w : workers_) w.join();
+    for (std::thread& w : workers_)
+        w.join();
 }
 
-bool WorkerPool::inThisProcess() const { return getpid() == pid_; }
+bool WorkerPool::inThisProcess() const {
+    return getpid() == pid_;
+}
 
 void WorkerPool::takeChunks(int t) {
     const int T = size();
@@ -62,7 +67,8 @@ void WorkerPool::dispatch(Call call, void* f) {
     // without touching it; one that entered before is waited for (it may be inside a chunk).
     open_.store(false);
     const auto t1 = WallClock::now();
-    while (inside_.load() > 0) sched_yield();
+    while (inside_.load() > 0)
+        sched_yield();
     // A worker the machine took off its core in the middle of a chunk holds the caller until it
     // is back (a time slice). When that cost more than half the caller's own work, the next jobs
     // run on the caller alone, for twice as many jobs each time it happens again before 64 jobs

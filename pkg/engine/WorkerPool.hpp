@@ -77,25 +77,25 @@ class WorkerPool {
     void work(int t);
 
     struct alignas(64) Cursor {
-        std::atomic<int> next{0};  // first item of the block not yet taken
+        std::atomic<int> next{0}; // first item of the block not yet taken
         int end = 0;
     };
     std::vector<std::thread> workers_;
-    std::unique_ptr<Cursor[]> cursor_;  // one per thread
+    std::unique_ptr<Cursor[]> cursor_; // one per thread
     const double spinSeconds_;
     const long pid_;
     Call call_ = nullptr;
     void* f_ = nullptr;
     int chunk_ = 1;
-    int skip_ = 0;     // jobs still to run on the caller alone
-    int backoff_ = 1;  // how many the next costly wait for a worker makes it
-    int calm_ = 0;     // jobs shared without a costly wait since the last one (or the last halving)
-    std::atomic<unsigned long> generation_{0};  // one more per job; workers look at a job when it changes
-    std::atomic<bool> open_{false};             // the current job still takes workers in
-    std::atomic<int> inside_{0};                // workers in the current job (or checking whether to enter)
-    std::atomic<int> sleepers_{0};              // workers asleep on wake_ (or about to be)
+    int skip_ = 0;    // jobs still to run on the caller alone
+    int backoff_ = 1; // how many the next costly wait for a worker makes it
+    int calm_ = 0;    // jobs shared without a costly wait since the last one (or the last halving)
+    std::atomic<unsigned long> generation_{0}; // one more per job; workers look at a job when it changes
+    std::atomic<bool> open_{false};            // the current job still takes workers in
+    std::atomic<int> inside_{0};               // workers in the current job (or checking whether to enter)
+    std::atomic<int> sleepers_{0};             // workers asleep on wake_ (or about to be)
     std::atomic<bool> stop_{false};
-    std::atomic<bool> rest_{false};             // the caller runs the next jobs alone: sleep, do not poll
+    std::atomic<bool> rest_{false}; // the caller runs the next jobs alone: sleep, do not poll
     std::mutex mutex_;
     std::condition_variable wake_;
 };

@@ -6,7 +6,8 @@
 
 namespace pe {
 
-inline Vector3r closestPointOnTriangle(const Vector3r& p, const Vector3r& a, const Vector3r& b, const Vector3r& c) {
+inline Vector3r closestPointOnTriangle(const Vector3r& p, const Vector3r& a, const Vector3r& b,
+                                       const Vector3r& c) {
     const Vector3r ab = b - a, ac = c - a, ap = p - a;
     const Real d1 = ab.dot(ap), d2 = ac.dot(ap);
     if (d1 <= 0 && d2 <= 0) return a;

@@ -4,7 +4,9 @@ namespace pe {
 
 namespace {
 
-bool same(const Vector3r& a, const Vector3r& b, Real tol) { return (a - b).squaredNorm() <= tol * tol; }
+bool same(const Vector3r& a, const Vector3r& b, Real tol) {
+    return (a - b).squaredNorm() <= tol * tol;
+}
 
 bool hasVertex(const Facet& f, const Vector3r& p, Real tol) {
     return same(f.v[0], p, tol) || same(f.v[1], p, tol) || same(f.v[2], p, tol);
@@ -24,7 +26,9 @@ bool shareEdge(const Facet& f, const Facet& g, Real tol) {
     return false;
 }
 
-Vector3r facetNormal(const Facet& f) { return (f.v[1] - f.v[0]).cross(f.v[2] - f.v[0]).normalized(); }
+Vector3r facetNormal(const Facet& f) {
+    return (f.v[1] - f.v[0]).cross(f.v[2] - f.v[0]).normalized();
+}
 
 // Is unit n (orthogonal to the edge) on the arc between the two facets' normals, each turned to
 // n's side? For coplanar facets the arc is the one normal.
@@ -39,7 +43,8 @@ bool inEdgeArc(const Vector3r& n, Vector3r a, Vector3r b) {
 } // namespace
 
 void selectFacetContacts(const FacetContactRef* c, int count, bool* keep, Real tol) {
-    for (int i = 0; i < count; ++i) keep[i] = true;
+    for (int i = 0; i < count; ++i)
+        keep[i] = true;
     for (int i = 0; i < count; ++i) {
         const Facet& fi = *c[i].facet;
         const int k = c[i].feature.index;
@@ -51,8 +56,10 @@ void selectFacetContacts(const FacetContactRef* c, int count, bool* keep, Real t
                 const Facet& fj = *c[j].facet;
                 if (c[j].feature.type == FacetFeature::Face && hasEdge(fj, a, b, tol)) keep[i] = false;
                 // Rule 5: outside the mesh's normal cone at a shared edge.
-                if (hasEdge(fj, a, b, tol) && !inEdgeArc(c[i].normal, facetNormal(fi), facetNormal(fj))) keep[i] = false;
-                if (c[j].feature.type == FacetFeature::Edge && (c[j].depth > c[i].depth || (c[j].depth == c[i].depth && j < i))) {
+                if (hasEdge(fj, a, b, tol) && !inEdgeArc(c[i].normal, facetNormal(fi), facetNormal(fj)))
+                    keep[i] = false;
+                if (c[j].feature.type == FacetFeature::Edge &&
+                    (c[j].depth > c[i].depth || (c[j].depth == c[i].depth && j < i))) {
                     const int kj = c[j].feature.index;
                     const Vector3r &aj = fj.v[kj], &bj = fj.v[(kj + 1) % 3];
                     if ((same(a, aj, tol) && same(b, bj, tol)) || (same(a, bj, tol) && same(b, aj, tol)))
@@ -87,7 +94,8 @@ void selectFacetContacts(const FacetContactRef* c, int count, bool* keep, Real t
                     if (same(fj.v[kj], p, tol) || same(fj.v[(kj + 1) % 3], p, tol)) keep[i] = false;
                     break;
                 case FacetFeature::Vertex:
-                    if ((c[j].depth > c[i].depth || (c[j].depth == c[i].depth && j < i)) && same(fj.v[kj], p, tol))
+                    if ((c[j].depth > c[i].depth || (c[j].depth == c[i].depth && j < i)) &&
+                        same(fj.v[kj], p, tol))
                         keep[i] = false;
                     break;
                 }
@@ -100,7 +108,9 @@ void selectFacetContacts(const FacetContactRef* c, int count, bool* keep, Real t
         }
     }
     // Rule 4: one contact for the plane of coplanar neighbours whose normal it has.
-    auto along = [](const Vector3r& a, const Vector3r& b) { return a.cross(b).norm() <= 1e-9 && a.dot(b) > 0; };
+    auto along = [](const Vector3r& a, const Vector3r& b) {
+        return a.cross(b).norm() <= 1e-9 && a.dot(b) > 0;
+    };
     auto shareVertex = [&](const Facet& f, const Facet& g) {
         return hasVertex(g, f.v[0], tol) || hasVertex(g, f.v[1], tol) || hasVertex(g, f.v[2], tol);
     };
@@ -109,7 +119,8 @@ void selectFacetContacts(const FacetContactRef* c, int count, bool* keep, Real t
         const Vector3r Ni = facetNormal(*c[i].facet);
         if (Ni.cross(c[i].normal).norm() > 1e-9) continue;
         for (int j = 0; j < i && keep[i]; ++j)
-            if (keep[j] && along(c[i].normal, c[j].normal) && facetNormal(*c[j].facet).cross(c[j].normal).norm() <= 1e-9 &&
+            if (keep[j] && along(c[i].normal, c[j].normal) &&
+                facetNormal(*c[j].facet).cross(c[j].normal).norm() <= 1e-9 &&
                 shareVertex(*c[i].facet, *c[j].facet))
                 keep[i] = false;
     }

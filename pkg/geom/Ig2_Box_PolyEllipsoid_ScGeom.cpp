@@ -72,7 +72,9 @@ bool Ig2_Box_PolyEllipsoid_ScGeom::go(const Box& box, const PolyEllipsoid& shape
     // frame): one point is loose for normals far from where it is deepest (a thin box: the point
     // deepest through the top face lies below the bottom face's plane), the central one is tight
     // across the cone. Either bound is valid, so the larger is taken.
-    auto centralPoint = [&](const Vector3r& nc) { return Vector3r(y + M.transpose() * shape.support(-(M * nc))); };
+    auto centralPoint = [&](const Vector3r& nc) {
+        return Vector3r(y + M.transpose() * shape.support(-(M * nc)));
+    };
     bool converged = true;
     int iterations = 0;
 
@@ -130,7 +132,8 @@ bool Ig2_Box_PolyEllipsoid_ScGeom::go(const Box& box, const PolyEllipsoid& shape
         // the corner inside the particle phi may have several minima, and only the cone's count.
         Vector3r m0 = radialNormal(shape, x, -(M * sg));
         Real phi0 = INFINITY;
-        if (cone[0].dot(m0) > 0 && cone[1].dot(m0) > 0 && cone[2].dot(m0) > 0) phi0 = shape.supportFunction(m0) - m0.dot(x);
+        if (cone[0].dot(m0) > 0 && cone[1].dot(m0) > 0 && cone[2].dot(m0) > 0)
+            phi0 = shape.supportFunction(m0) - m0.dot(x);
         // Barycentric grid over the octant's spherical triangle, pulled just inside its edges.
         for (int a = 0; a <= 4; ++a)
             for (int b2 = 0; a + b2 <= 4; ++b2) {

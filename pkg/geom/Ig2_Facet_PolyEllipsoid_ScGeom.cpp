@@ -21,12 +21,15 @@ Real arcMin(Real a, Real b, Real c0, Real s0, Real c1, Real s1) {
 }
 
 // min over alpha, beta >= 0 with alpha^2 + beta^2 = 1 of alpha A + beta B.
-Real quarterMin(Real A, Real B) { return A < 0 && B < 0 ? -std::hypot(A, B) : std::min(A, B); }
+Real quarterMin(Real A, Real B) {
+    return A < 0 && B < 0 ? -std::hypot(A, B) : std::min(A, B);
+}
 
 } // namespace
 
-bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& facetBodyPos, const PolyEllipsoid& shape,
-                                        const Pose& pose, ScGeom& geom, FacetFeature* feature, bool stopWhenSeparated,
+bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& facetBodyPos,
+                                        const PolyEllipsoid& shape, const Pose& pose, ScGeom& geom,
+                                        FacetFeature* feature, bool stopWhenSeparated,
                                         const Vector3r* warmNormal) {
     const Vector3r* V = facet.v;
     const Real r = facet.radius;
@@ -46,7 +49,8 @@ bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& face
     if (warmNormal && stopWhenSeparated) {
         // g(n) = max_k n.v_k + r + h(-R^T n) - n.c
         const Vector3r& n = *warmNormal;
-        const Real g = std::max({n.dot(V[0]), n.dot(V[1]), n.dot(V[2])}) + r + shape.supportFunction(-(Rt * n)) - n.dot(c);
+        const Real g = std::max({n.dot(V[0]), n.dot(V[1]), n.dot(V[2])}) + r +
+                       shape.supportFunction(-(Rt * n)) - n.dot(c);
         if (g < 0) {
             geom.normal = n;
             geom.penetrationDepth = g;
@@ -100,15 +104,16 @@ bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& face
         const Vector3r zFace = gDown < gUp ? zDown : zUp;
         // Rounding must not leave a point on a shared edge outside both neighbours: a tolerance of
         // 1e-12 of the triangle's size (the edge value there equals the face value to its square).
-        const Real tolOver = 1e-12 * std::max({(V[1] - V[0]).norm(), (V[2] - V[1]).norm(), (V[0] - V[2]).norm()});
+        const Real tolOver =
+            1e-12 * std::max({(V[1] - V[0]).norm(), (V[2] - V[1]).norm(), (V[0] - V[2]).norm()});
         const bool overFace = t[0].dot(zFace - V[0]) <= tolOver && t[1].dot(zFace - V[1]) <= tolOver &&
                               t[2].dot(zFace - V[2]) <= tolOver;
         // Edges: n(theta) = cos N + sin t_k, theta in [0, pi].
         for (int k = 0; k < 3 && !overFace && !done(); ++k) {
             const Vector3r& a = V[k];
             const Vector3r wU = a - zUp, wD = a - zDown;
-            const Real lb =
-                r + std::min(arcMin(nUp, t[k].dot(wU), 1, 0, 0, 1), arcMin(-nDown, t[k].dot(wD), 0, 1, -1, 0));
+            const Real lb = r + std::min(arcMin(nUp, t[k].dot(wU), 1, 0, 0, 1),
+                                         arcMin(-nDown, t[k].dot(wD), 0, 1, -1, 0));
             if (lb >= best) continue;
             const Vector3r x = Rt * (a - c);
             const Vector3r u = -(Rt * N), w = -(Rt * t[k]);
@@ -152,15 +157,18 @@ bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& face
                 continue;
             // Start from the least of the radial normal (if in the cone) and a grid over the cone.
             Vector3r m0 = radialNormal(shape, x, -(Rt * (ta + tb)));
-            Real phi0 = cone[0].dot(m0) > 0 && cone[1].dot(m0) > 0 ? shape.supportFunction(m0) - m0.dot(x) : INFINITY;
+            Real phi0 =
+                cone[0].dot(m0) > 0 && cone[1].dot(m0) > 0 ? shape.supportFunction(m0) - m0.dot(x) : INFINITY;
             Vector3r m1 = m0;
             Real phi1 = INFINITY;
             // (the same directions as before, their sines and cosines taken once: 84 -> 6 per vertex)
             static const Real elevation[7] = {-1.35, -0.9, -0.45, 0.0, 0.45, 0.9, 1.35};
-            static const Real cosEl[7] = {std::cos(elevation[0]), std::cos(elevation[1]), std::cos(elevation[2]), 1.0,
-                                          std::cos(elevation[4]), std::cos(elevation[5]), std::cos(elevation[6])};
-            static const Real sinEl[7] = {std::sin(elevation[0]), std::sin(elevation[1]), std::sin(elevation[2]), 0.0,
-                                          std::sin(elevation[4]), std::sin(elevation[5]), std::sin(elevation[6])};
+            static const Real cosEl[7] = {
+                std::cos(elevation[0]), std::cos(elevation[1]), std::cos(elevation[2]), 1.0,
+                std::cos(elevation[4]), std::cos(elevation[5]), std::cos(elevation[6])};
+            static const Real sinEl[7] = {
+                std::sin(elevation[0]), std::sin(elevation[1]), std::sin(elevation[2]), 0.0,
+                std::sin(elevation[4]), std::sin(elevation[5]), std::sin(elevation[6])};
             const Vector3r RtN = Rt * N;
             // (the grid lies inside the vertex's normal cone, where g is the triangle's: a point below
             // -r proves separation)

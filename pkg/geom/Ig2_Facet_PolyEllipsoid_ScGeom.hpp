@@ -19,9 +19,9 @@
 // edges and vertices, continuous force across them).
 // Failure mode as the box: a feature buried deeper than the particle's local radius of curvature
 // may show several local minima; measured: 1 of 131 random contacts deeper than half the smallest
-// semi-axis missed the global minimum, none shallower. With a sphere this is YADE's Ig2_Facet_Sphere_ScGeom (shrinkFactor
-// 0): normal from the facet to the sphere, contactPoint in the middle of the overlap.
-// The triangle must not be degenerate (the bindings check).
+// semi-axis missed the global minimum, none shallower. With a sphere this is YADE's Ig2_Facet_Sphere_ScGeom
+// (shrinkFactor 0): normal from the facet to the sphere, contactPoint in the middle of the overlap. The
+// triangle must not be degenerate (the bindings check).
 #include "geom/FacetContacts.hpp"
 #include "geom/ScGeom.hpp"
 #include "shape/Boundaries.hpp"
@@ -43,9 +43,9 @@ struct Ig2_Facet_PolyEllipsoid_ScGeom {
     // g along it < 0), at the cost of one support function; otherwise the solve runs as without it,
     // so a contact is the same bits either way. (Most of a membrane's pairs sit beside an edge or a
     // vertex of their facet, apart: without it each costs an edge or vertex search every step.)
-    static bool go(const Facet& facet, const Vector3r& facetBodyPos, const PolyEllipsoid& shape, const Pose& pose,
-                   ScGeom& geom, FacetFeature* feature = nullptr, bool stopWhenSeparated = false,
-                   const Vector3r* warmNormal = nullptr);
+    static bool go(const Facet& facet, const Vector3r& facetBodyPos, const PolyEllipsoid& shape,
+                   const Pose& pose, ScGeom& geom, FacetFeature* feature = nullptr,
+                   bool stopWhenSeparated = false, const Vector3r* warmNormal = nullptr);
 };
 
 } // namespace pe

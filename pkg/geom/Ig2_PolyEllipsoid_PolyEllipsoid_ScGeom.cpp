@@ -11,7 +11,9 @@ namespace pe {
 namespace {
 
 // All six semi-axes equal: their extremes are (one comparison, not five).
-bool isSphere(const PolyEllipsoid& s) { return s.maxSemiAxis() == s.minSemiAxis(); }
+bool isSphere(const PolyEllipsoid& s) {
+    return s.maxSemiAxis() == s.minSemiAxis();
+}
 
 void fillBranches(const Pose& p1, const Pose& p2, ScGeom& out) {
     out.branch1 = out.contactPoint - p1.centroid;
@@ -41,11 +43,13 @@ void curvatureRadii(const PolyEllipsoid& s, const Vector3r& x, Real* radii) {
 
 } // namespace
 
-bool Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom::go(const PolyEllipsoid& s1, const Pose& p1, const PolyEllipsoid& s2,
-                                                const Pose& p2, const Vector3r* warmNormal, const Ig2Params& prm,
+bool Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom::go(const PolyEllipsoid& s1, const Pose& p1,
+                                                const PolyEllipsoid& s2, const Pose& p2,
+                                                const Vector3r* warmNormal, const Ig2Params& prm,
                                                 ScGeom& out) {
     const Vector3r dG = p2.centre - p1.centre;
-    if (isSphere(s1) && isSphere(s2)) return sphereSphere(s1.maxSemiAxis(), s2.maxSemiAxis(), p1, p2, dG, out);
+    if (isSphere(s1) && isSphere(s2))
+        return sphereSphere(s1.maxSemiAxis(), s2.maxSemiAxis(), p1, p2, dG, out);
 
     // Bounding spheres apart: g(d/|d|) <= R1 + R2 - |d| < 0 already proves it.
     const Real rSum = s1.maxSemiAxis() + s2.maxSemiAxis();
@@ -151,7 +155,8 @@ bool Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom::go(const PolyEllipsoid& s1, const P
             for (int k = 0; k < nc; ++k) {
                 if (used[k] || (pick >= 0 && !(val[k] < val[pick]))) continue;
                 bool near = false;
-                for (int j = 0; j < nc && !near; ++j) near = used[j] && cand[j].dot(cand[k]) > 0.955;
+                for (int j = 0; j < nc && !near; ++j)
+                    near = used[j] && cand[j].dot(cand[k]) > 0.955;
                 if (!near) pick = k;
             }
             if (pick < 0) break;
@@ -162,8 +167,7 @@ bool Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom::go(const PolyEllipsoid& s1, const P
                 best = r;
                 break;
             }
-            if (r.status == OverlapStatus::Overlap &&
-                (best.status != OverlapStatus::Overlap || r.g < best.g))
+            if (r.status == OverlapStatus::Overlap && (best.status != OverlapStatus::Overlap || r.g < best.g))
                 best = r;
         }
     }

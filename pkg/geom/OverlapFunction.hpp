@@ -31,7 +31,9 @@ namespace pe {
 namespace lanes {
 typedef double D2 __attribute__((vector_size(16)));
 typedef long long M2 __attribute__((vector_size(16)));
-inline D2 splat(Real x) { return D2{x, x}; }
+inline D2 splat(Real x) {
+    return D2{x, x};
+}
 inline D2 sqrt(D2 x) {
 #if defined(__SSE2__)
     return (D2)_mm_sqrt_pd((__m128d)x);
@@ -39,8 +41,12 @@ inline D2 sqrt(D2 x) {
     return D2{std::sqrt(x[0]), std::sqrt(x[1])};
 #endif
 }
-inline D2 select(M2 mask, D2 a, D2 b) { return (D2)((mask & (M2)a) | (~mask & (M2)b)); }
-inline Real sum(D2 x) { return x[0] + x[1]; }
+inline D2 select(M2 mask, D2 a, D2 b) {
+    return (D2)((mask & (M2)a) | (~mask & (M2)b));
+}
+inline Real sum(D2 x) {
+    return x[0] + x[1];
+}
 // (sum(a), sum(b)) in one addition.
 inline D2 sums(D2 a, D2 b) {
 #if defined(__SSE2__)
@@ -119,7 +125,8 @@ inline Vector3r turnedSum(const OverlapProblem& p, const Vector3r& s1, const Vec
     Vector3r r;
     for (int j = 0; j < 3; ++j) {
         lanes::D2 acc = lanes::splat(0);
-        for (int i = 0; i < 3; ++i) acc += p.RR[j][i] * lanes::D2{s1[i], -s2[i]};
+        for (int i = 0; i < 3; ++i)
+            acc += p.RR[j][i] * lanes::D2{s1[i], -s2[i]};
         r[j] = lanes::sum(acc);
     }
     return r;
@@ -149,14 +156,17 @@ namespace detail {
 // R^T m for both lanes (body 2's with -R2).
 inline void turnBack(const lanes::D2 (&RR)[3][3], Real x, Real y, Real z, lanes::D2* out) {
     const lanes::D2 X = lanes::splat(x), Y = lanes::splat(y), Z = lanes::splat(z);
-    for (int i = 0; i < 3; ++i) out[i] = RR[0][i] * X + RR[1][i] * Y + RR[2][i] * Z;
+    for (int i = 0; i < 3; ++i)
+        out[i] = RR[0][i] * X + RR[1][i] * Y + RR[2][i] * Z;
 }
 // Which components of both lanes are > 0, as one integer: compared, not decoded.
 inline int octantKey(lanes::M2 m0, lanes::M2 m1, lanes::M2 m2) {
 #if defined(__SSE2__)
-    return _mm_movemask_pd((__m128d)m0) | (_mm_movemask_pd((__m128d)m1) << 2) | (_mm_movemask_pd((__m128d)m2) << 4);
+    return _mm_movemask_pd((__m128d)m0) | (_mm_movemask_pd((__m128d)m1) << 2) |
+           (_mm_movemask_pd((__m128d)m2) << 4);
 #else
-    return int(m0[0] & 1) | int(m0[1] & 2) | int(m1[0] & 4) | int(m1[1] & 8) | int(m2[0] & 16) | int(m2[1] & 32);
+    return int(m0[0] & 1) | int(m0[1] & 2) | int(m1[0] & 4) | int(m1[1] & 8) | int(m2[0] & 16) |
+           int(m2[1] & 32);
 #endif
 }
 inline int octantKey(const lanes::D2* v) {
@@ -181,8 +191,8 @@ inline bool sameOctantAxes(const OverlapProblem& p, int key1, int key2) {
 // the lane's support function), and the landing direction by e/lMin (lMin the Hessian's least
 // eigenvalue). Allowed: e <= tol (the contact point's share of the tolerance) and e/lMin <= tol/hSum
 // (the normal's, |x|^2 at the step bound), with lMin >= lMinNum/lMinDen.
-inline bool landsPastPlane(const OverlapProblem& p, const lanes::D2* nu, int key, int from, Real w, lanes::D2 h,
-                           Real tol, Real hSum, Real lMinNum, Real lMinDen) {
+inline bool landsPastPlane(const OverlapProblem& p, const lanes::D2* nu, int key, int from, Real w,
+                           lanes::D2 h, Real tol, Real hSum, Real lMinNum, Real lMinDen) {
     const int flip = (key ^ from) & asymmetricAxes(p);
     if (!flip) return false;
     const Real allowed = tol * std::min<Real>(1, lMinNum / (lMinDen * hSum)); // e's bound [length]
@@ -223,8 +233,10 @@ inline void evaluateRawTurned(const OverlapProblem& p, const Vector3r& m, Overla
     // h = |D u| = sqrt(u^T D^2 u), s = D^2 u / h.
     // q from D v^2 rather than sig . v: v^2 is formed while the octants are chosen, a multiplication
     // less before the root.
-    for (int k = 0; k < 3; ++k) pt.sig[k] = pt.D[k] * raw.v[k];
-    raw.q = pt.D[0] * (raw.v[0] * raw.v[0]) + pt.D[1] * (raw.v[1] * raw.v[1]) + pt.D[2] * (raw.v[2] * raw.v[2]);
+    for (int k = 0; k < 3; ++k)
+        pt.sig[k] = pt.D[k] * raw.v[k];
+    raw.q =
+        pt.D[0] * (raw.v[0] * raw.v[0]) + pt.D[1] * (raw.v[1] * raw.v[1]) + pt.D[2] * (raw.v[2] * raw.v[2]);
     raw.hm = lanes::sqrt(raw.q);
     raw.gm = lanes::sum(raw.hm) - (m[0] * p.d[0] + m[1] * p.d[1] + m[2] * p.d[2]);
 }
@@ -274,10 +286,10 @@ inline Real overlapValue(const OverlapProblem& p, const Vector3r& n) {
 // curvature acting on the degree-1 function). In the orthonormal basis t_k/sqrt(rho) the gradient is
 // gt/sqrt(rho) and the Hessian H/rho.
 struct TangentModel {
-    Vector3r t1, t2;   // global, orthogonal to n and to each other, both of squared length rho
+    Vector3r t1, t2; // global, orthogonal to n and to each other, both of squared length rho
     Real rho;
-    lanes::D2 a1[3], a2[3]; // t1, t2 in the lanes' frames: (R1^T t, -R2^T t)
-    lanes::D2 p1, p2;       // s . a1, s . a2 per lane (support points along the basis) [length^2]
+    lanes::D2 a1[3], a2[3];  // t1, t2 in the lanes' frames: (R1^T t, -R2^T t)
+    lanes::D2 p1, p2;        // s . a1, s . a2 per lane (support points along the basis) [length^2]
     lanes::D2 K00, K01, K11; // a_k^T H_i a_l per lane: each body's share of H, before the -g term [length]
     Real gt[2];
     Real H00, H01, H11;
@@ -305,7 +317,8 @@ inline void tangentModel(const OverlapProblem& p, const OverlapPoint& pt, Tangen
     // R^T t with one component of t zero: two columns of the product.
     const int j0 = t[2] == 0 ? 0 : 1;
     const D2 T0 = lanes::splat(t[j0]), T1 = lanes::splat(t[j0 + 1]);
-    for (int i = 0; i < 3; ++i) a1[i] = p.RR[j0][i] * T0 + p.RR[j0 + 1][i] * T1;
+    for (int i = 0; i < 3; ++i)
+        a1[i] = p.RR[j0][i] * T0 + p.RR[j0 + 1][i] * T1;
     const D2* u = pt.u;
     const D2 sgn{1, -1};
     a2[0] = (u[1] * a1[2] - u[2] * a1[1]) * sgn;
@@ -325,9 +338,12 @@ inline void tangentModel(const OverlapProblem& p, const OverlapPoint& pt, Tangen
     const D2 G = lanes::sums(P1, P2) - D2{p.d.dot(tm.t1), p.d.dot(tm.t2)};
     tm.gt[0] = G[0];
     tm.gt[1] = G[1];
-    const D2 K00 = (D[0] * a1[0] * a1[0] + D[1] * a1[1] * a1[1] + D[2] * a1[2] * a1[2] - Sa1 * Sa1 * pt.is2) * pt.inv;
-    const D2 K11 = (D[0] * a2[0] * a2[0] + D[1] * a2[1] * a2[1] + D[2] * a2[2] * a2[2] - Sa2 * Sa2 * pt.is2) * pt.inv;
-    const D2 K01 = (D[0] * a1[0] * a2[0] + D[1] * a1[1] * a2[1] + D[2] * a1[2] * a2[2] - Sa1 * Sa2 * pt.is2) * pt.inv;
+    const D2 K00 =
+        (D[0] * a1[0] * a1[0] + D[1] * a1[1] * a1[1] + D[2] * a1[2] * a1[2] - Sa1 * Sa1 * pt.is2) * pt.inv;
+    const D2 K11 =
+        (D[0] * a2[0] * a2[0] + D[1] * a2[1] * a2[1] + D[2] * a2[2] * a2[2] - Sa2 * Sa2 * pt.is2) * pt.inv;
+    const D2 K01 =
+        (D[0] * a1[0] * a2[0] + D[1] * a1[1] * a2[1] + D[2] * a1[2] * a2[2] - Sa1 * Sa2 * pt.is2) * pt.inv;
     tm.K00 = K00;
     tm.K01 = K01;
     tm.K11 = K11;

@@ -14,18 +14,21 @@ constexpr Real maxStep = 0.75;
 constexpr Real armijo = 1e-4;
 constexpr int maxBacktracks = 40;
 
-OverlapStatus signStatus(Real g) { return g > 0 ? OverlapStatus::Overlap : OverlapStatus::Separated; }
+OverlapStatus signStatus(Real g) {
+    return g > 0 ? OverlapStatus::Overlap : OverlapStatus::Separated;
+}
 
 // c n + z0 t1 + z1 t2 (unnormalised: evaluateOverlap normalises; |.|^2 is known for the orthogonal basis).
 // The lanes' frame directions follow from the same combination of n's and the basis' (known), so no
 // rotation is formed.
-void retract(const OverlapProblem& p, const OverlapPoint& at, const TangentModel& tm, Real c, Real z0, Real z1,
-             OverlapPoint& out) {
+void retract(const OverlapProblem& p, const OverlapPoint& at, const TangentModel& tm, Real c, Real z0,
+             Real z1, OverlapPoint& out) {
     const Vector3r m(c * at.n[0] + z0 * tm.t1[0] + z1 * tm.t2[0], c * at.n[1] + z0 * tm.t1[1] + z1 * tm.t2[1],
                      c * at.n[2] + z0 * tm.t1[2] + z1 * tm.t2[2]);
     RawOverlap raw;
     const lanes::D2 C = lanes::splat(c), Z0 = lanes::splat(z0), Z1 = lanes::splat(z1);
-    for (int k = 0; k < 3; ++k) raw.v[k] = C * at.u[k] + Z0 * tm.a1[k] + Z1 * tm.a2[k];
+    for (int k = 0; k < 3; ++k)
+        raw.v[k] = C * at.u[k] + Z0 * tm.a1[k] + Z1 * tm.a2[k];
     evaluateRawTurned(p, m, out, raw);
     finishOverlap(m, c * c + tm.rho * (z0 * z0 + z1 * z1), raw, out);
 }
@@ -47,10 +50,11 @@ bool finishLinearly(const OverlapProblem& p, const OverlapPoint& at, const Tange
     D2 dz[3], nu[3];
     for (int k = 0; k < 3; ++k) {
         dz[k] = Z0 * tm.a1[k] + Z1 * tm.a2[k]; // w (R1^T dn, -R2^T dn)
-        nu[k] = W * at.u[k] + dz[k];            // w (u + du): the same signs
+        nu[k] = W * at.u[k] + dz[k];           // w (u + du): the same signs
     }
     const int key = detail::octantKey(nu);
-    if (key != at.octs && detail::landsPastPlane(p, nu, key, at.octs, w, at.h, tol, lanes::sum(at.h), lMinNum, lMinDen))
+    if (key != at.octs &&
+        detail::landsPastPlane(p, nu, key, at.octs, w, at.h, tol, lanes::sum(at.h), lMinNum, lMinDen))
         return false;
     const Real iw = 1 / w;
     const Real il = 1 / std::sqrt(w * w + zn2); // 1/(w |n + x|)
@@ -86,9 +90,9 @@ bool finishLinearly(const OverlapProblem& p, const OverlapPoint& at, const Tange
 //  - the support points', h4[v,v,v,.]/6 ~ h4[v,v,v,v]/(6 |x|) per body, and g's, h4/24, against tol;
 //  - and it lands in its octants as finishLinearly requires (detail::landsPastPlane).
 // (Out of line: inlined, it lengthens the common loop's code and slows every solve.)
-__attribute__((noinline)) bool finishCubically(const OverlapProblem& p, const OverlapPoint& at, const TangentModel& tm,
-                                               Real z0, Real z1, Real w, Real zn2, Real tol, Real hSum,
-                                               OverlapMinimiserResult& r) {
+__attribute__((noinline)) bool finishCubically(const OverlapProblem& p, const OverlapPoint& at,
+                                               const TangentModel& tm, Real z0, Real z1, Real w, Real zn2,
+                                               Real tol, Real hSum, OverlapMinimiserResult& r) {
     using lanes::D2;
     const Real rho = tm.rho, h00 = tm.H00, h01 = tm.H01, h11 = tm.H11, gt0 = tm.gt[0], gt1 = tm.gt[1];
     // The step is y = z/w (as finishLinearly's); the derivatives' terms are homogeneous in it, so they
@@ -111,7 +115,8 @@ __attribute__((noinline)) bool finishCubically(const OverlapProblem& p, const Ov
     const Real err4 = Q * tr * id * rho * (1. / 6) * ix + x * x * x;
     if (!(Q <= 24 * tol) || !(Qmax * ix <= 6 * tol) || !(err4 * hSum <= tol)) return false;
     const D2 sv2 = sv + sv;
-    const D2 mT0 = (tm.p1 * vMv + sv2 * Ky0) * at.inv, mT1 = (tm.p2 * vMv + sv2 * Ky1) * at.inv; // -w^2 h3[y, y, e_k]
+    const D2 mT0 = (tm.p1 * vMv + sv2 * Ky0) * at.inv,
+             mT1 = (tm.p2 * vMv + sv2 * Ky1) * at.inv; // -w^2 h3[y, y, e_k]
     const Real gz = gt0 * z0 + gt1 * z1, zz = z0 * z0 + z1 * z1;
     const Real T0 = -lanes::sum(mT0) - rho * (2 * z0 * gz + zz * gt0); // w^2 T[y, y]
     const Real T1 = -lanes::sum(mT1) - rho * (2 * z1 * gz + zz * gt1);
@@ -279,8 +284,10 @@ OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const OverlapPoi
             const Real lAbsMaxS = std::max(std::abs(lMaxS), std::abs(lMinS));
             const Real floorL = 1e-3 * lAbsMaxS + tiny;
             Real v0, v1;
-            if (std::abs(h00 - lMaxS) > std::abs(h11 - lMaxS)) v0 = h01, v1 = lMaxS - h00;
-            else v0 = lMaxS - h11, v1 = h01;
+            if (std::abs(h00 - lMaxS) > std::abs(h11 - lMaxS))
+                v0 = h01, v1 = lMaxS - h00;
+            else
+                v0 = lMaxS - h11, v1 = h01;
             Real vn2 = v0 * v0 + v1 * v1;
             if (vn2 == 0) v0 = 1, v1 = 0, vn2 = 1; // H is a multiple of I
             const Real vi = 1 / std::sqrt(vn2);
@@ -300,8 +307,10 @@ OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const OverlapPoi
                 break;
             }
             Real v0, v1;
-            if (std::abs(h00 - lMinS) > std::abs(h11 - lMinS)) v0 = h01, v1 = lMinS - h00;
-            else v0 = lMinS - h11, v1 = h01;
+            if (std::abs(h00 - lMinS) > std::abs(h11 - lMinS))
+                v0 = h01, v1 = lMinS - h00;
+            else
+                v0 = lMinS - h11, v1 = h01;
             Real vn2 = v0 * v0 + v1 * v1;
             if (vn2 == 0) v0 = 1, v1 = 0, vn2 = 1;
             const Real k = 0.1 / std::sqrt(vn2 * rho); // a tangent step of 0.1
@@ -318,8 +327,10 @@ OverlapMinimiserResult minimiseOverlap(const OverlapProblem& p, const OverlapPoi
         Real alpha = 1;
         bool accepted = false;
         for (int k = 0; k < maxBacktracks; ++k) {
-            if (k == 0 && pd && !capped) retract(p, *cur, tm, det, -a0, -a1, *trial);
-            else retract(p, *cur, tm, 1, alpha * y0, alpha * y1, *trial);
+            if (k == 0 && pd && !capped)
+                retract(p, *cur, tm, det, -a0, -a1, *trial);
+            else
+                retract(p, *cur, tm, 1, alpha * y0, alpha * y1, *trial);
             ++r.evaluations;
             if (trial->g < 0 && prm.stopWhenSeparated) {
                 accept();

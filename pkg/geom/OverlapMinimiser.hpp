@@ -30,19 +30,19 @@ namespace pe {
 enum class OverlapStatus { Overlap, Separated, NotConverged };
 
 struct OverlapMinimiserParams {
-    Real depthTolerance;        // absolute tolerance on g at the minimum [length]
-    int maxIterations;          // Newton iterations (each one g, gradient and Hessian evaluation)
-    bool stopWhenSeparated;     // return as soon as some g(n) < 0
+    Real depthTolerance;    // absolute tolerance on g at the minimum [length]
+    int maxIterations;      // Newton iterations (each one g, gradient and Hessian evaluation)
+    bool stopWhenSeparated; // return as soon as some g(n) < 0
 };
 
 struct OverlapMinimiserResult {
-    Vector3r n;                 // the last accepted direction (the minimiser when status == Overlap), global
-    Real g;                     // g there [length]
-    Vector3r s1, s2;            // its support points (supportPoints), shape frames [length]
-    Vector3r turned;            // R1 s1 + R2 s2, global (the contact point's part), where g > 0 [length]
+    Vector3r n;      // the last accepted direction (the minimiser when status == Overlap), global
+    Real g;          // g there [length]
+    Vector3r s1, s2; // its support points (supportPoints), shape frames [length]
+    Vector3r turned; // R1 s1 + R2 s2, global (the contact point's part), where g > 0 [length]
     OverlapStatus status;
-    int iterations;             // Newton iterations done
-    int evaluations;            // evaluations of g (line search included)
+    int iterations;  // Newton iterations done
+    int evaluations; // evaluations of g (line search included)
 };
 
 // Starts at unit n0 (global), or at a point already evaluated.

@@ -34,7 +34,9 @@ Eval eval(const PolyEllipsoid& shape, const Vector3r& m, const Vector3r& x) {
 }
 
 // Hessian of h at unit m applied to t: (D^2 t - s (s.t)) / h.
-Vector3r hessH(const Eval& e, const Vector3r& t) { return (e.D2.cwiseProduct(t) - e.s * e.s.dot(t)) / e.h; }
+Vector3r hessH(const Eval& e, const Vector3r& t) {
+    return (e.D2.cwiseProduct(t) - e.s * e.s.dot(t)) / e.h;
+}
 
 // Armijo backtracking along the retraction; returns the accepted step length factor.
 template <class Retract>
@@ -117,9 +119,10 @@ SupportGap minimizeSupportGap(const PolyEllipsoid& shape, const Vector3r& x, con
             Hs.diagonal().array() += shift;
             d = -Hs.ldlt().solve(g);
             if (d.norm() < 1e-3) {
-                const Eigen::Vector2d ev = std::abs(H(0, 1)) > 0 ? Eigen::Vector2d(H(0, 1), lmin - H(0, 0)).normalized()
-                                                                 : (H(0, 0) <= H(1, 1) ? Eigen::Vector2d(1, 0)
-                                                                                       : Eigen::Vector2d(0, 1));
+                const Eigen::Vector2d ev =
+                    std::abs(H(0, 1)) > 0
+                        ? Eigen::Vector2d(H(0, 1), lmin - H(0, 0)).normalized()
+                        : (H(0, 0) <= H(1, 1) ? Eigen::Vector2d(1, 0) : Eigen::Vector2d(0, 1));
                 d = 0.1 * (g.dot(ev) > 0 ? -ev : ev);
             }
         }
@@ -200,8 +203,8 @@ SupportGap minimizeSupportGap(const PolyEllipsoid& shape, const Vector3r& x, con
     return r;
 }
 
-SupportGap minimizeSupportGapOnArc(const PolyEllipsoid& shape, const Vector3r& x, const Vector3r& u, const Vector3r& w,
-                                   Real lo, Real hi, int samples, Real stopBelow) {
+SupportGap minimizeSupportGapOnArc(const PolyEllipsoid& shape, const Vector3r& x, const Vector3r& u,
+                                   const Vector3r& w, Real lo, Real hi, int samples, Real stopBelow) {
     SupportGap r;
     auto dir = [&](Real t) { return Vector3r(std::cos(t) * u + std::sin(t) * w); };
     const ArcSamples* tab = arcSamples(lo, hi, samples);

@@ -29,7 +29,7 @@ struct SupportGap {
     bool onBoundary = false;        // cone solver: stopped on the cone's boundary
     int iterations = 0;
     bool converged = false;
-    bool stopped = false;           // ended at the first point with phi < stopBelow (that point)
+    bool stopped = false; // ended at the first point with phi < stopBelow (that point)
 };
 
 // Outward unit normal at the surface point on the ray from the centre through x (the gradient of F
@@ -50,7 +50,8 @@ SupportGap minimizeSupportGap(const PolyEllipsoid& shape, const Vector3r& x, con
 // the arc [lo, hi] (hi - lo <= pi): bounded Newton from the least of `samples` evenly spaced
 // points of the arc. On an arc phi can have several local minima once x is inside the particle's
 // projection; sampling first makes the one found the arc's least in all but narrow basins.
-SupportGap minimizeSupportGapOnArc(const PolyEllipsoid& shape, const Vector3r& x, const Vector3r& u, const Vector3r& w,
-                                   Real lo, Real hi, int samples = 9, Real stopBelow = -INFINITY);
+SupportGap minimizeSupportGapOnArc(const PolyEllipsoid& shape, const Vector3r& x, const Vector3r& u,
+                                   const Vector3r& w, Real lo, Real hi, int samples = 9,
+                                   Real stopBelow = -INFINITY);
 
 } // namespace pe

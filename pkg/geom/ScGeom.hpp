@@ -10,9 +10,9 @@ namespace pe {
 // frame to global axes; centroid is its centre of mass in global coordinates (what YADE's State.pos
 // holds), from which branch vectors are measured.
 struct Pose {
-    Vector3r centre;         // [length]
-    Eigen::Quaterniond ori;  // shape frame -> global
-    Vector3r centroid;       // [length]
+    Vector3r centre;        // [length]
+    Eigen::Quaterniond ori; // shape frame -> global
+    Vector3r centroid;      // [length]
 };
 
 struct ScGeom {

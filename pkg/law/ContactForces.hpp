@@ -5,9 +5,9 @@
 namespace pe {
 
 struct ContactForces {
-    Vector3r force2 = Vector3r::Zero();   // on body 2 [force]; body 1 gets -force2
-    Vector3r torque1 = Vector3r::Zero();  // on body 1 about its centroid [force*length]
-    Vector3r torque2 = Vector3r::Zero();  // on body 2 about its centroid [force*length]
+    Vector3r force2 = Vector3r::Zero();  // on body 2 [force]; body 1 gets -force2
+    Vector3r torque1 = Vector3r::Zero(); // on body 1 about its centroid [force*length]
+    Vector3r torque2 = Vector3r::Zero(); // on body 2 about its centroid [force*length]
 };
 
 // Fills out from force1, the force on body 1, applied at the contact point (YADE's

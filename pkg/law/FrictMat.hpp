@@ -5,9 +5,9 @@
 namespace pe {
 
 struct FrictMat {
-    Real young = 1e9;          // [Pa] YADE's ElastMat.young default
-    Real poisson = 0.25;       // [-] in YADE the shear/normal stiffness ratio ks/kn, not a true Poisson ratio
-    Real frictionAngle = 0.5;  // [rad] YADE's FrictMat.frictionAngle default
+    Real young = 1e9;         // [Pa] YADE's ElastMat.young default
+    Real poisson = 0.25;      // [-] in YADE the shear/normal stiffness ratio ks/kn, not a true Poisson ratio
+    Real frictionAngle = 0.5; // [rad] YADE's FrictMat.frictionAngle default
 };
 
 // Throws std::invalid_argument naming `name` and the value if young is not finite and > 0, poisson not

@@ -10,21 +10,21 @@ namespace pe {
 
 struct FrictPhys {
     // From Ip2, fixed for the life of the contact (YADE calls Ip2 only when a contact has no phys yet).
-    Real kn = 0;                      // normal stiffness [force/length]
-    Real ks = 0;                      // shear stiffness [force/length]
-    Real tangensOfFrictionAngle = 0;  // [-]
+    Real kn = 0;                     // normal stiffness [force/length]
+    Real ks = 0;                     // shear stiffness [force/length]
+    Real tangensOfFrictionAngle = 0; // [-]
     // Optional viscous damping, 0 = off (YADE's FrictPhys has none; see Law2 for the form).
-    Real cn = 0;                      // normal damping coefficient [force*time/length]
-    Real cs = 0;                      // shear damping coefficient [force*time/length]
+    Real cn = 0; // normal damping coefficient [force*time/length]
+    Real cs = 0; // shear damping coefficient [force*time/length]
     // YADE's ScGeom.radius1/radius2 (= refR1/refR2): lever arms of the sphere kinematics and of the
     // sphere torques, and the radii Ip2 made kn, ks from. See ReferenceRadii.hpp for YADE's values.
-    Real radius1 = 0;                 // [length]
-    Real radius2 = 0;                 // [length]
+    Real radius1 = 0; // [length]
+    Real radius2 = 0; // [length]
     // State: forces on body 2 (body 1 gets the opposite), and the normal of the last step.
-    Vector3r normalForce = Vector3r::Zero();  // [force]
-    Vector3r shearForce = Vector3r::Zero();   // elastic (history) part [force]
-    Vector3r normal = Vector3r::Zero();       // unit, last step's contact normal, 1 -> 2
-    Vector3r shearInc = Vector3r::Zero();     // shear displacement increment of the last step [length]
+    Vector3r normalForce = Vector3r::Zero(); // [force]
+    Vector3r shearForce = Vector3r::Zero();  // elastic (history) part [force]
+    Vector3r normal = Vector3r::Zero();      // unit, last step's contact normal, 1 -> 2
+    Vector3r shearInc = Vector3r::Zero();    // shear displacement increment of the last step [length]
 };
 
 } // namespace pe

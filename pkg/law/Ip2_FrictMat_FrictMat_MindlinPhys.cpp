@@ -7,7 +7,8 @@
 
 namespace pe {
 
-MindlinPhys Ip2_FrictMat_FrictMat_MindlinPhys::go(const FrictMat& m1, const FrictMat& m2, Real radius1, Real radius2) {
+MindlinPhys Ip2_FrictMat_FrictMat_MindlinPhys::go(const FrictMat& m1, const FrictMat& m2, Real radius1,
+                                                  Real radius2) {
     const Real Ea = m1.young, Eb = m2.young, Va = m1.poisson, Vb = m2.poisson;
     const Real Da = radius1 > 0 ? radius1 : radius2, Db = radius2 > 0 ? radius2 : radius1;
     const Real Ga = Ea / (2 * (1 + Va)), Gb = Eb / (2 * (1 + Vb));
@@ -34,7 +35,8 @@ void setMindlinDamping(MindlinPhys& phys, Real mass1, Real mass2, Real betan, Re
     if (!std::isfinite(betan) || betan < 0) bad("betan", betan);
     if (!std::isfinite(betas) || betas < 0) bad("betas", betas);
     const bool dyn1 = std::isfinite(mass1) && mass1 > 0, dyn2 = std::isfinite(mass2) && mass2 > 0;
-    if (!dyn1 && !dyn2) throw std::invalid_argument("setMindlinDamping: neither mass1 nor mass2 is finite and > 0");
+    if (!dyn1 && !dyn2)
+        throw std::invalid_argument("setMindlinDamping: neither mass1 nor mass2 is finite and > 0");
     phys.mbar = dyn1 && dyn2 ? mass1 * mass2 / (mass1 + mass2) : (dyn1 ? mass1 : mass2);
     phys.betan = betan;
     phys.betas = betas;

@@ -18,13 +18,15 @@
 namespace pe {
 
 struct Ip2_FrictMat_FrictMat_MindlinPhys {
-    // radius1, radius2 [length]: one > 0 (a zero one borrows the other), at most one +inf (flat). Materials checked where they
-    // entered (checkFrictMat, and poisson < 1 for this law).
+    // radius1, radius2 [length]: one > 0 (a zero one borrows the other), at most one +inf (flat). Materials
+    // checked where they entered (checkFrictMat, and poisson < 1 for this law).
     static MindlinPhys go(const FrictMat& m1, const FrictMat& m2, Real radius1, Real radius2);
 };
 
 // Geometric mean of a surface's two principal curvature radii [length] (+inf for a flat face stays inf).
-inline Real hertzRadius(const Real radii[2]) { return std::sqrt(radii[0] * radii[1]); }
+inline Real hertzRadius(const Real radii[2]) {
+    return std::sqrt(radii[0] * radii[1]);
+}
 
 // Damping as in YADE's Law2_ScGeom_MindlinPhys_Mindlin with Ip2 betan/betas: c = 2 beta sqrt(mbar k) with
 // this step's tangent stiffness; mbar the reduced mass, or the mass of the only dynamic body (pass 0 or

@@ -44,13 +44,14 @@ bool Law2_ScGeom_FrictPhys_CundallStrack::go(const ScGeom& geom, FrictPhys& phys
         slipped = true;
     }
 
-    Vector3r force = -phys.normalForce - shearForce;  // on body 1
+    Vector3r force = -phys.normalForce - shearForce; // on body 1
     if (damped && !slipped) force += phys.cs * vt;
     applyForceAtContactPoint(geom, force, phys.radius1, phys.radius2, un, sphericalBodies, out);
     if (rolling) {
         if (un >= 0)
-            applyRollingResistance(*rolling, rot, isNew, geom.normal, b1, b2, dt, phys.normalForce.norm(), out);
-        else  // kept by neverErase without touching: no moment either
+            applyRollingResistance(*rolling, rot, isNew, geom.normal, b1, b2, dt, phys.normalForce.norm(),
+                                   out);
+        else // kept by neverErase without touching: no moment either
             rolling->momentBend = rolling->momentTwist = Vector3r::Zero();
     }
     return true;

@@ -30,8 +30,9 @@
 namespace pe {
 
 struct Law2_ScGeom_FrictPhys_CundallStrack {
-    bool neverErase = false;      // keep contacts whose depth went negative (with zero forces)
-    bool sphericalBodies = true;  // torque lever arms from phys.radius1/2 (YADE's default), else branch vectors
+    bool neverErase = false; // keep contacts whose depth went negative (with zero forces)
+    bool sphericalBodies =
+        true; // torque lever arms from phys.radius1/2 (YADE's default), else branch vectors
 
     // geom: this step's contact (normal 1 -> 2, depth, contact point, branch vectors from the centroids;
     //   branch2 taken from body 2's periodic image if the pair crosses the cell).

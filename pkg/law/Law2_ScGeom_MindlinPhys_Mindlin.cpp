@@ -5,8 +5,9 @@
 namespace pe {
 
 bool Law2_ScGeom_MindlinPhys_Mindlin::go(const ScGeom& geom, MindlinPhys& phys, const BodyVelocity& b1,
-                                         const BodyVelocity& b2, const Vector3r& shiftVel, Real dt, bool isNew,
-                                         ContactKinematics kin, ContactForces& out, RollingResistance* rolling) const {
+                                         const BodyVelocity& b2, const Vector3r& shiftVel, Real dt,
+                                         bool isNew, ContactKinematics kin, ContactForces& out,
+                                         RollingResistance* rolling) const {
     // ScGeom::precompute (run by YADE's Ig2 before the law, whatever the law then does).
     const ShearRotation rot = shearRotation(phys.normal, geom.normal, b1, b2, dt, isNew);
     phys.normal = geom.normal;
@@ -62,9 +63,10 @@ bool Law2_ScGeom_MindlinPhys_Mindlin::go(const ScGeom& geom, MindlinPhys& phys, 
         phys.shearForce = shearElastic;
     }
 
-    const Vector3r force = -phys.normalForce - phys.shearForce;  // on body 1
+    const Vector3r force = -phys.normalForce - phys.shearForce; // on body 1
     applyForceAtContactPoint(geom, force, phys.radius1, phys.radius2, uN, sphericalBodies, out);
-    if (rolling) applyRollingResistance(*rolling, rot, isNew, geom.normal, b1, b2, dt, phys.normalForce.norm(), out);
+    if (rolling)
+        applyRollingResistance(*rolling, rot, isNew, geom.normal, b1, b2, dt, phys.normalForce.norm(), out);
     return true;
 }
 

@@ -22,7 +22,7 @@ namespace pe {
 
 struct Law2_ScGeom_MindlinPhys_Mindlin {
     bool neverErase = false;
-    bool sphericalBodies = false;  // true: torque lever arms (r_i - depth/2) n, as YADE does in periodic cells
+    bool sphericalBodies = false; // true: torque lever arms (r_i - depth/2) n, as YADE does in periodic cells
 
     // Arguments as Law2_ScGeom_FrictPhys_CundallStrack::go.
     bool go(const ScGeom& geom, MindlinPhys& phys, const BodyVelocity& b1, const BodyVelocity& b2,

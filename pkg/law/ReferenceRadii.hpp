@@ -23,12 +23,20 @@
 namespace pe {
 
 struct ReferenceRadii {
-    Real radius1, radius2;  // [length]
+    Real radius1, radius2; // [length]
 };
 
-inline ReferenceRadii refRadiiSphereSphere(Real r1, Real r2) { return {r1, r2}; }
-inline ReferenceRadii refRadiiWallSphere(Real r, bool hertzian = false) { return {hertzian ? 1e8 * r : r, r}; }
-inline ReferenceRadii refRadiiFacetSphere(Real r, bool hertzian = false) { return {hertzian ? 1e8 * r : 2 * r, r}; }
-inline ReferenceRadii refRadiiBoxSphere(Real r) { return {r, r}; }
+inline ReferenceRadii refRadiiSphereSphere(Real r1, Real r2) {
+    return {r1, r2};
+}
+inline ReferenceRadii refRadiiWallSphere(Real r, bool hertzian = false) {
+    return {hertzian ? 1e8 * r : r, r};
+}
+inline ReferenceRadii refRadiiFacetSphere(Real r, bool hertzian = false) {
+    return {hertzian ? 1e8 * r : 2 * r, r};
+}
+inline ReferenceRadii refRadiiBoxSphere(Real r) {
+    return {r, r};
+}
 
 } // namespace pe

@@ -15,11 +15,11 @@
 namespace pe {
 
 struct RollingResistance {
-    Real kr = 0;         // bending stiffness [force*length/rad]
-    Real ktw = 0;        // twisting stiffness [force*length/rad]
-    Real maxBendPl = 0;  // plastic bending limit per unit normal force [length]; 0 = elastic
-    Vector3r momentBend = Vector3r::Zero();   // on body 2 [force*length]
-    Vector3r momentTwist = Vector3r::Zero();  // on body 2 [force*length]
+    Real kr = 0;        // bending stiffness [force*length/rad]
+    Real ktw = 0;       // twisting stiffness [force*length/rad]
+    Real maxBendPl = 0; // plastic bending limit per unit normal force [length]; 0 = elastic
+    Vector3r momentBend = Vector3r::Zero();  // on body 2 [force*length]
+    Vector3r momentTwist = Vector3r::Zero(); // on body 2 [force*length]
 };
 
 // YADE's Ip2 numbers: krot, ktwist [N m/rad], eta [-], radii [length].
@@ -33,9 +33,9 @@ inline RollingResistance rollingResistance(Real krot, Real ktwist, Real eta, Rea
 
 // Called by the laws after their forces, with the step's shear rotation and |normalForce|; a new
 // contact starts from zero moments.
-inline void applyRollingResistance(RollingResistance& r, const ShearRotation& rot, bool isNew, const Vector3r& n,
-                                   const BodyVelocity& b1, const BodyVelocity& b2, Real dt, Real normalForce,
-                                   ContactForces& out) {
+inline void applyRollingResistance(RollingResistance& r, const ShearRotation& rot, bool isNew,
+                                   const Vector3r& n, const BodyVelocity& b1, const BodyVelocity& b2, Real dt,
+                                   Real normalForce, ContactForces& out) {
     if (isNew) r.momentBend = r.momentTwist = Vector3r::Zero();
     const Vector3r relAngVel = b2.angVel - b1.angVel;
     const Vector3r relAngVelBend = relAngVel - n.dot(relAngVel) * n;

@@ -27,15 +27,15 @@ namespace pe {
 // A body's velocities at the time of the contact law (in YADE's leapfrog: velocities of the half step
 // before, positions of this step).
 struct BodyVelocity {
-    Vector3r vel = Vector3r::Zero();     // of the centroid [length/time]
-    Vector3r angVel = Vector3r::Zero();  // [rad/time]
+    Vector3r vel = Vector3r::Zero();    // of the centroid [length/time]
+    Vector3r angVel = Vector3r::Zero(); // [rad/time]
 };
 
 enum class ContactKinematics { SphereRadii, BranchVectors };
 
 struct ShearRotation {
-    Vector3r orthonormalAxis = Vector3r::Zero();  // [rad]
-    Vector3r twistAxis = Vector3r::Zero();        // [rad]
+    Vector3r orthonormalAxis = Vector3r::Zero(); // [rad]
+    Vector3r twistAxis = Vector3r::Zero();       // [rad]
     // YADE's ScGeom::rotate: turns a tangential vector attached to the contact with it.
     void rotate(Vector3r& v) const {
         v -= v.cross(orthonormalAxis);
@@ -72,7 +72,8 @@ inline Vector3r incidentVelocity(const ScGeom& g, Real radius1, Real radius2, co
 
 // dt times the tangential part of the incident velocity [length].
 inline Vector3r shearIncrement(const ScGeom& g, Real radius1, Real radius2, const BodyVelocity& b1,
-                               const BodyVelocity& b2, Real dt, const Vector3r& shiftVel, ContactKinematics kin) {
+                               const BodyVelocity& b2, Real dt, const Vector3r& shiftVel,
+                               ContactKinematics kin) {
     Vector3r v = incidentVelocity(g, radius1, radius2, b1, b2, shiftVel, kin);
     v = v - g.normal.dot(v) * g.normal;
     return v * dt;

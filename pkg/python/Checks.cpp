@@ -34,7 +34,8 @@ const Vector3r& checkFinite(const Vector3r& v, const char* name) {
 
 const Vector3r& checkDirection(const Vector3r& v, const char* name) {
     checkFinite(v, name);
-    if (v.squaredNorm() == 0) throw std::invalid_argument(std::string(name) + " = (0, 0, 0) is not a direction");
+    if (v.squaredNorm() == 0)
+        throw std::invalid_argument(std::string(name) + " = (0, 0, 0) is not a direction");
     return v;
 }
 
@@ -54,8 +55,9 @@ std::array<Real, 6> toArray6(const bp::object& seq, const char* name) {
     std::array<Real, 6> a;
     for (int i = 0; i < 6; ++i) {
         bp::extract<Real> x(seq[i]);
-        if (!x.check()) throw std::invalid_argument(std::string(name) + " = " + what + ": item " +
-                                                    std::to_string(i) + " is not a number");
+        if (!x.check())
+            throw std::invalid_argument(std::string(name) + " = " + what + ": item " + std::to_string(i) +
+                                        " is not a number");
         a[i] = x();
     }
     return a;

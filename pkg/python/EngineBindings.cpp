@@ -31,11 +31,11 @@ struct Timing {
 struct PyEngine {
     PolyEllipsoidEngine engine;
     Timing timing;
-    std::vector<bp::object> idObjects;  // Python ints of the bodies' YADE ids, per slot
-    bp::object vector;                  // the YADE Vector3 that carries forces to O.forces
+    std::vector<bp::object> idObjects; // Python ints of the bodies' YADE ids, per slot
+    bp::object vector;                 // the YADE Vector3 that carries forces to O.forces
     // Slots whose YADE state the engine reads (a PFacet's comes from its nodes), in slot order.
     std::vector<int> stateSlots;
-    int stateSlotsFor = -1;             // number of bodies stateSlots was made for
+    int stateSlotsFor = -1; // number of bodies stateSlots was made for
     const std::vector<int>& readSlots() {
         const EngineBodies& b = engine.bodies();
         if (stateSlotsFor != b.size()) {
@@ -49,18 +49,18 @@ struct PyEngine {
     explicit PyEngine(const EngineParams& p) : engine(p) {}
 };
 
-
-std::shared_ptr<PyEngine> makeEngine(Real verletFraction, Real tolerance, Real normalDamping, Real shearDamping,
-                                     bool neverErase, int threads, const std::string& law, Real betan, Real betas,
-                                     Real krot, Real ktwist, Real rollingFriction) {
+std::shared_ptr<PyEngine> makeEngine(Real verletFraction, Real tolerance, Real normalDamping,
+                                     Real shearDamping, bool neverErase, int threads, const std::string& law,
+                                     Real betan, Real betas, Real krot, Real ktwist, Real rollingFriction) {
     EngineParams p;
     p.verletFraction = checkFinite(verletFraction, "verletFraction");
     p.ig2.tolerance = checkFinite(tolerance, "tolerance");
-    if (!(tolerance > 0)) throw std::invalid_argument("tolerance = " + std::to_string(tolerance) + " must be > 0");
+    if (!(tolerance > 0))
+        throw std::invalid_argument("tolerance = " + std::to_string(tolerance) + " must be > 0");
     p.normalDampingRatio = checkFinite(normalDamping, "normalDamping");
     p.shearDampingRatio = checkFinite(shearDamping, "shearDamping");
     p.neverErase = neverErase;
-    p.threads = threads;  // checked by the engine's constructor
+    p.threads = threads; // checked by the engine's constructor
     if (law == contactLawName(ContactLaw::CundallStrack))
         p.law = ContactLaw::CundallStrack;
     else if (law == contactLawName(ContactLaw::Mindlin))
@@ -72,7 +72,7 @@ std::shared_ptr<PyEngine> makeEngine(Real verletFraction, Real tolerance, Real n
     p.krot = checkFinite(krot, "krot");
     p.ktwist = checkFinite(ktwist, "ktwist");
     p.rollingFriction = checkFinite(rollingFriction, "rollingFriction");
-    return std::make_shared<PyEngine>(p);  // the engine checks the ranges
+    return std::make_shared<PyEngine>(p); // the engine checks the ranges
 }
 
 int addMaterial(PyEngine& e, Real young, Real poisson, Real frictionAngle) {
@@ -85,13 +85,21 @@ int addMaterial(PyEngine& e, Real young, Real poisson, Real frictionAngle) {
 int addPE(PyEngine& e, int id, const PyPolyEllipsoid& s, int mat, Real mass) {
     return e.engine.addPolyEllipsoid(id, s.shape, mat, mass);
 }
-int addSphere(PyEngine& e, int id, Real r, int mat, Real mass) { return e.engine.addSphere(id, r, mat, mass); }
-int addBox(PyEngine& e, int id, const Vector3r& ext, int mat) { return e.engine.addBox(id, ext, mat); }
+int addSphere(PyEngine& e, int id, Real r, int mat, Real mass) {
+    return e.engine.addSphere(id, r, mat, mass);
+}
+int addBox(PyEngine& e, int id, const Vector3r& ext, int mat) {
+    return e.engine.addBox(id, ext, mat);
+}
 int addFacet(PyEngine& e, int id, const Vector3r& a, const Vector3r& b, const Vector3r& c, Real r, int mat) {
     return e.engine.addFacet(id, {a, b, c}, r, mat);
 }
-int addWall(PyEngine& e, int id, int axis, int sense, int mat) { return e.engine.addWall(id, axis, sense, mat); }
-int addNode(PyEngine& e, int id, Real mass) { return e.engine.addNode(id, mass); }
+int addWall(PyEngine& e, int id, int axis, int sense, int mat) {
+    return e.engine.addWall(id, axis, sense, mat);
+}
+int addNode(PyEngine& e, int id, Real mass) {
+    return e.engine.addNode(id, mass);
+}
 int addPFacet(PyEngine& e, int id, int n1, int n2, int n3, Real r, int mat) {
     return e.engine.addPFacet(id, {n1, n2, n3}, r, mat);
 }
@@ -100,18 +108,21 @@ void setMembranePressure(PyEngine& e, const bp::object& slots, Real pressure, co
     std::vector<int> s;
     const int n = int(bp::len(slots));
     s.reserve(n);
-    for (int i = 0; i < n; ++i) s.push_back(bp::extract<int>(slots[i])());
+    for (int i = 0; i < n; ++i)
+        s.push_back(bp::extract<int>(slots[i])());
     e.engine.setMembranePressure(s, pressure, axisPoint, axisDir);
 }
 
 bp::list ids(const PyEngine& e) {
     bp::list l;
-    for (int id : e.engine.bodies().yadeId) l.append(id);
+    for (int id : e.engine.bodies().yadeId)
+        l.append(id);
     return l;
 }
 bp::list stateIds(PyEngine& e) {
     bp::list l;
-    for (int s : e.readSlots()) l.append(e.engine.bodies().yadeId[s]);
+    for (int s : e.readSlots())
+        l.append(e.engine.bodies().yadeId[s]);
     return l;
 }
 
@@ -124,7 +135,8 @@ void writeForces(PyEngine& e, const bp::object& forces) {
     const auto& yid = eng.bodies().yadeId;
     if (e.idObjects.size() != yid.size()) {
         e.idObjects.clear();
-        for (int id : yid) e.idObjects.emplace_back(id);
+        for (int id : yid)
+            e.idObjects.emplace_back(id);
         e.vector = bp::object(Vector3r::Zero().eval());
     }
     Vector3r& v = bp::extract<Vector3r&>(e.vector)();
@@ -172,7 +184,7 @@ void step(PyEngine& e, const bp::object& states, Real dt, bp::object forces, con
     for (int i = 0; i < n; ++i) {
         const int s = slots[i];
         double v[13];
-        bool plain = true;  // all Python floats: read directly (the general conversion costs 2-3x)
+        bool plain = true; // all Python floats: read directly (the general conversion costs 2-3x)
         for (int k = 0; k < 13; ++k) {
             PyObject* x = PyList_GET_ITEM(list, 13 * i + k);
             plain = plain && PyFloat_CheckExact(x);
@@ -183,7 +195,7 @@ void step(PyEngine& e, const bp::object& states, Real dt, bp::object forces, con
         st.pos = Vector3r(v[0], v[1], v[2]);
         st.vel = Vector3r(v[3], v[4], v[5]);
         st.angVel = Vector3r(v[6], v[7], v[8]);
-        st.ori = Eigen::Quaterniond(v[12], v[9], v[10], v[11]);  // YADE lists x y z w
+        st.ori = Eigen::Quaterniond(v[12], v[9], v[10], v[11]); // YADE lists x y z w
         eng.setState(s, st);
     }
     if (hSize.is_none()) {
@@ -224,16 +236,17 @@ bp::dict counters(const PyEngine& e) {
 
 // A new C-contiguous numpy array (numpy.empty) and its data, written from here through the buffer
 // protocol: the module needs neither numpy's headers nor boost_numpy, only numpy at run time.
-template <class T> T* newArray(const bp::object& empty, bp::dict& out, const char* key, int n, int width,
-                               const char* dtype) {
+template <class T>
+T* newArray(const bp::object& empty, bp::dict& out, const char* key, int n, int width, const char* dtype) {
     bp::object a = width == 1 ? empty(bp::make_tuple(n), dtype) : empty(bp::make_tuple(n, width), dtype);
     Py_buffer view;
     if (PyObject_GetBuffer(a.ptr(), &view, PyBUF_C_CONTIGUOUS | PyBUF_WRITABLE | PyBUF_FORMAT) != 0)
         bp::throw_error_already_set();
     const bool fits = view.itemsize == Py_ssize_t(sizeof(T)) && view.len == Py_ssize_t(sizeof(T)) * n * width;
     T* data = static_cast<T*>(view.buf);
-    PyBuffer_Release(&view);  // the array, held by out, keeps its memory
-    if (!fits) throw std::logic_error(std::string("contacts: numpy gave an array of another layout for ") + key);
+    PyBuffer_Release(&view); // the array, held by out, keeps its memory
+    if (!fits)
+        throw std::logic_error(std::string("contacts: numpy gave an array of another layout for ") + key);
     out[key] = a;
     return data;
 }
@@ -260,7 +273,8 @@ bp::dict contacts(const PyEngine& e) {
     double* force = newArray<double>(empty, d, "force", n, 3, "f8");
     double* branch = newArray<double>(empty, d, "centroidVector", n, 3, "f8");
     const auto put = [](double* row, const Vector3r& v) {
-        for (int k = 0; k < 3; ++k) row[k] = v[k];
+        for (int k = 0; k < 3; ++k)
+            row[k] = v[k];
     };
     for (int k = 0; k < n; ++k) {
         const std::size_t i = real[k];
@@ -310,22 +324,34 @@ Real unbalanced(const PyEngine& e, const bp::object& forces, const bp::object& i
         const int id = bp::extract<int>(ids[k])();
         const int s = 0 <= id && id < int(slotOf.size()) ? slotOf[id] : -1;
         if (s < 0 || b.kind[s] != BodyKind::PolyEllipsoid)
-            throw std::invalid_argument("unbalancedForce: body " + std::to_string(id) + " is not a poly-ellipsoid of the engine");
+            throw std::invalid_argument("unbalancedForce: body " + std::to_string(id) +
+                                        " is not a poly-ellipsoid of the engine");
         resultants.push_back(bp::extract<Vector3r>(f(id))() + b.mass[s] * gravity);
     }
     return unbalancedForce(e.engine, resultants, useMaxForce);
 }
 bp::list forcesOf(const PyEngine& e) {
     bp::list l;
-    for (int s = 0; s < e.engine.bodies().size(); ++s) l.append(bp::make_tuple(e.engine.force(s), e.engine.torque(s)));
+    for (int s = 0; s < e.engine.bodies().size(); ++s)
+        l.append(bp::make_tuple(e.engine.force(s), e.engine.torque(s)));
     return l;
 }
 
-std::string stateToText(const PyEngine& e) { return e.engine.stateToText(); }
-void stateFromText(PyEngine& e, const std::string& s) { e.engine.stateFromText(s); }
-void setThreads(PyEngine& e, int threads) { e.engine.setThreads(threads); }
-int size(const PyEngine& e) { return e.engine.bodies().size(); }
-Real smallestSize(const PyEngine& e) { return e.engine.smallestSize(); }
+std::string stateToText(const PyEngine& e) {
+    return e.engine.stateToText();
+}
+void stateFromText(PyEngine& e, const std::string& s) {
+    e.engine.stateFromText(s);
+}
+void setThreads(PyEngine& e, int threads) {
+    e.engine.setThreads(threads);
+}
+int size(const PyEngine& e) {
+    return e.engine.bodies().size();
+}
+Real smallestSize(const PyEngine& e) {
+    return e.engine.smallestSize();
+}
 
 } // namespace
 
@@ -335,31 +361,38 @@ void exportEngine() {
         "The compiled poly-ellipsoid engine (pkg/engine/PolyEllipsoidEngine). polyellipsoid.Engine "
         "drives it from O.engines; use that, not this, in scripts.",
         bp::no_init)
-        .def("__init__", bp::make_constructor(&makeEngine, bp::default_call_policies(),
-                                              (bp::arg("verletFraction") = 0.1, bp::arg("tolerance") = 1e-12,
-                                               bp::arg("normalDamping") = 0.0, bp::arg("shearDamping") = 0.0,
-                                               bp::arg("neverErase") = false, bp::arg("threads") = 0,
-                                               bp::arg("law") = std::string("CundallStrack"), bp::arg("betan") = 0.0,
-                                               bp::arg("betas") = 0.0, bp::arg("krot") = 0.0, bp::arg("ktwist") = 0.0,
-                                               bp::arg("rollingFriction") = 0.0)))
+        .def("__init__",
+             bp::make_constructor(&makeEngine, bp::default_call_policies(),
+                                  (bp::arg("verletFraction") = 0.1, bp::arg("tolerance") = 1e-12,
+                                   bp::arg("normalDamping") = 0.0, bp::arg("shearDamping") = 0.0,
+                                   bp::arg("neverErase") = false, bp::arg("threads") = 0,
+                                   bp::arg("law") = std::string("CundallStrack"), bp::arg("betan") = 0.0,
+                                   bp::arg("betas") = 0.0, bp::arg("krot") = 0.0, bp::arg("ktwist") = 0.0,
+                                   bp::arg("rollingFriction") = 0.0)))
         .def("addMaterial", &addMaterial, (bp::arg("young"), bp::arg("poisson"), bp::arg("frictionAngle")))
-        .def("addPolyEllipsoid", &addPE, (bp::arg("id"), bp::arg("shape"), bp::arg("material"), bp::arg("mass")))
-        .def("addSphere", &addSphere, (bp::arg("id"), bp::arg("radius"), bp::arg("material"), bp::arg("mass")))
+        .def("addPolyEllipsoid", &addPE,
+             (bp::arg("id"), bp::arg("shape"), bp::arg("material"), bp::arg("mass")))
+        .def("addSphere", &addSphere,
+             (bp::arg("id"), bp::arg("radius"), bp::arg("material"), bp::arg("mass")))
         .def("addBox", &addBox, (bp::arg("id"), bp::arg("extents"), bp::arg("material")))
         .def("addFacet", &addFacet,
-             (bp::arg("id"), bp::arg("v0"), bp::arg("v1"), bp::arg("v2"), bp::arg("radius"), bp::arg("material")))
+             (bp::arg("id"), bp::arg("v0"), bp::arg("v1"), bp::arg("v2"), bp::arg("radius"),
+              bp::arg("material")))
         .def("addWall", &addWall, (bp::arg("id"), bp::arg("axis"), bp::arg("sense"), bp::arg("material")))
         .def("addNode", &addNode, (bp::arg("id"), bp::arg("mass")),
              "A GridNode that spans PFacets (it touches nothing itself); returns its slot.")
         .def("addPFacet", &addPFacet,
-             (bp::arg("id"), bp::arg("node1"), bp::arg("node2"), bp::arg("node3"), bp::arg("radius"), bp::arg("material")),
+             (bp::arg("id"), bp::arg("node1"), bp::arg("node2"), bp::arg("node3"), bp::arg("radius"),
+              bp::arg("material")),
              "A PFacet spanned by three node slots (from addNode); returns its slot.")
         .def("setMembranePressure", &setMembranePressure,
              (bp::arg("slots"), bp::arg("pressure"), bp::arg("axisPoint"), bp::arg("axisDirection")),
              "Pressure [Pa] on these PFacet slots along their inward normals (inward: towards the axis).")
         .def("ids", &ids, "YADE ids of the bodies, in slot order.")
         .def("stateIds", &stateIds, "YADE ids of the bodies whose states step() takes, in that order.")
-        .def("step", &step, (bp::arg("states"), bp::arg("dt"), bp::arg("forces"), bp::arg("hSize"), bp::arg("velGrad"), bp::arg("prevHSize")))
+        .def("step", &step,
+             (bp::arg("states"), bp::arg("dt"), bp::arg("forces"), bp::arg("hSize"), bp::arg("velGrad"),
+              bp::arg("prevHSize")))
         .def("counters", &counters)
         .def("contacts", &contacts, "{column: numpy array} of the real contacts (polyellipsoid.contacts).")
         .def("stress", &stress, bp::arg("volume"), "Love-Weber stress [Pa], compression negative.")
@@ -373,7 +406,8 @@ void exportEngine() {
         .def("stateToText", &stateToText)
         .def("stateFromText", &stateFromText)
         .def("smallestSize", &smallestSize)
-        .def("setThreads", &setThreads, bp::arg("threads"), "OpenMP threads from the next step on (0 = OpenMP's default).")
+        .def("setThreads", &setThreads, bp::arg("threads"),
+             "OpenMP threads from the next step on (0 = OpenMP's default).")
         .def("__len__", &size);
 }
 

@@ -1,9 +1,9 @@
 #pragma once
 // One function per part of the core, each registering its Python classes and functions.
 namespace pe::py {
-void exportShape();          // ShapeBindings.cpp
-void exportGeom();           // GeomBindings.cpp: PE-PE contact
-void exportBoundaryGeom();   // BoundaryGeomBindings.cpp: PE against wall, box, sphere, facet
-void exportLaw();            // LawBindings.cpp: Ip2 / Law2
-void exportEngine();         // EngineBindings.cpp: the engine core
+void exportShape();        // ShapeBindings.cpp
+void exportGeom();         // GeomBindings.cpp: PE-PE contact
+void exportBoundaryGeom(); // BoundaryGeomBindings.cpp: PE against wall, box, sphere, facet
+void exportLaw();          // LawBindings.cpp: Ip2 / Law2
+void exportEngine();       // EngineBindings.cpp: the engine core
 } // namespace pe::py

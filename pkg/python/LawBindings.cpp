@@ -1,8 +1,8 @@
-#include "python/Exports.hpp"
 #include "law/Ip2_FrictMat_FrictMat_FrictPhys.hpp"
 #include "law/Ip2_FrictMat_FrictMat_MindlinPhys.hpp"
 #include "law/Law2_ScGeom_FrictPhys_CundallStrack.hpp"
 #include "python/Checks.hpp"
+#include "python/Exports.hpp"
 
 #include <boost/python.hpp>
 #include <cmath>
@@ -37,7 +37,8 @@ FrictPhys makePhys(Real young1, Real poisson1, Real frictionAngle1, Real young2,
 
 bp::tuple ip2FrictPhys(Real young1, Real poisson1, Real frictionAngle1, Real young2, Real poisson2,
                        Real frictionAngle2, Real radius1, Real radius2) {
-    const FrictPhys p = makePhys(young1, poisson1, frictionAngle1, young2, poisson2, frictionAngle2, radius1, radius2);
+    const FrictPhys p =
+        makePhys(young1, poisson1, frictionAngle1, young2, poisson2, frictionAngle2, radius1, radius2);
     return bp::make_tuple(p.kn, p.ks, p.tangensOfFrictionAngle);
 }
 
@@ -71,10 +72,10 @@ void setDamping(PyFrictContact& c, Real mass1, Real mass2, Real normalRatio, Rea
     setDampingRatios(c.phys, mass1, mass2, normalRatio, shearRatio);
 }
 
-bp::object step(PyFrictContact& c, const Vector3r& contactPoint, const Vector3r& normal, Real penetrationDepth,
-                const Vector3r& branch1, const Vector3r& branch2, const Vector3r& vel1, const Vector3r& angVel1,
-                const Vector3r& vel2, const Vector3r& angVel2, Real dt, const Vector3r& shiftVel,
-                bool sphereKinematics) {
+bp::object step(PyFrictContact& c, const Vector3r& contactPoint, const Vector3r& normal,
+                Real penetrationDepth, const Vector3r& branch1, const Vector3r& branch2, const Vector3r& vel1,
+                const Vector3r& angVel1, const Vector3r& vel2, const Vector3r& angVel2, Real dt,
+                const Vector3r& shiftVel, bool sphereKinematics) {
     checkFinite(contactPoint, "contactPoint");
     checkDirection(normal, "normal");
     if (std::abs(normal.norm() - 1) > 1e-9) throw std::invalid_argument("normal must be a unit vector");
@@ -95,33 +96,65 @@ bp::object step(PyFrictContact& c, const Vector3r& contactPoint, const Vector3r&
     g.branch2 = branch2;
     ContactForces out;
     const bool isNew = !c.real;
-    c.real = c.law.go(g, c.phys, {vel1, angVel1}, {vel2, angVel2}, shiftVel, dt, isNew,
-                      sphereKinematics ? ContactKinematics::SphereRadii : ContactKinematics::BranchVectors, out);
+    c.real =
+        c.law.go(g, c.phys, {vel1, angVel1}, {vel2, angVel2}, shiftVel, dt, isNew,
+                 sphereKinematics ? ContactKinematics::SphereRadii : ContactKinematics::BranchVectors, out);
     if (!c.real) return bp::object();
     return bp::make_tuple(out.force2, out.torque1, out.torque2);
 }
 
-Real kn(const PyFrictContact& c) { return c.phys.kn; }
-Real ks(const PyFrictContact& c) { return c.phys.ks; }
-Real tanPhi(const PyFrictContact& c) { return c.phys.tangensOfFrictionAngle; }
-Real cn(const PyFrictContact& c) { return c.phys.cn; }
-Real cs(const PyFrictContact& c) { return c.phys.cs; }
-Real radius1(const PyFrictContact& c) { return c.phys.radius1; }
-Real radius2(const PyFrictContact& c) { return c.phys.radius2; }
-Vector3r normalForce(const PyFrictContact& c) { return c.phys.normalForce; }
-Vector3r shearForce(const PyFrictContact& c) { return c.phys.shearForce; }
-Vector3r shearInc(const PyFrictContact& c) { return c.phys.shearInc; }
-bool isReal(const PyFrictContact& c) { return c.real; }
-bool getNeverErase(const PyFrictContact& c) { return c.law.neverErase; }
-void setNeverErase(PyFrictContact& c, bool v) { c.law.neverErase = v; }
-bool getSpherical(const PyFrictContact& c) { return c.law.sphericalBodies; }
-void setSpherical(PyFrictContact& c, bool v) { c.law.sphericalBodies = v; }
+Real kn(const PyFrictContact& c) {
+    return c.phys.kn;
+}
+Real ks(const PyFrictContact& c) {
+    return c.phys.ks;
+}
+Real tanPhi(const PyFrictContact& c) {
+    return c.phys.tangensOfFrictionAngle;
+}
+Real cn(const PyFrictContact& c) {
+    return c.phys.cn;
+}
+Real cs(const PyFrictContact& c) {
+    return c.phys.cs;
+}
+Real radius1(const PyFrictContact& c) {
+    return c.phys.radius1;
+}
+Real radius2(const PyFrictContact& c) {
+    return c.phys.radius2;
+}
+Vector3r normalForce(const PyFrictContact& c) {
+    return c.phys.normalForce;
+}
+Vector3r shearForce(const PyFrictContact& c) {
+    return c.phys.shearForce;
+}
+Vector3r shearInc(const PyFrictContact& c) {
+    return c.phys.shearInc;
+}
+bool isReal(const PyFrictContact& c) {
+    return c.real;
+}
+bool getNeverErase(const PyFrictContact& c) {
+    return c.law.neverErase;
+}
+void setNeverErase(PyFrictContact& c, bool v) {
+    c.law.neverErase = v;
+}
+bool getSpherical(const PyFrictContact& c) {
+    return c.law.sphericalBodies;
+}
+void setSpherical(PyFrictContact& c, bool v) {
+    c.law.sphericalBodies = v;
+}
 
 } // namespace
 
 void exportLaw() {
-    const auto matArgs = (bp::arg("young1"), bp::arg("poisson1"), bp::arg("frictionAngle1"), bp::arg("young2"),
-                          bp::arg("poisson2"), bp::arg("frictionAngle2"), bp::arg("radius1"), bp::arg("radius2"));
+    const auto matArgs =
+        (bp::arg("young1"), bp::arg("poisson1"), bp::arg("frictionAngle1"), bp::arg("young2"),
+         bp::arg("poisson2"), bp::arg("frictionAngle2"), bp::arg("radius1"), bp::arg("radius2"));
     bp::def("ip2FrictPhys", &ip2FrictPhys, matArgs,
             "(kn, ks, tanPhi) of YADE's Ip2_FrictMat_FrictMat_FrictPhys for two FrictMats (young [Pa], "
             "poisson [-] = ks/kn ratio, frictionAngle [rad]) and the contact's reference radii "
@@ -149,7 +182,8 @@ void exportLaw() {
         .def("step", &step,
              (bp::arg("contactPoint"), bp::arg("normal"), bp::arg("penetrationDepth"), bp::arg("branch1"),
               bp::arg("branch2"), bp::arg("vel1"), bp::arg("angVel1"), bp::arg("vel2"), bp::arg("angVel2"),
-              bp::arg("dt"), bp::arg("shiftVel") = Vector3r::Zero().eval(), bp::arg("sphereKinematics") = true),
+              bp::arg("dt"), bp::arg("shiftVel") = Vector3r::Zero().eval(),
+              bp::arg("sphereKinematics") = true),
              "One law step. Geometry with ScGeom's meaning (normal 1 -> 2, depth > 0 overlapping, branch_i = "
              "contactPoint - centroid_i) [m]; velocities [m/s], [rad/s]; dt [s]; shiftVel: velocity of body "
              "2's periodic image relative to it [m/s]; sphereKinematics: YADE's avoidGranularRatcheting "

@@ -1,6 +1,6 @@
-#include "python/Exports.hpp"
 #include "bound/Bo1_PolyEllipsoid_Aabb.hpp"
 #include "python/Checks.hpp"
+#include "python/Exports.hpp"
 #include "python/PyPolyEllipsoid.hpp"
 #include "shape/Descriptors.hpp"
 #include "shape/MassProperties.hpp"
@@ -28,10 +28,18 @@ bp::tuple semiAxes(const PyPolyEllipsoid& p) {
     return bp::make_tuple(a[0], a[1], a[2], a[3], a[4], a[5]);
 }
 
-Real F(const PyPolyEllipsoid& p, const Vector3r& x) { return p.shape.F(checkFinite(x, "x")); }
-Vector3r gradF(const PyPolyEllipsoid& p, const Vector3r& x) { return p.shape.gradF(checkFinite(x, "x")); }
-Matrix3r hessianF(const PyPolyEllipsoid& p, const Vector3r& x) { return p.shape.hessianF(checkFinite(x, "x")); }
-Vector3r support(const PyPolyEllipsoid& p, const Vector3r& n) { return p.shape.support(checkDirection(n, "n")); }
+Real F(const PyPolyEllipsoid& p, const Vector3r& x) {
+    return p.shape.F(checkFinite(x, "x"));
+}
+Vector3r gradF(const PyPolyEllipsoid& p, const Vector3r& x) {
+    return p.shape.gradF(checkFinite(x, "x"));
+}
+Matrix3r hessianF(const PyPolyEllipsoid& p, const Vector3r& x) {
+    return p.shape.hessianF(checkFinite(x, "x"));
+}
+Vector3r support(const PyPolyEllipsoid& p, const Vector3r& n) {
+    return p.shape.support(checkDirection(n, "n"));
+}
 Real supportFunction(const PyPolyEllipsoid& p, const Vector3r& n) {
     return p.shape.supportFunction(checkDirection(n, "n"));
 }
@@ -47,12 +55,14 @@ Vector3r surfaceNormal(const PyPolyEllipsoid& p, Real theta, Real phi) {
 }
 Vector3r normalAt(const PyPolyEllipsoid& p, const Vector3r& x) {
     checkFinite(x, "x");
-    if (x.squaredNorm() == 0) throw std::invalid_argument("normalAt: x = (0, 0, 0) is the centre, not a surface point");
+    if (x.squaredNorm() == 0)
+        throw std::invalid_argument("normalAt: x = (0, 0, 0) is the centre, not a surface point");
     return p.shape.normalAt(x);
 }
 bp::tuple curvatures(const PyPolyEllipsoid& p, const Vector3r& x) {
     checkFinite(x, "x");
-    if (x.squaredNorm() == 0) throw std::invalid_argument("curvatures: x = (0, 0, 0) is the centre, not a surface point");
+    if (x.squaredNorm() == 0)
+        throw std::invalid_argument("curvatures: x = (0, 0, 0) is the centre, not a surface point");
     const auto c = p.shape.curvatures(x);
     return bp::make_tuple(c.k1, c.k2, c.dir1, c.dir2);
 }
@@ -63,8 +73,10 @@ bp::tuple curvatureRadii(const PyPolyEllipsoid& p, const Vector3r& x) {
 bp::tuple mesh(const PyPolyEllipsoid& p, int resolution) {
     const TriangleMesh m = tessellate(p.shape, resolution);
     bp::list v, t;
-    for (const auto& x : m.vertices) v.append(x);
-    for (const auto& tri : m.triangles) t.append(bp::make_tuple(tri[0], tri[1], tri[2]));
+    for (const auto& x : m.vertices)
+        v.append(x);
+    for (const auto& tri : m.triangles)
+        t.append(bp::make_tuple(tri[0], tri[1], tri[2]));
     return bp::make_tuple(v, t);
 }
 bp::tuple aabb(const PyPolyEllipsoid& p, const Eigen::Quaterniond& ori, const Vector3r& pos) {
@@ -78,21 +90,46 @@ std::string repr(const PyPolyEllipsoid& p) {
     const auto& a = p.shape.semiAxes();
     std::ostringstream s;
     s.precision(17);
-    s << "PolyEllipsoid((" << a[0] << ", " << a[1] << ", " << a[2] << ", " << a[3] << ", " << a[4] << ", " << a[5] << "))";
+    s << "PolyEllipsoid((" << a[0] << ", " << a[1] << ", " << a[2] << ", " << a[3] << ", " << a[4] << ", "
+      << a[5] << "))";
     return s.str();
 }
-Real volume(const PyPolyEllipsoid& p) { return p.mass.volume; }
-Vector3r centroid(const PyPolyEllipsoid& p) { return p.mass.centroid; }
-Matrix3r inertiaTensor(const PyPolyEllipsoid& p) { return p.mass.inertia; }
-Vector3r principalInertia(const PyPolyEllipsoid& p) { return p.mass.principalInertia; }
-Eigen::Quaterniond principalOrientation(const PyPolyEllipsoid& p) { return p.mass.principalOrientation; }
-Real area(const PyPolyEllipsoid& p) { return surfaceArea(p.shape); }
-Real spher(const PyPolyEllipsoid& p) { return sphericity(p.shape); }
-Eigen::Vector2d aspect(const PyPolyEllipsoid& p) { return aspectRatios(p.shape); }
-Real eqRadius(const PyPolyEllipsoid& p) { return equivalentRadius(p.shape); }
-bool symmetric(const PyPolyEllipsoid& p) { return p.shape.isSymmetric(); }
-Real minAxis(const PyPolyEllipsoid& p) { return p.shape.minSemiAxis(); }
-Real maxAxis(const PyPolyEllipsoid& p) { return p.shape.maxSemiAxis(); }
+Real volume(const PyPolyEllipsoid& p) {
+    return p.mass.volume;
+}
+Vector3r centroid(const PyPolyEllipsoid& p) {
+    return p.mass.centroid;
+}
+Matrix3r inertiaTensor(const PyPolyEllipsoid& p) {
+    return p.mass.inertia;
+}
+Vector3r principalInertia(const PyPolyEllipsoid& p) {
+    return p.mass.principalInertia;
+}
+Eigen::Quaterniond principalOrientation(const PyPolyEllipsoid& p) {
+    return p.mass.principalOrientation;
+}
+Real area(const PyPolyEllipsoid& p) {
+    return surfaceArea(p.shape);
+}
+Real spher(const PyPolyEllipsoid& p) {
+    return sphericity(p.shape);
+}
+Eigen::Vector2d aspect(const PyPolyEllipsoid& p) {
+    return aspectRatios(p.shape);
+}
+Real eqRadius(const PyPolyEllipsoid& p) {
+    return equivalentRadius(p.shape);
+}
+bool symmetric(const PyPolyEllipsoid& p) {
+    return p.shape.isSymmetric();
+}
+Real minAxis(const PyPolyEllipsoid& p) {
+    return p.shape.minSemiAxis();
+}
+Real maxAxis(const PyPolyEllipsoid& p) {
+    return p.shape.maxSemiAxis();
+}
 } // namespace
 
 void exportShape() {
@@ -122,8 +159,9 @@ void exportShape() {
                       "Quaternion q from principal frame to shape frame: x_shape = q * x_principal.")
         .add_property("surfaceArea", &area, "Surface area [m^2] (Carlson R_G, machine precision).")
         .add_property("sphericity", &spher, "Area of the equal-volume sphere over the particle's area [-].")
-        .add_property("aspectRatios", &aspect,
-                      "Vector2(longest/shortest, intermediate/longest) of the extents a++a-, b++b-, c++c- [-].")
+        .add_property(
+            "aspectRatios", &aspect,
+            "Vector2(longest/shortest, intermediate/longest) of the extents a++a-, b++b-, c++c- [-].")
         .add_property("equivalentRadius", &eqRadius, "Radius of the sphere of equal volume [m].")
         .def("F", &F, bp::arg("x"), "Implicit function (x/a)^2+(y/b)^2+(z/c)^2-1 of the point's octant [-].")
         .def("gradF", &gradF, bp::arg("x"), "Gradient of F at x [1/m].")

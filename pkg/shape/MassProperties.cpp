@@ -19,7 +19,8 @@ Octant octantMoments(const Vector3r& D, const Vector3r& s) {
     const Real abc = D.prod();
     o.V = M_PI / 6 * abc;
     o.first = o.V * 3.0 / 8.0 * s.cwiseProduct(D);
-    for (int i = 0; i < 3; ++i) o.second(i, i) = o.V * D[i] * D[i] / 5;
+    for (int i = 0; i < 3; ++i)
+        o.second(i, i) = o.V * D[i] * D[i] / 5;
     for (int i = 0; i < 3; ++i)
         for (int j = i + 1; j < 3; ++j)
             o.second(i, j) = o.second(j, i) = s[i] * s[j] * D[i] * D[j] * abc / 15;

@@ -11,9 +11,9 @@
 namespace pe {
 
 struct MassProperties {
-    Real volume;             // [length^3]
-    Vector3r centroid;       // from the geometric centre, shape frame [length]
-    Matrix3r inertia;        // about the centroid, shape frame, unit density [length^5]
+    Real volume;               // [length^3]
+    Vector3r centroid;         // from the geometric centre, shape frame [length]
+    Matrix3r inertia;          // about the centroid, shape frame, unit density [length^5]
     Vector3r principalInertia; // eigenvalues of inertia, ascending [length^5]
     // Rotation taking principal-frame coordinates to shape-frame ones: x_shape = q * x_principal.
     // Right-handed, with its columns the principal axes in the order of principalInertia.

@@ -30,7 +30,9 @@ class PolyEllipsoid {
         return {v[0] > 0 ? ax_[0] : ax_[1], v[1] > 0 ? ax_[2] : ax_[3], v[2] > 0 ? ax_[4] : ax_[5]};
     }
     // Octant index 0..7, bit 0 set for x <= 0, bit 1 for y <= 0, bit 2 for z <= 0.
-    static int octant(const Vector3r& v) { return (v[0] > 0 ? 0 : 1) | (v[1] > 0 ? 0 : 2) | (v[2] > 0 ? 0 : 4); }
+    static int octant(const Vector3r& v) {
+        return (v[0] > 0 ? 0 : 1) | (v[1] > 0 ? 0 : 2) | (v[2] > 0 ? 0 : 4);
+    }
     // True when a+ = a-, b+ = b-, c+ = c- (an ellipsoid: no octant logic needed).
     bool isSymmetric() const { return symmetric_; }
     // Largest and smallest semi-axis [length].

@@ -7,7 +7,9 @@
 namespace pe {
 
 TriangleMesh tessellate(const PolyEllipsoid& shape, int resolution) {
-    if (resolution < 1) throw std::invalid_argument("tessellate: resolution = " + std::to_string(resolution) + " must be >= 1");
+    if (resolution < 1)
+        throw std::invalid_argument("tessellate: resolution = " + std::to_string(resolution) +
+                                    " must be >= 1");
     const int N = resolution;
     TriangleMesh mesh;
     std::map<std::tuple<int, int, int>, int> index;
@@ -26,9 +28,7 @@ TriangleMesh tessellate(const PolyEllipsoid& shape, int resolution) {
         // A reflection through an odd number of planes turns the winding around.
         const bool flip = sx * sy * sz < 0;
         auto v = [&](int i, int j) { return vertex(sx * i, sy * j, sz * (N - i - j)); };
-        auto add = [&](int a, int b, int c) {
-            mesh.triangles.emplace_back(a, flip ? c : b, flip ? b : c);
-        };
+        auto add = [&](int a, int b, int c) { mesh.triangles.emplace_back(a, flip ? c : b, flip ? b : c); };
         for (int i = 0; i < N; ++i)
             for (int j = 0; i + j < N; ++j) {
                 add(v(i, j), v(i + 1, j), v(i, j + 1));

@@ -7,8 +7,8 @@
 namespace pe {
 
 struct TriangleMesh {
-    std::vector<Vector3r> vertices;          // on the surface, shape frame [length]
-    std::vector<Eigen::Vector3i> triangles;  // vertex indices, counter-clockwise seen from outside
+    std::vector<Vector3r> vertices;         // on the surface, shape frame [length]
+    std::vector<Eigen::Vector3i> triangles; // vertex indices, counter-clockwise seen from outside
 };
 
 // Subdivides each face of the octahedron |x|+|y|+|z| = 1 into resolution^2 triangles, pushes the

@@ -154,7 +154,8 @@ int main(int argc, char** argv) {
             const double speedup = rebuildSpeedup(s.boxes, periodic ? &cell : nullptr, margin, reps);
             const char* space = periodic ? "periodic" : "open";
             std::printf("%8d %-9s %10.3g %16.3f %14.4f %12.2f %7ld %16.2fx\n", n, space, margin,
-                        rebuild.usPerBody, check.usPerBody, pairsPerBody, rebuild.allocs + check.allocs, speedup);
+                        rebuild.usPerBody, check.usPerBody, pairsPerBody, rebuild.allocs + check.allocs,
+                        speedup);
             std::fprintf(csv, "%d,%s,%g,%.5f,%.6f,%.3f,%ld,%.3f\n", n, space, margin, rebuild.usPerBody,
                          check.usPerBody, pairsPerBody, rebuild.allocs + check.allocs, speedup);
         }

@@ -235,7 +235,7 @@ TEST(BroadPhase, PassiveBodiesAreNeverPairedWithEachOther) {
     const int n = 2000;
     const auto boxes = randomBoxesInCube(rng, n, std::cbrt(2.0 * n), 1, 20);
     std::vector<char> active(n);
-    std::discrete_distribution<int> kind({1, 3, 2});  // off, active, passive
+    std::discrete_distribution<int> kind({1, 3, 2}); // off, active, passive
     for (auto& a : active)
         a = char(kind(rng));
     std::vector<char> on(n);
@@ -246,7 +246,7 @@ TEST(BroadPhase, PassiveBodiesAreNeverPairedWithEachOther) {
         if (!(active[std::get<0>(k)] == 2 && active[std::get<1>(k)] == 2)) expected.push_back(k);
     BroadPhase bp(BroadPhase::Params{0.1});
     const auto got = keys(bp.update(boxes, active));
-    ASSERT_LT(expected.size(), bruteForce(boxes, on, 0.1, nullptr).size());  // some were passive pairs
+    ASSERT_LT(expected.size(), bruteForce(boxes, on, 0.1, nullptr).size()); // some were passive pairs
     EXPECT_EQ(got, expected);
     active[3] = active[3] == 2 ? 1 : 2;
     bp.update(boxes, active);

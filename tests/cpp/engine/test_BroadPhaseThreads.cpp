@@ -68,7 +68,8 @@ void expectSameOnThreads(const PeriodicCell* cell, int n, bool large, int thread
 } // namespace
 
 TEST(BroadPhaseThreads, OpenSpaceWithLargeBodiesSameListOnAnyThreadCount) {
-    for (int threads : {2, 3}) expectSameOnThreads(nullptr, 6000, true, threads);
+    for (int threads : {2, 3})
+        expectSameOnThreads(nullptr, 6000, true, threads);
 }
 
 TEST(BroadPhaseThreads, ShearedCellSameListOnAnyThreadCount) {
@@ -77,5 +78,6 @@ TEST(BroadPhaseThreads, ShearedCellSameListOnAnyThreadCount) {
         0.0, 0.95, 0.2,  //
         0.05, -0.1, 1.05;
     const PeriodicCell cell(20.0 * h);
-    for (int threads : {2, 3}) expectSameOnThreads(&cell, 6000, false, threads);
+    for (int threads : {2, 3})
+        expectSameOnThreads(&cell, 6000, false, threads);
 }

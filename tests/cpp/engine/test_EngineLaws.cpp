@@ -6,8 +6,8 @@
 #include "law/Law2_ScGeom_MindlinPhys_Mindlin.hpp"
 #include "support/PebbleLattice.hpp"
 
-#include <gtest/gtest.h>
 #include <cmath>
+#include <gtest/gtest.h>
 
 using namespace pe;
 
@@ -21,7 +21,9 @@ FrictMat material() {
 }
 
 // E* of two equal materials, as Ip2_FrictMat_FrictMat_MindlinPhys forms it.
-Real effectiveYoung(const FrictMat& m) { return m.young / (2 * (1 - m.poisson * m.poisson)); }
+Real effectiveYoung(const FrictMat& m) {
+    return m.young / (2 * (1 - m.poisson * m.poisson));
+}
 
 EngineParams mindlin() {
     EngineParams p;
@@ -34,7 +36,7 @@ EngineParams mindlin() {
 void placeAligned(PolyEllipsoidEngine& e, int slot, const Vector3r& centre) {
     const ShapeEntry& s = e.bodies().shapes[e.bodies().shape[slot]];
     BodyState st;
-    st.ori = s.mass.principalOrientation;  // State.ori is the principal frame
+    st.ori = s.mass.principalOrientation; // State.ori is the principal frame
     st.pos = centre + s.mass.centroid;
     e.setState(slot, st);
 }
@@ -82,8 +84,8 @@ TEST(EngineLaws, MindlinTakesTheCurvatureRadiiAtTheContact) {
     const Real A = 0.02, B = 0.015, C = 0.01, depth = 2e-5;
     const PolyEllipsoid egg(A, A, B, B, C, C);
     const Real R = A * B / C;
-    const Real kno1 = 4. / 3. * effectiveYoung(m) * std::sqrt(R);    // against the wall
-    const Real kno2 = 4. / 3. * effectiveYoung(m) * std::sqrt(R / 2);  // two of them
+    const Real kno1 = 4. / 3. * effectiveYoung(m) * std::sqrt(R);     // against the wall
+    const Real kno2 = 4. / 3. * effectiveYoung(m) * std::sqrt(R / 2); // two of them
     {
         PolyEllipsoidEngine e(mindlin());
         const int mat = e.addMaterial(m);
@@ -129,7 +131,8 @@ TEST(EngineLaws, MindlinWithRollingCheckpointResumesExactlyAndOtherLawsAreRefuse
     p.ktwist = 0.2;
     p.rollingFriction = 0.1;
     PolyEllipsoidEngine a = pebbles(p), b = pebbles(p);
-    for (int k = 0; k < 3; ++k) a.step(1e-4);
+    for (int k = 0; k < 3; ++k)
+        a.step(1e-4);
     ASSERT_GT(a.counters().contacts, 20);
     // Some moments were built up (the state carries them).
     Real moments = 0;
@@ -158,7 +161,8 @@ TEST(EngineLaws, MindlinWithRollingCheckpointResumesExactlyAndOtherLawsAreRefuse
             c.stateFromText(text);
             ADD_FAILURE() << "accepted";
         } catch (const std::invalid_argument& err) {
-            EXPECT_NE(std::string(err.what()).find("saved with law Mindlin and rolling"), std::string::npos) << err.what();
+            EXPECT_NE(std::string(err.what()).find("saved with law Mindlin and rolling"), std::string::npos)
+                << err.what();
         }
         EXPECT_EQ(c.stateToText(), before);
     }
@@ -181,7 +185,8 @@ TEST(EngineLaws, VersionOneCheckpointsStillLoadIntoTheDefaultLaw) {
     b.stateFromText(text);
     a.step(1e-4);
     b.step(1e-4);
-    for (int s = 0; s < a.bodies().size(); ++s) ASSERT_EQ(a.force(s), b.force(s)) << s;
+    for (int s = 0; s < a.bodies().size(); ++s)
+        ASSERT_EQ(a.force(s), b.force(s)) << s;
 }
 
 TEST(EngineLaws, DefaultLawCarriesNoLawStateAndParametersAreChecked) {
@@ -190,13 +195,13 @@ TEST(EngineLaws, DefaultLawCarriesNoLawStateAndParametersAreChecked) {
     EXPECT_GT(e.counters().contacts, 0);
     EXPECT_TRUE(e.lawStates().empty());
     EngineParams bad;
-    bad.betan = 0.1;  // Mindlin's damping with the linear law
+    bad.betan = 0.1; // Mindlin's damping with the linear law
     EXPECT_THROW(PolyEllipsoidEngine{bad}, std::invalid_argument);
     bad = mindlin();
     bad.normalDampingRatio = 0.1;
     EXPECT_THROW(PolyEllipsoidEngine{bad}, std::invalid_argument);
     bad = EngineParams();
-    bad.rollingFriction = 0.1;  // a limit without a stiffness
+    bad.rollingFriction = 0.1; // a limit without a stiffness
     EXPECT_THROW(PolyEllipsoidEngine{bad}, std::invalid_argument);
     bad.krot = -1;
     EXPECT_THROW(PolyEllipsoidEngine{bad}, std::invalid_argument);

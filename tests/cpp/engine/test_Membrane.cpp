@@ -13,7 +13,8 @@ const std::array<Vector3r, 3> tri{Vector3r(0, 0, 0), Vector3r(2, 0, 0), Vector3r
 
 Vector3r moment(const std::array<Vector3r, 3>& v, const NodeLoads& l, const Vector3r& about) {
     Vector3r m = Vector3r::Zero();
-    for (int k = 0; k < 3; ++k) m += (v[k] - about).cross(l.force[k]) + l.torque[k];
+    for (int k = 0; k < 3; ++k)
+        m += (v[k] - about).cross(l.force[k]) + l.torque[k];
     return m;
 }
 } // namespace
@@ -41,7 +42,8 @@ TEST(Membrane, SplitKeepsResultantAndMomentAboutAnyPoint) {
         const NodeLoads l = splitOnNodes(tri, p, F);
         EXPECT_LT((l.force[0] + l.force[1] + l.force[2] - F).norm(), 1e-14 * F.norm());
         EXPECT_LT((moment(tri, l, about) - (p - about).cross(F)).norm(), 1e-13 * (1 + F.norm() * 10));
-        for (int j = 0; j < 3; ++j) EXPECT_GE(l.force[j].dot(F), -1e-15);  // no node pulled against F
+        for (int j = 0; j < 3; ++j)
+            EXPECT_GE(l.force[j].dot(F), -1e-15); // no node pulled against F
     }
 }
 
@@ -136,16 +138,23 @@ TEST(Membrane, ParticleOnAPFacetLoadsItsNodesWithTheReaction) {
     const Vector3r momentParticle = st.pos.cross(fp) + pr.e.torque(s);
     EXPECT_LT((momentNodes + momentParticle).norm(), 1e-11 * fp.norm());
     // No facet body gets a force of its own: it is massless, its nodes carry it.
-    for (int f : pr.facets) EXPECT_EQ(pr.e.force(f), Vector3r::Zero());
+    for (int f : pr.facets)
+        EXPECT_EQ(pr.e.force(f), Vector3r::Zero());
 }
 
 TEST(Membrane, BadInputIsRefusedWithTheValue) {
     Prism pr(4, 1, 1, 0.01);
     EXPECT_THROW(pr.e.addNode(999, -1.0), std::invalid_argument);
-    EXPECT_THROW(pr.e.addPFacet(999, {pr.nodes[0], pr.nodes[0], pr.nodes[1]}, 0.01, pr.mat), std::invalid_argument);
-    EXPECT_THROW(pr.e.addPFacet(999, {pr.nodes[0], pr.nodes[1], pr.facets[0]}, 0.01, pr.mat), std::invalid_argument);
-    EXPECT_THROW(pr.e.addPFacet(999, {pr.nodes[0], pr.nodes[1], pr.nodes[2]}, -1, pr.mat), std::invalid_argument);
-    EXPECT_THROW(pr.e.setMembranePressure({pr.nodes[0]}, 1, Vector3r::Zero(), Vector3r::UnitZ()), std::invalid_argument);
-    EXPECT_THROW(pr.e.setMembranePressure(pr.facets, NAN, Vector3r::Zero(), Vector3r::UnitZ()), std::invalid_argument);
-    EXPECT_THROW(pr.e.setMembranePressure(pr.facets, 1, Vector3r::Zero(), Vector3r::Zero()), std::invalid_argument);
+    EXPECT_THROW(pr.e.addPFacet(999, {pr.nodes[0], pr.nodes[0], pr.nodes[1]}, 0.01, pr.mat),
+                 std::invalid_argument);
+    EXPECT_THROW(pr.e.addPFacet(999, {pr.nodes[0], pr.nodes[1], pr.facets[0]}, 0.01, pr.mat),
+                 std::invalid_argument);
+    EXPECT_THROW(pr.e.addPFacet(999, {pr.nodes[0], pr.nodes[1], pr.nodes[2]}, -1, pr.mat),
+                 std::invalid_argument);
+    EXPECT_THROW(pr.e.setMembranePressure({pr.nodes[0]}, 1, Vector3r::Zero(), Vector3r::UnitZ()),
+                 std::invalid_argument);
+    EXPECT_THROW(pr.e.setMembranePressure(pr.facets, NAN, Vector3r::Zero(), Vector3r::UnitZ()),
+                 std::invalid_argument);
+    EXPECT_THROW(pr.e.setMembranePressure(pr.facets, 1, Vector3r::Zero(), Vector3r::Zero()),
+                 std::invalid_argument);
 }

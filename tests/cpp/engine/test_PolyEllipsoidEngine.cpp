@@ -92,7 +92,8 @@ TEST(PolyEllipsoidEngine, ABodyWithPairsAllAlongTheListSumsThemInPairOrderOnAnyT
         test::addPebbleLattice(e.back(), e.back().addMaterial(m), 72 * 72, 72, 5);
     }
     for (int step = 0; step < 2; ++step)
-        for (PolyEllipsoidEngine& x : e) x.step(1e-4);
+        for (PolyEllipsoidEngine& x : e)
+            x.step(1e-4);
     const PolyEllipsoidEngine& a = e[0];
     const int wall = a.bodies().size() - 1;
     ASSERT_GT(a.pairs().size(), std::size_t(4096)) << "too few pairs for the blocks to run on threads";
@@ -126,7 +127,8 @@ TEST(PolyEllipsoidEngine, AForkedChildStepsOnItsOwnThreads) {
         e.step(1e-4);
         e.step(1e-4);
         std::FILE* out = std::fopen(path.c_str(), "wb");
-        for (int s = 0; s < e.bodies().size(); ++s) std::fwrite(e.force(s).data(), sizeof(Real), 3, out);
+        for (int s = 0; s < e.bodies().size(); ++s)
+            std::fwrite(e.force(s).data(), sizeof(Real), 3, out);
         std::fclose(out);
         _exit(0);
     }
@@ -160,7 +162,7 @@ TEST(PolyEllipsoidEngine, ForcesBalanceAndStressIsSymmetricOnAverage) {
     EXPECT_LT(total.norm(), 1e-13 * largest * e.bodies().size());
     const Matrix3r sigma = loveWeberStress(e, 1.0);
     EXPECT_TRUE(sigma.allFinite());
-    EXPECT_LT(sigma.trace(), 0);  // overlapping contacts push: compression
+    EXPECT_LT(sigma.trace(), 0); // overlapping contacts push: compression
 }
 
 TEST(PolyEllipsoidEngine, CheckpointTextRoundTripsAndRejectsCorruption) {
@@ -172,7 +174,8 @@ TEST(PolyEllipsoidEngine, CheckpointTextRoundTripsAndRejectsCorruption) {
     EXPECT_EQ(b.stateToText(), text);
     a.step(1e-4);
     b.step(1e-4);
-    for (int s = 0; s < a.bodies().size(); ++s) EXPECT_EQ(a.force(s), b.force(s)) << s;
+    for (int s = 0; s < a.bodies().size(); ++s)
+        EXPECT_EQ(a.force(s), b.force(s)) << s;
     PolyEllipsoidEngine c = makeScene(1, 120);
     std::string bad = text;
     bad.replace(bad.find("pairs"), 5, "pears");

@@ -26,9 +26,11 @@ TEST(WorkerPool, EveryItemOnceOnAnyThreadCountAndTheCallerSeesTheWrites) {
         for (int round = 1; round <= 300; ++round) {
             pool.forChunks(int(x.size()), 64, [&](int lo, int hi, int t) {
                 ASSERT_TRUE(t >= 0 && t < threads);
-                for (int i = lo; i < hi; ++i) x[i] += 1;
+                for (int i = lo; i < hi; ++i)
+                    x[i] += 1;
             });
-            for (int i = 0; i < int(x.size()); ++i) ASSERT_EQ(x[i], round) << "item " << i << ", round " << round;
+            for (int i = 0; i < int(x.size()); ++i)
+                ASSERT_EQ(x[i], round) << "item " << i << ", round " << round;
         }
     }
 }
@@ -53,8 +55,10 @@ TEST(WorkerPool, SleepingWorkersWakeForTheNextJob) {
     for (int j = 0; j < 60; ++j) {
         std::this_thread::sleep_for(std::chrono::microseconds(j % 2 ? 2000 : 300));
         pool.forChunks(40, 1, [&](int, int, int t) {
-            if (t == 0) std::this_thread::sleep_for(std::chrono::microseconds(200));
-            else ++byWorker;
+            if (t == 0)
+                std::this_thread::sleep_for(std::chrono::microseconds(200));
+            else
+                ++byWorker;
         });
     }
     EXPECT_GT(byWorker, 60 * 10);
@@ -97,11 +101,15 @@ bool jobTheWorkerJoins(WorkerPool& pool, clockid_t& worker) {
     bool joined = false;
     clockid_t clock{};
     pool.forChunks(40, 1, [&](int lo, int hi, int t) {
-        if (t == 0) std::this_thread::sleep_for(5ms);
-        else if (!joined) joined = pthread_getcpuclockid(pthread_self(), &clock) == 0;
-        for (int i = lo; i < hi; ++i) ++runs[i];
+        if (t == 0)
+            std::this_thread::sleep_for(5ms);
+        else if (!joined)
+            joined = pthread_getcpuclockid(pthread_self(), &clock) == 0;
+        for (int i = lo; i < hi; ++i)
+            ++runs[i];
     });
-    for (int i = 0; i < 40; ++i) EXPECT_EQ(runs[i], 1) << "item " << i;
+    for (int i = 0; i < 40; ++i)
+        EXPECT_EQ(runs[i], 1) << "item " << i;
     if (joined) worker = clock;
     return joined;
 }
@@ -176,10 +184,12 @@ TEST(WorkerPool, ChunksCoverEveryItemOnceAndAFastThreadTakesASlowOnesShare) {
         pool.forChunks(n, 64, [&](int lo, int hi, int t) {
             // Thread 1 is held up at its first chunk: thread 0 must finish the rest.
             if (t == 1 && byThread[1] == 0) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-            for (int i = lo; i < hi; ++i) ++seen[i];
+            for (int i = lo; i < hi; ++i)
+                ++seen[i];
             byThread[t] += hi - lo;
         });
-        for (int i = 0; i < n; ++i) ASSERT_EQ(seen[i], 1) << "item " << i << " of " << n;
+        for (int i = 0; i < n; ++i)
+            ASSERT_EQ(seen[i], 1) << "item " << i << " of " << n;
         EXPECT_EQ(byThread[0] + byThread[1], n);
         if (n >= 1000) {
             EXPECT_LE(byThread[1], 64) << n << " items: the held-up thread should have done one chunk";
@@ -191,10 +201,11 @@ TEST(WorkerPool, KnowsWhenItWasMadeInAnotherProcess) {
     WorkerPool pool(2);
     EXPECT_TRUE(pool.inThisProcess());
     const pid_t child = fork();
-    if (child == 0) _exit(pool.inThisProcess() ? 1 : 0);  // the child: no workers of its own
+    if (child == 0) _exit(pool.inThisProcess() ? 1 : 0); // the child: no workers of its own
     int status = -1;
     ASSERT_EQ(waitpid(child, &status, 0), child);
-    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the forked child took the pool for its own";
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
+        << "the forked child took the pool for its own";
 }
 
 namespace {
@@ -203,8 +214,10 @@ namespace {
 bool jobWithAHeldUpWorker(WorkerPool& pool) {
     std::atomic<bool> holdUp{true};
     pool.forChunks(100, 1, [&](int, int, int t) {
-        if (t == 0) std::this_thread::sleep_for(std::chrono::microseconds(100));
-        else if (holdUp.exchange(false)) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        if (t == 0)
+            std::this_thread::sleep_for(std::chrono::microseconds(100));
+        else if (holdUp.exchange(false))
+            std::this_thread::sleep_for(std::chrono::milliseconds(50));
     });
     return !holdUp.load();
 }
@@ -212,8 +225,10 @@ bool jobWithAHeldUpWorker(WorkerPool& pool) {
 long workerShare(WorkerPool& pool) {
     std::atomic<long> byWorker{0};
     pool.forChunks(200, 1, [&](int, int, int t) {
-        if (t == 0) std::this_thread::sleep_for(std::chrono::microseconds(100));
-        else ++byWorker;
+        if (t == 0)
+            std::this_thread::sleep_for(std::chrono::microseconds(100));
+        else
+            ++byWorker;
     });
     return byWorker.load();
 }

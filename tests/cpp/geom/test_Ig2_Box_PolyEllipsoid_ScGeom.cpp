@@ -18,7 +18,8 @@ using test::scaled;
 // Overlap along n from its definition: h_box(n) = sum e_i |n.a_i|.
 Real overlap(const Box& b, const PolyEllipsoid& s, const Pose& p, const Vector3r& n) {
     const Vector3r nb = b.ori.conjugate() * n;
-    return b.extents.dot(nb.cwiseAbs()) + s.supportFunction(p.ori.conjugate() * (-n)) - n.dot(p.centre - b.center);
+    return b.extents.dot(nb.cwiseAbs()) + s.supportFunction(p.ori.conjugate() * (-n)) -
+           n.dot(p.centre - b.center);
 }
 
 std::vector<Vector3r> fibonacciSphere(int n) {
@@ -34,7 +35,8 @@ std::vector<Vector3r> fibonacciSphere(int n) {
 // YADE's Ig2_Box_Sphere_ScGeom, transcribed from its definition; T = long double gives a reference
 // that is not limited by the conditioning of the normal (error ~ eps |c - c_box| / distance).
 template <class T>
-void yadeBoxSphere(const Box& b, const Vector3r& cIn, Real rIn, Vector3r& cpOut, Vector3r& nOut, Real& depthOut) {
+void yadeBoxSphere(const Box& b, const Vector3r& cIn, Real rIn, Vector3r& cpOut, Vector3r& nOut,
+                   Real& depthOut) {
     using V = Eigen::Matrix<T, 3, 1>;
     const Eigen::Matrix<T, 3, 3> Q = b.ori.cast<T>().toRotationMatrix();
     const V c = cIn.cast<T>(), center = b.center.cast<T>(), ext = b.extents.cast<T>();
@@ -44,14 +46,23 @@ void yadeBoxSphere(const Box& b, const Vector3r& cIn, Real rIn, Vector3r& cpOut,
     T depth;
     bool inside = true;
     for (int i = 0; i < 3; ++i) {
-        if (on[i] < -ext[i]) { on[i] = -ext[i]; inside = false; }
-        if (on[i] > ext[i]) { on[i] = ext[i]; inside = false; }
+        if (on[i] < -ext[i]) {
+            on[i] = -ext[i];
+            inside = false;
+        }
+        if (on[i] > ext[i]) {
+            on[i] = ext[i];
+            inside = false;
+        }
     }
     if (inside) {
         T minD = ext[0] - std::abs(on[0]);
         int idx = 0;
         for (int i = 1; i < 3; ++i)
-            if (ext[i] - std::abs(on[i]) < minD) { minD = ext[i] - std::abs(on[i]); idx = i; }
+            if (ext[i] - std::abs(on[i]) < minD) {
+                minD = ext[i] - std::abs(on[i]);
+                idx = i;
+            }
         V nl = V::Zero();
         nl[idx] = on[idx] > 0 ? 1 : -1;
         n = Q * nl;
@@ -81,7 +92,8 @@ bool missesBoundingSphere(const Box& b, const PolyEllipsoid& s, const Pose& p) {
 
 Box randomBox(std::mt19937_64& rng) {
     std::uniform_real_distribution<double> u(-1, 1);
-    return Box{Vector3r(u(rng), u(rng), u(rng)), Vector3r(0.2 + std::abs(u(rng)), 0.2 + std::abs(u(rng)), 0.05 + std::abs(u(rng))),
+    return Box{Vector3r(u(rng), u(rng), u(rng)),
+               Vector3r(0.2 + std::abs(u(rng)), 0.2 + std::abs(u(rng)), 0.05 + std::abs(u(rng))),
                test::randomRotation(rng)};
 }
 
@@ -96,15 +108,17 @@ TEST(Ig2_Box_PolyEllipsoid_ScGeom, SphereIsYadeBoxSphere) {
         const Box b = randomBox(rng);
         const Real r = 0.05 + 0.5 * std::abs(u(rng));
         const PolyEllipsoid s(r, r, r, r, r, r);
-        const Vector3r c = b.center + b.ori * Vector3r((b.extents[0] + r) * 1.2 * u(rng), (b.extents[1] + r) * 1.2 * u(rng),
-                                                       (b.extents[2] + r) * 1.2 * u(rng));
+        const Vector3r c =
+            b.center + b.ori * Vector3r((b.extents[0] + r) * 1.2 * u(rng), (b.extents[1] + r) * 1.2 * u(rng),
+                                        (b.extents[2] + r) * 1.2 * u(rng));
         ScGeom g;
         const bool touch = Ig2_Box_PolyEllipsoid_ScGeom::go(b, s, pose(c, test::randomRotation(rng)), g);
         Vector3r cp, n, cpL, nL;
         Real d, dL;
         yadeBoxSphere<Real>(b, c, r, cp, n, d);
         yadeBoxSphere<long double>(b, c, r, cpL, nL, dL);
-        errYade = std::max(errYade, (n - nL).norm() / (1 + ((c - b.center).norm() + b.extents.norm()) / std::max(r - d, 1e-300)));
+        errYade = std::max(errYade, (n - nL).norm() / (1 + ((c - b.center).norm() + b.extents.norm()) /
+                                                               std::max(r - d, 1e-300)));
         if (d < 0) {
             EXPECT_FALSE(touch);
             continue;
@@ -116,7 +130,8 @@ TEST(Ig2_Box_PolyEllipsoid_ScGeom, SphereIsYadeBoxSphere) {
         EXPECT_NEAR(g.penetrationDepth, d, 1e-14 * scale);
         // Outside, the normal is the direction from the nearest box point to the centre, known only
         // to eps times (coordinates / that distance) from double input, by YADE's formula as here.
-        const bool outside = (b.ori.conjugate() * (c - b.center)).cwiseAbs().cwiseQuotient(b.extents).maxCoeff() > 1;
+        const bool outside =
+            (b.ori.conjugate() * (c - b.center)).cwiseAbs().cwiseQuotient(b.extents).maxCoeff() > 1;
         const Real kappa = outside ? 1 + ((c - b.center).norm() + b.extents.norm()) / (r - d) : 1;
         errOurs = std::max(errOurs, (g.normal - nL).norm() / kappa);
         EXPECT_LT((g.normal - nL).norm(), 1e-14 * kappa) << g.normal.transpose() << " | " << nL.transpose();
@@ -127,7 +142,8 @@ TEST(Ig2_Box_PolyEllipsoid_ScGeom, SphereIsYadeBoxSphere) {
     }
     EXPECT_GT(contacts, 500);
     EXPECT_GT(inside, 50);
-    std::printf("normal error / conditioning vs long double: YADE formula %.3g, functor %.3g\n", errYade, errOurs);
+    std::printf("normal error / conditioning vs long double: YADE formula %.3g, functor %.3g\n", errYade,
+                errOurs);
 }
 
 TEST(Ig2_Box_PolyEllipsoid_ScGeom, FaceContactIsClosedForm) {
@@ -164,14 +180,17 @@ TEST(Ig2_Box_PolyEllipsoid_ScGeom, RandomContactsAreGlobalMinima) {
         const PolyEllipsoid s = test::randomShape(rng, 0.05, 0.6);
         const Box b = randomBox(rng);
         // Particle centre near the box surface, often off an edge or a corner.
-        const Vector3r y(b.extents[0] * 1.3 * u(rng), b.extents[1] * 1.3 * u(rng), b.extents[2] * 1.3 * u(rng));
+        const Vector3r y(b.extents[0] * 1.3 * u(rng), b.extents[1] * 1.3 * u(rng),
+                         b.extents[2] * 1.3 * u(rng));
         const Vector3r onBox = y.cwiseMax(-b.extents).cwiseMin(b.extents);
         const Vector3r out = (y - onBox).norm() > 0 ? Vector3r((y - onBox).normalized()) : Vector3r::UnitZ();
-        const Pose p = pose(b.center + b.ori * (onBox + s.maxSemiAxis() * std::abs(u(rng)) * out), test::randomRotation(rng));
+        const Pose p = pose(b.center + b.ori * (onBox + s.maxSemiAxis() * std::abs(u(rng)) * out),
+                            test::randomRotation(rng));
         ScGeom g;
         const bool touch = Ig2_Box_PolyEllipsoid_ScGeom::go(b, s, p, g);
         Real sampled = INFINITY;
-        for (const auto& n : dirs) sampled = std::min(sampled, overlap(b, s, p, n));
+        for (const auto& n : dirs)
+            sampled = std::min(sampled, overlap(b, s, p, n));
         if (missesBoundingSphere(b, s, p)) {
             EXPECT_FALSE(touch);
             EXPECT_LT(sampled, 0); // some direction separates: truly apart
@@ -205,8 +224,10 @@ TEST(Ig2_Box_PolyEllipsoid_ScGeom, ScaleAndRigidMotionInvariant) {
     for (int k = 0; k < 300; ++k) {
         const PolyEllipsoid s = test::randomShape(rng, 0.05, 0.6);
         const Box b = randomBox(rng);
-        const Vector3r corner = b.extents.cwiseProduct(Vector3r(u(rng) > 0 ? 1 : -1, u(rng) > 0 ? 1 : -1, u(rng)));
-        const Pose p = pose(b.center + b.ori * (corner + 0.8 * s.maxSemiAxis() * Vector3r(u(rng), u(rng), u(rng)).normalized()),
+        const Vector3r corner =
+            b.extents.cwiseProduct(Vector3r(u(rng) > 0 ? 1 : -1, u(rng) > 0 ? 1 : -1, u(rng)));
+        const Pose p = pose(b.center + b.ori * (corner + 0.8 * s.maxSemiAxis() *
+                                                             Vector3r(u(rng), u(rng), u(rng)).normalized()),
                             test::randomRotation(rng));
         ScGeom g;
         Ig2_Box_PolyEllipsoid_ScGeom::go(b, s, p, g);
@@ -231,7 +252,8 @@ TEST(Ig2_Box_PolyEllipsoid_ScGeom, ScaleAndRigidMotionInvariant) {
 }
 
 TEST(Ig2_Box_PolyEllipsoid_ScGeom, ExtremeShapesOnEdgesAndCorners) {
-    const PolyEllipsoid shapes[] = {PolyEllipsoid(0.3, 0.3, 0.3, 0.3, 0.3, 0.006), PolyEllipsoid(0.3, 0.3, 0.3, 0.3, 0.006, 0.006),
+    const PolyEllipsoid shapes[] = {PolyEllipsoid(0.3, 0.3, 0.3, 0.3, 0.3, 0.006),
+                                    PolyEllipsoid(0.3, 0.3, 0.3, 0.3, 0.006, 0.006),
                                     PolyEllipsoid(0.6, 0.6, 0.015, 0.015, 0.015, 0.015)};
     const auto dirs = fibonacciSphere(20000);
     std::mt19937_64 rng(35);
@@ -240,16 +262,19 @@ TEST(Ig2_Box_PolyEllipsoid_ScGeom, ExtremeShapesOnEdgesAndCorners) {
     for (const auto& s : shapes)
         for (int k = 0; k < 60; ++k) {
             const Box b = randomBox(rng);
-            const Vector3r corner = b.extents.cwiseProduct(Vector3r(u(rng) > 0 ? 1 : -1, u(rng) > 0 ? 1 : -u(rng), u(rng)));
-            const Pose p = pose(b.center + b.ori * (corner + 0.3 * s.maxSemiAxis() * Vector3r(u(rng), u(rng), u(rng))),
-                                test::randomRotation(rng));
+            const Vector3r corner =
+                b.extents.cwiseProduct(Vector3r(u(rng) > 0 ? 1 : -1, u(rng) > 0 ? 1 : -u(rng), u(rng)));
+            const Pose p =
+                pose(b.center + b.ori * (corner + 0.3 * s.maxSemiAxis() * Vector3r(u(rng), u(rng), u(rng))),
+                     test::randomRotation(rng));
             ScGeom g;
             Ig2_Box_PolyEllipsoid_ScGeom::go(b, s, p, g);
             if (missesBoundingSphere(b, s, p)) continue;
             ++n;
             if (!std::isfinite(g.penetrationDepth) || !g.converged) ++failures;
             Real sampled = INFINITY;
-            for (const auto& d : dirs) sampled = std::min(sampled, overlap(b, s, p, d));
+            for (const auto& d : dirs)
+                sampled = std::min(sampled, overlap(b, s, p, d));
             EXPECT_GE(sampled, g.penetrationDepth - 1e-13) << "shape " << &s - shapes << " k " << k;
             EXPECT_NEAR(overlap(b, s, p, g.normal), g.penetrationDepth, 1e-13);
         }
@@ -268,12 +293,12 @@ TEST(Ig2_Box_PolyEllipsoid_ScGeom, FaceContactOnAZeroThicknessBoxPrunesEdgesAndC
         const PolyEllipsoid s = scaled(test::randomShape(rng, 0.3, 1.0), 0.02);
         const Pose p = pose(Vector3r(0.5, 0.5, 0), test::randomRotation(rng));
         Pose q = p;
-        q.centre.z() = s.supportFunction(p.ori.conjugate() * Vector3r(0, 0, -1)) - 1e-3;  // 1e-3 deep
+        q.centre.z() = s.supportFunction(p.ori.conjugate() * Vector3r(0, 0, -1)) - 1e-3; // 1e-3 deep
         q.centroid = q.centre;
         ScGeom g;
         ASSERT_TRUE(Ig2_Box_PolyEllipsoid_ScGeom::go(b, s, q, g));
         EXPECT_NEAR(g.penetrationDepth, 1e-3, 1e-15);
-        EXPECT_NEAR(g.normal.z(), 1, 1e-14);  // rounding of the rotation matrices
+        EXPECT_NEAR(g.normal.z(), 1, 1e-14); // rounding of the rotation matrices
         EXPECT_EQ(g.iterations, 0) << k;
     }
 }

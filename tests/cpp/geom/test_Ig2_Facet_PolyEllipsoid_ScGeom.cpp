@@ -58,7 +58,9 @@ Vector3r nearestOnTriangle(const Facet& f, const Vector3r& c) {
 Facet randomFacet(std::mt19937_64& rng) {
     std::uniform_real_distribution<double> u(-1, 1);
     for (;;) {
-        Facet f{{Vector3r(u(rng), u(rng), u(rng)), Vector3r(u(rng), u(rng), u(rng)), Vector3r(u(rng), u(rng), u(rng))}, 0};
+        Facet f{{Vector3r(u(rng), u(rng), u(rng)), Vector3r(u(rng), u(rng), u(rng)),
+                 Vector3r(u(rng), u(rng), u(rng))},
+                0};
         // Counter-clockwise seen from +N by construction; skip slivers.
         const Real area = 0.5 * (f.v[1] - f.v[0]).cross(f.v[2] - f.v[0]).norm();
         if (area > 0.1) return f;
@@ -70,7 +72,8 @@ bool missesBoundingSphere(const Facet& f, const PolyEllipsoid& s, const Pose& p)
 }
 
 // The same contact to the last bit: geometry and the feature the mesh rule reads.
-void expectSameContact(const ScGeom& a, const FacetFeature& fa, const ScGeom& b, const FacetFeature& fb, int k) {
+void expectSameContact(const ScGeom& a, const FacetFeature& fa, const ScGeom& b, const FacetFeature& fb,
+                       int k) {
     EXPECT_EQ(a.penetrationDepth, b.penetrationDepth) << k;
     EXPECT_EQ(a.normal, b.normal) << k;
     EXPECT_EQ(a.contactPoint, b.contactPoint) << k;
@@ -96,8 +99,9 @@ FacetScene besideFacet(std::mt19937_64& rng, int k, Real reach) {
     const PolyEllipsoid s = test::randomShape(rng, 0.05, 0.5);
     const Real a = 1.3 * std::abs(u(rng)), b = 1.3 * std::abs(u(rng)) * (1 - std::min(a, 1.0));
     const Vector3r on = f.v[0] + a * (f.v[1] - f.v[0]) + b * (f.v[2] - f.v[0]);
-    const Pose p = pose(on + reach * s.maxSemiAxis() * std::abs(u(rng)) * Vector3r(u(rng), u(rng), u(rng)).normalized(),
-                        test::randomRotation(rng));
+    const Pose p =
+        pose(on + reach * s.maxSemiAxis() * std::abs(u(rng)) * Vector3r(u(rng), u(rng), u(rng)).normalized(),
+             test::randomRotation(rng));
     return {f, s, p};
 }
 
@@ -117,7 +121,8 @@ TEST(Ig2_Facet_PolyEllipsoid_ScGeom, SphereIsYadeFacetSphere) {
         ScGeom g;
         FacetFeature feat;
         const Vector3r bodyPos(0.3, 0.2, 0.1);
-        const bool touch = Ig2_Facet_PolyEllipsoid_ScGeom::go(f, bodyPos, s, pose(c, test::randomRotation(rng)), g, &feat);
+        const bool touch =
+            Ig2_Facet_PolyEllipsoid_ScGeom::go(f, bodyPos, s, pose(c, test::randomRotation(rng)), g, &feat);
         const Vector3r q = nearestOnTriangle(f, c);
         const Real dist = (c - q).norm();
         const Real depth = r + f.radius - dist;
@@ -152,7 +157,8 @@ TEST(Ig2_Facet_PolyEllipsoid_ScGeom, RandomContactsAreGlobalMinima) {
         FacetFeature feat;
         const bool touch = Ig2_Facet_PolyEllipsoid_ScGeom::go(f, Vector3r::Zero(), s, p, g, &feat);
         Real sampled = INFINITY;
-        for (const auto& n : dirs) sampled = std::min(sampled, overlap(f, s, p, n));
+        for (const auto& n : dirs)
+            sampled = std::min(sampled, overlap(f, s, p, n));
         if (missesBoundingSphere(f, s, p)) {
             EXPECT_FALSE(touch);
             EXPECT_LT(sampled, 0);
@@ -185,12 +191,15 @@ TEST(Ig2_Facet_PolyEllipsoid_ScGeom, RandomContactsAreGlobalMinima) {
             Ig2_Facet_PolyEllipsoid_ScGeom::go(f, Vector3r::Zero(), s, p2, g2);
             miss = miss || std::abs(g2.penetrationDepth - sgn * eps) > 1e-12;
         }
-        if (deep) deepMisses += miss;
-        else EXPECT_FALSE(miss) << k << " sampled " << sampled << " depth " << g.penetrationDepth;
+        if (deep)
+            deepMisses += miss;
+        else
+            EXPECT_FALSE(miss) << k << " sampled " << sampled << " depth " << g.penetrationDepth;
         EXPECT_LT(sampled - g.penetrationDepth, 0.05);
         // Reversing the vertex order (the facet's normal) changes nothing.
         ScGeom gs;
-        Ig2_Facet_PolyEllipsoid_ScGeom::go(Facet{{f.v[0], f.v[2], f.v[1]}, f.radius}, Vector3r::Zero(), s, p, gs);
+        Ig2_Facet_PolyEllipsoid_ScGeom::go(Facet{{f.v[0], f.v[2], f.v[1]}, f.radius}, Vector3r::Zero(), s, p,
+                                           gs);
         EXPECT_NEAR(gs.penetrationDepth, g.penetrationDepth, 1e-13);
         EXPECT_LT((gs.normal - g.normal).norm(), 1e-7);
     }
@@ -236,8 +245,9 @@ TEST(Ig2_Facet_PolyEllipsoid_ScGeom, StoppingWhenSeparatedKeepsContactsAndBounds
             EXPECT_EQ(fast.iterations, 0) << k;
         }
     }
-    std::printf("  %d contacts, %d separated (%d stopped by a face normal, %d with a bound above the exact gap)\n",
-                contacts, separated, byFace, bounded);
+    std::printf(
+        "  %d contacts, %d separated (%d stopped by a face normal, %d with a bound above the exact gap)\n",
+        contacts, separated, byFace, bounded);
     EXPECT_GT(contacts, 200);
     EXPECT_GT(byFace, 200);
     EXPECT_GT(bounded, 100);
@@ -295,8 +305,9 @@ TEST(Ig2_Facet_PolyEllipsoid_ScGeom, AWarmNormalThatStillSeparatesEndsTheCall) {
         endedWarm += byWarm;
         turnedEnded += byWarm && turned;
     }
-    std::printf("  %d contacts, %d separated: %d ended by the warm normal (%d of %d turned by up to 0.1 rad)\n",
-                contacts, separated, endedWarm, turnedEnded, turnedTried);
+    std::printf(
+        "  %d contacts, %d separated: %d ended by the warm normal (%d of %d turned by up to 0.1 rad)\n",
+        contacts, separated, endedWarm, turnedEnded, turnedTried);
     EXPECT_GT(contacts, 300);
     EXPECT_GT(turnedTried, 300);
     EXPECT_GT(turnedEnded, 0.5 * turnedTried);
@@ -311,15 +322,17 @@ TEST(Ig2_Facet_PolyEllipsoid_ScGeom, ScaleAndRigidMotionInvariant) {
         f.radius = k % 2 ? 0.0 : 0.03;
         const PolyEllipsoid s = test::randomShape(rng, 0.05, 0.5);
         const Vector3r on = f.v[k % 3] + 0.2 * (f.v[(k + 1) % 3] - f.v[k % 3]) * std::abs(u(rng));
-        const Pose p = pose(on + 0.8 * s.maxSemiAxis() * Vector3r(u(rng), u(rng), u(rng)).normalized(), test::randomRotation(rng));
+        const Pose p = pose(on + 0.8 * s.maxSemiAxis() * Vector3r(u(rng), u(rng), u(rng)).normalized(),
+                            test::randomRotation(rng));
         if (missesBoundingSphere(f, s, p)) continue;
         ++n;
         ScGeom g;
         Ig2_Facet_PolyEllipsoid_ScGeom::go(f, Vector3r::Zero(), s, p, g);
         for (Real fs : {1e-3, 1e3}) {
             ScGeom gf;
-            Ig2_Facet_PolyEllipsoid_ScGeom::go(Facet{{fs * f.v[0], fs * f.v[1], fs * f.v[2]}, fs * f.radius}, Vector3r::Zero(),
-                                               scaled(s, fs), Pose{fs * p.centre, p.ori, fs * p.centroid}, gf);
+            Ig2_Facet_PolyEllipsoid_ScGeom::go(Facet{{fs * f.v[0], fs * f.v[1], fs * f.v[2]}, fs * f.radius},
+                                               Vector3r::Zero(), scaled(s, fs),
+                                               Pose{fs * p.centre, p.ori, fs * p.centroid}, gf);
             EXPECT_NEAR(gf.penetrationDepth / fs, g.penetrationDepth, 1e-12);
             EXPECT_LT((gf.normal - g.normal).norm(), 1e-12);
             EXPECT_LT((gf.contactPoint / fs - g.contactPoint).norm(), 1e-12 * (1 + g.contactPoint.norm()));
@@ -327,8 +340,8 @@ TEST(Ig2_Facet_PolyEllipsoid_ScGeom, ScaleAndRigidMotionInvariant) {
         const Eigen::Quaterniond Q = test::randomRotation(rng);
         const Vector3r T(u(rng), u(rng), u(rng));
         ScGeom gr;
-        Ig2_Facet_PolyEllipsoid_ScGeom::go(Facet{{Q * f.v[0] + T, Q * f.v[1] + T, Q * f.v[2] + T}, f.radius}, T, s,
-                                           Pose{Q * p.centre + T, Q * p.ori, Q * p.centroid + T}, gr);
+        Ig2_Facet_PolyEllipsoid_ScGeom::go(Facet{{Q * f.v[0] + T, Q * f.v[1] + T, Q * f.v[2] + T}, f.radius},
+                                           T, s, Pose{Q * p.centre + T, Q * p.ori, Q * p.centroid + T}, gr);
         EXPECT_NEAR(gr.penetrationDepth, g.penetrationDepth, 1e-13);
         EXPECT_LT((gr.normal - Q * g.normal).norm(), 1e-10);
         EXPECT_LT((gr.contactPoint - (Q * g.contactPoint + T)).norm(), 1e-11);
@@ -375,11 +388,14 @@ TEST(Ig2_Facet_PolyEllipsoid_ScGeom, FlatMeshSlideIsContinuousAndNeverDoubled) {
                               Facet{{Vector3r(1, 0, 0), Vector3r(1, 1, 0), Vector3r(0, 1, 0)}, 0}};
     std::vector<Facet> fan;
     for (int i = 0; i < 6; ++i)
-        fan.push_back(Facet{{Vector3r(0.5, 0.5, 0), Vector3r(0.5, 0.5, 0) + Vector3r(std::cos(i * M_PI / 3), std::sin(i * M_PI / 3), 0),
-                             Vector3r(0.5, 0.5, 0) + Vector3r(std::cos((i + 1) * M_PI / 3), std::sin((i + 1) * M_PI / 3), 0)},
-                            0});
+        fan.push_back(Facet{
+            {Vector3r(0.5, 0.5, 0),
+             Vector3r(0.5, 0.5, 0) + Vector3r(std::cos(i * M_PI / 3), std::sin(i * M_PI / 3), 0),
+             Vector3r(0.5, 0.5, 0) + Vector3r(std::cos((i + 1) * M_PI / 3), std::sin((i + 1) * M_PI / 3), 0)},
+            0});
     std::mt19937_64 rng(44);
-    const PolyEllipsoid shapes[] = {PolyEllipsoid(0.1, 0.07, 0.06, 0.05, 0.05, 0.035), PolyEllipsoid(0.1, 0.1, 0.1, 0.1, 0.1, 0.002),
+    const PolyEllipsoid shapes[] = {PolyEllipsoid(0.1, 0.07, 0.06, 0.05, 0.05, 0.035),
+                                    PolyEllipsoid(0.1, 0.1, 0.1, 0.1, 0.1, 0.002),
                                     PolyEllipsoid(0.15, 0.15, 0.01, 0.01, 0.01, 0.01)};
     int checked = 0;
     for (const auto& s : shapes)
@@ -415,10 +431,11 @@ TEST(Ig2_Facet_PolyEllipsoid_ScGeom, RidgeAndValley) {
     const Real t = 20 * M_PI / 180;
     auto mesh = [&](Real sgn) {
         const Vector3r l(-std::cos(t), 0, -sgn * std::sin(t)), r(std::cos(t), 0, -sgn * std::sin(t));
-        return std::vector<Facet>{Facet{{Vector3r(0, -1, 0), Vector3r(0, 1, 0), l + Vector3r(0, 1, 0)}, 0},
-                                  Facet{{Vector3r(0, -1, 0), l + Vector3r(0, 1, 0), l + Vector3r(0, -1, 0)}, 0},
-                                  Facet{{Vector3r(0, -1, 0), r + Vector3r(0, -1, 0), r + Vector3r(0, 1, 0)}, 0},
-                                  Facet{{Vector3r(0, -1, 0), r + Vector3r(0, 1, 0), Vector3r(0, 1, 0)}, 0}};
+        return std::vector<Facet>{
+            Facet{{Vector3r(0, -1, 0), Vector3r(0, 1, 0), l + Vector3r(0, 1, 0)}, 0},
+            Facet{{Vector3r(0, -1, 0), l + Vector3r(0, 1, 0), l + Vector3r(0, -1, 0)}, 0},
+            Facet{{Vector3r(0, -1, 0), r + Vector3r(0, -1, 0), r + Vector3r(0, 1, 0)}, 0},
+            Facet{{Vector3r(0, -1, 0), r + Vector3r(0, 1, 0), Vector3r(0, 1, 0)}, 0}};
     };
     const std::vector<Facet> ridge = mesh(1), valley = mesh(-1);
     const PolyEllipsoid s(0.1, 0.07, 0.06, 0.05, 0.05, 0.035);
@@ -442,7 +459,9 @@ TEST(Ig2_Facet_PolyEllipsoid_ScGeom, RidgeAndValley) {
             EXPECT_LT(std::max(r.depth, prev.depth), 2e-4) << i;
         }
         touching += r.count;
-        if (prev.count == 1 && r.count == 1) maxJump = std::max(maxJump, std::abs(r.depth - prev.depth) + (r.normal / r.depth - prev.normal / prev.depth).norm());
+        if (prev.count == 1 && r.count == 1)
+            maxJump = std::max(maxJump, std::abs(r.depth - prev.depth) +
+                                            (r.normal / r.depth - prev.normal / prev.depth).norm());
         prev = r;
     }
     // Smooth motion of step 1e-4: over the ridge the normal turns by 2t within about the particle's
@@ -467,7 +486,8 @@ TEST(Ig2_Facet_PolyEllipsoid_ScGeom, EdgeContactFindsVertexConesEmptyQuickly) {
         const Pose p0 = pose(Vector3r::Zero(), test::randomRotation(rng));
         // over the edge v0-v1 (y = 0), outside the triangle, 0.05 deep below the swept surface
         Pose p = p0;
-        p.centre = Vector3r(2, -0.5 * s.minSemiAxis(), 0.1 - 0.05 + s.supportFunction(p.ori.conjugate() * Vector3r(0, 0, -1)));
+        p.centre = Vector3r(2, -0.5 * s.minSemiAxis(),
+                            0.1 - 0.05 + s.supportFunction(p.ori.conjugate() * Vector3r(0, 0, -1)));
         p.centroid = p.centre;
         ScGeom g;
         FacetFeature feat;
@@ -475,8 +495,9 @@ TEST(Ig2_Facet_PolyEllipsoid_ScGeom, EdgeContactFindsVertexConesEmptyQuickly) {
         EXPECT_TRUE(g.converged);
         const auto dirs = fibonacciSphere(4000);
         Real gMin = INFINITY;
-        for (const Vector3r& n : dirs) gMin = std::min(gMin, overlap(f, s, p, n));
-        EXPECT_LE(g.penetrationDepth, gMin + 1e-12) << k;  // a global minimum: no sampled normal below it
+        for (const Vector3r& n : dirs)
+            gMin = std::min(gMin, overlap(f, s, p, n));
+        EXPECT_LE(g.penetrationDepth, gMin + 1e-12) << k; // a global minimum: no sampled normal below it
         worst = std::max(worst, g.iterations);
     }
     EXPECT_LE(worst, 40);
@@ -495,13 +516,15 @@ TEST(Ig2_Facet_PolyEllipsoid_ScGeom, AVertexNextToTheBestEdgeIsRuledOutByItsGrad
     for (int k = 0; k < 200; ++k) {
         const PolyEllipsoid s = test::randomShape(rng, 0.5, 1.0);
         Pose p = pose(Vector3r::Zero(), test::randomRotation(rng));
-        p.centre = Vector3r(2, -0.5 * s.minSemiAxis(), 0.1 - 0.05 + s.supportFunction(p.ori.conjugate() * Vector3r(0, 0, -1)));
+        p.centre = Vector3r(2, -0.5 * s.minSemiAxis(),
+                            0.1 - 0.05 + s.supportFunction(p.ori.conjugate() * Vector3r(0, 0, -1)));
         p.centroid = p.centre;
         ScGeom g;
         FacetFeature feat;
         if (!Ig2_Facet_PolyEllipsoid_ScGeom::go(f, Vector3r::Zero(), s, p, g, &feat)) continue;
         Real gMin = INFINITY;
-        for (const Vector3r& n : dirs) gMin = std::min(gMin, overlap(f, s, p, n));
+        for (const Vector3r& n : dirs)
+            gMin = std::min(gMin, overlap(f, s, p, n));
         EXPECT_LE(g.penetrationDepth, gMin + 1e-12) << k;
         if (feat.type != FacetFeature::Edge || feat.index != 0 || !(g.penetrationDepth < f.radius)) continue;
         ++edgeContacts;

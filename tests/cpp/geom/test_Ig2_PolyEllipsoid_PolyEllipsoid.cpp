@@ -50,7 +50,8 @@ TEST(Ig2PePe, NearSpheresReduceToSphereFormula) {
     for (int i = 0; i < 2000; ++i) {
         const Real r1 = scenario::logUniform(rng, 0.1, 2), r2 = scenario::logUniform(rng, 0.1, 2);
         // Ellipsoid path (isSymmetric, not a sphere) with a difference of one ulp-ish on one axis.
-        const PolyEllipsoid s1(r1, r1, r1, r1, r1, r1), s2(r2, r2, r2, r2, std::nextafter(r2, 10.0), std::nextafter(r2, 10.0));
+        const PolyEllipsoid s1(r1, r1, r1, r1, r1, r1),
+            s2(r2, r2, r2, r2, std::nextafter(r2, 10.0), std::nextafter(r2, 10.0));
         const Vector3r c1 = scenario::randomUnit(rng), n = scenario::randomUnit(rng);
         const Vector3r c2 = c1 + (r1 + r2) * scenario::uniform(rng, 0.5, 0.999) * n;
         const Pose p1{c1, scenario::randomRotation(rng), c1}, p2{c2, scenario::randomRotation(rng), c2};
@@ -86,9 +87,9 @@ void checkAgainstReference(ShapeClass cls, int count, uint64_t seed) {
             ASSERT_TRUE(g.converged) << scenario::name(cls) << " #" << i << (w ? " warm" : " cold");
             ASSERT_TRUE(touch) << scenario::name(cls) << " #" << i;
             const Real depthErr = std::abs(g.penetrationDepth - static_cast<Real>(ref.best.g)) / c.scale;
-            EXPECT_LE(depthErr, 1e-10) << scenario::name(cls) << " #" << i << (w ? " warm" : " cold")
-                                       << " depth " << g.penetrationDepth << " ref " << (double)ref.best.g
-                                       << " delta " << c.delta;
+            EXPECT_LE(depthErr, 1e-10)
+                << scenario::name(cls) << " #" << i << (w ? " warm" : " cold") << " depth "
+                << g.penetrationDepth << " ref " << (double)ref.best.g << " delta " << c.delta;
             st.maxDepthErr = std::max(st.maxDepthErr, depthErr);
             // The normal is defined only where the minimum is unique: skip pairs whose second-best
             // minimum is as deep within 1e-8 of the scale (near-symmetric configurations).
@@ -109,13 +110,27 @@ void checkAgainstReference(ShapeClass cls, int count, uint64_t seed) {
                 scenario::name(cls), st.pairs, st.ambiguous, st.maxDepthErr, st.maxNormalErr);
 }
 
-TEST(Ig2PePe, AgainstReferenceEllipsoid) { checkAgainstReference(ShapeClass::Ellipsoid, 120, 101); }
-TEST(Ig2PePe, AgainstReferencePolyEllipsoid) { checkAgainstReference(ShapeClass::PolyEllipsoid, 200, 102); }
-TEST(Ig2PePe, AgainstReferenceNeedle) { checkAgainstReference(ShapeClass::Needle, 150, 103); }
-TEST(Ig2PePe, AgainstReferenceDisc) { checkAgainstReference(ShapeClass::Disc, 150, 104); }
-TEST(Ig2PePe, AgainstReferenceHalfDome) { checkAgainstReference(ShapeClass::HalfDome, 150, 105); }
-TEST(Ig2PePe, AgainstReferenceFlatFaces) { checkAgainstReference(ShapeClass::FlatFaces, 150, 106); }
-TEST(Ig2PePe, AgainstReferenceMixed) { checkAgainstReference(ShapeClass::Mixed, 200, 107); }
+TEST(Ig2PePe, AgainstReferenceEllipsoid) {
+    checkAgainstReference(ShapeClass::Ellipsoid, 120, 101);
+}
+TEST(Ig2PePe, AgainstReferencePolyEllipsoid) {
+    checkAgainstReference(ShapeClass::PolyEllipsoid, 200, 102);
+}
+TEST(Ig2PePe, AgainstReferenceNeedle) {
+    checkAgainstReference(ShapeClass::Needle, 150, 103);
+}
+TEST(Ig2PePe, AgainstReferenceDisc) {
+    checkAgainstReference(ShapeClass::Disc, 150, 104);
+}
+TEST(Ig2PePe, AgainstReferenceHalfDome) {
+    checkAgainstReference(ShapeClass::HalfDome, 150, 105);
+}
+TEST(Ig2PePe, AgainstReferenceFlatFaces) {
+    checkAgainstReference(ShapeClass::FlatFaces, 150, 106);
+}
+TEST(Ig2PePe, AgainstReferenceMixed) {
+    checkAgainstReference(ShapeClass::Mixed, 200, 107);
+}
 
 } // namespace
 } // namespace pe

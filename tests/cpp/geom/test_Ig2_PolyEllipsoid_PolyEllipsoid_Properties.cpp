@@ -53,17 +53,21 @@ TEST(Ig2PePeProperties, SwapFlipsNormalKeepsDepthAndPoint) {
         ScGeom a, b;
         ASSERT_TRUE(solve(c, nullptr, a));
         ASSERT_TRUE(Ig2::go(c.s2, c.p2, c.s1, c.p1, nullptr, {}, b));
-        EXPECT_NEAR(a.penetrationDepth, b.penetrationDepth, 1e-12 * c.scale) << scenario::name(cls) << " #" << i;
+        EXPECT_NEAR(a.penetrationDepth, b.penetrationDepth, 1e-12 * c.scale)
+            << scenario::name(cls) << " #" << i;
         EXPECT_LE((a.normal + b.normal).norm(), 1e-8) << scenario::name(cls) << " #" << i;
-        EXPECT_LE((a.contactPoint - b.contactPoint).norm(), 1e-8 * c.scale) << scenario::name(cls) << " #" << i;
+        EXPECT_LE((a.contactPoint - b.contactPoint).norm(), 1e-8 * c.scale)
+            << scenario::name(cls) << " #" << i;
         EXPECT_LE((a.branch1 - b.branch2).norm(), 1e-8 * c.scale);
     }
 }
 
 Config scaled(const Config& c, Real k) {
     std::array<Real, 6> a1 = c.s1.semiAxes(), a2 = c.s2.semiAxes();
-    for (auto& x : a1) x *= k;
-    for (auto& x : a2) x *= k;
+    for (auto& x : a1)
+        x *= k;
+    for (auto& x : a2)
+        x *= k;
     Config r{PolyEllipsoid(a1), PolyEllipsoid(a2), c.p1, c.p2, c.normal, c.delta * k, c.scale * k};
     for (Pose* p : {&r.p1, &r.p2}) {
         p->centre *= k;
@@ -84,7 +88,8 @@ TEST(Ig2PePeProperties, ScalingScalesDepthAndPoint) {
             ScGeom b;
             ASSERT_TRUE(solve(ck, nullptr, b)) << k;
             // Relative to the particle size: the depth itself can be 1e-9 of it.
-            EXPECT_NEAR(b.penetrationDepth / k, a.penetrationDepth, 1e-12 * c.scale) << scenario::name(cls) << " #" << i;
+            EXPECT_NEAR(b.penetrationDepth / k, a.penetrationDepth, 1e-12 * c.scale)
+                << scenario::name(cls) << " #" << i;
             EXPECT_LE((b.contactPoint / k - a.contactPoint).norm(), 1e-12 * (a.contactPoint.norm() + c.scale))
                 << scenario::name(cls) << " #" << i;
             EXPECT_LE((b.normal - a.normal).norm(), 1e-10);
@@ -98,7 +103,8 @@ TEST(Ig2PePeProperties, RigidMotionMovesTheResult) {
         const ShapeClass cls = static_cast<ShapeClass>(i % scenario::numShapeClasses);
         const Config c = scenario::make(cls, scenario::logUniform(rng, 1e-9, 0.5), rng);
         const Eigen::Quaterniond Q = scenario::randomRotation(rng);
-        const Vector3r t(scenario::uniform(rng, -10, 10), scenario::uniform(rng, -10, 10), scenario::uniform(rng, -10, 10));
+        const Vector3r t(scenario::uniform(rng, -10, 10), scenario::uniform(rng, -10, 10),
+                         scenario::uniform(rng, -10, 10));
         Config m = c;
         for (Pose* p : {&m.p1, &m.p2}) {
             p->centre = Q * p->centre + t;
@@ -108,7 +114,8 @@ TEST(Ig2PePeProperties, RigidMotionMovesTheResult) {
         ScGeom a, b;
         ASSERT_TRUE(solve(c, nullptr, a));
         ASSERT_TRUE(solve(m, nullptr, b));
-        EXPECT_NEAR(a.penetrationDepth, b.penetrationDepth, 1e-12 * c.scale) << scenario::name(cls) << " #" << i;
+        EXPECT_NEAR(a.penetrationDepth, b.penetrationDepth, 1e-12 * c.scale)
+            << scenario::name(cls) << " #" << i;
         EXPECT_LE((Q * a.normal - b.normal).norm(), 1e-10) << scenario::name(cls) << " #" << i;
         EXPECT_LE((Q * a.contactPoint + t - b.contactPoint).norm(), 1e-11 * (1 + t.norm()))
             << scenario::name(cls) << " #" << i;
@@ -146,14 +153,15 @@ TEST(Ig2PePeProperties, StressTwoHundredThousand) {
         for (const Vector3r* w : {static_cast<const Vector3r*>(nullptr), &warm}) {
             ScGeom g;
             const bool touch = solve(c, w, g);
-            const bool ok = g.converged && std::isfinite(g.penetrationDepth) && g.normal.allFinite() &&
-                            touch == (c.delta > 0) &&
-                            (!touch || (g.penetrationDepth <= c.delta + 1e-10 * c.scale && g.contactPoint.allFinite())) &&
-                            (touch || g.penetrationDepth <= 0);
+            const bool ok =
+                g.converged && std::isfinite(g.penetrationDepth) && g.normal.allFinite() &&
+                touch == (c.delta > 0) &&
+                (!touch || (g.penetrationDepth <= c.delta + 1e-10 * c.scale && g.contactPoint.allFinite())) &&
+                (touch || g.penetrationDepth <= 0);
             if (!ok && ++failures <= 10)
-                ADD_FAILURE() << scenario::name(cls) << " #" << i << (w ? " warm" : " cold") << " delta/scale "
-                              << c.delta / c.scale << " depth/scale " << g.penetrationDepth / c.scale
-                              << " converged " << g.converged;
+                ADD_FAILURE() << scenario::name(cls) << " #" << i << (w ? " warm" : " cold")
+                              << " delta/scale " << c.delta / c.scale << " depth/scale "
+                              << g.penetrationDepth / c.scale << " converged " << g.converged;
         }
     }
     EXPECT_EQ(failures, 0);
@@ -174,7 +182,8 @@ TEST(Ig2PePeProperties, OneShallowColdRunFindsTheDeepestMinimum) {
         ASSERT_TRUE(solve(c, nullptr, one)) << scenario::name(cls) << " #" << i;
         ASSERT_TRUE(solve(c, nullptr, all, many)) << scenario::name(cls) << " #" << i;
         shallow += one.penetrationDepth <= Ig2Params{}.deepOverlap * c.scale;
-        EXPECT_NEAR(one.penetrationDepth, all.penetrationDepth, 1e-12 * c.scale) << scenario::name(cls) << " #" << i;
+        EXPECT_NEAR(one.penetrationDepth, all.penetrationDepth, 1e-12 * c.scale)
+            << scenario::name(cls) << " #" << i;
     }
     EXPECT_GT(shallow, 10000);
 }

@@ -78,7 +78,8 @@ TEST(Ig2_Sphere_PolyEllipsoid_ScGeom, RandomContactsAreGlobalMinimaAndConverge) 
         const bool touch = Ig2_Sphere_PolyEllipsoid_ScGeom::go(sp, s, p, g);
         contacts += touch;
         Real sampled = INFINITY;
-        for (const auto& n : dirs) sampled = std::min(sampled, overlap(sp, s, p, n));
+        for (const auto& n : dirs)
+            sampled = std::min(sampled, overlap(sp, s, p, n));
         if (g.iterations == 0) {
             // Early exit: bounding spheres apart.
             EXPECT_FALSE(touch);
@@ -134,8 +135,9 @@ TEST(Ig2_Sphere_PolyEllipsoid_ScGeom, ScaleRotationAndWarmStartInvariant) {
         EXPECT_LT((gr.normal - Q * g.normal).norm(), 1e-11);
         EXPECT_LT((gr.contactPoint - (Q * g.contactPoint + T)).norm(), 1e-12);
         // A warm start, even a poor one, gives the same contact.
-        for (const Vector3r& w : {g.normal, Vector3r((g.normal + 0.3 * Vector3r(u(rng), u(rng), u(rng))).normalized()),
-                                  Vector3r(-g.normal)}) {
+        for (const Vector3r& w :
+             {g.normal, Vector3r((g.normal + 0.3 * Vector3r(u(rng), u(rng), u(rng))).normalized()),
+              Vector3r(-g.normal)}) {
             ScGeom gw;
             Ig2_Sphere_PolyEllipsoid_ScGeom::go(sp, s, p, gw, &w);
             EXPECT_NEAR(gw.penetrationDepth, g.penetrationDepth, 1e-14);
@@ -149,7 +151,8 @@ TEST(Ig2_Sphere_PolyEllipsoid_ScGeom, ScaleRotationAndWarmStartInvariant) {
 
 TEST(Ig2_Sphere_PolyEllipsoid_ScGeom, ExtremeShapesAndDeepCentres) {
     const PolyEllipsoid shapes[] = {PolyEllipsoid(1, 1, 1, 1, 1, 0.02), PolyEllipsoid(1, 1, 1, 1, 0.02, 0.02),
-                                    PolyEllipsoid(2, 2, 0.05, 0.05, 0.05, 0.05), PolyEllipsoid(1, 0.1, 0.6, 0.05, 0.4, 0.3)};
+                                    PolyEllipsoid(2, 2, 0.05, 0.05, 0.05, 0.05),
+                                    PolyEllipsoid(1, 0.1, 0.6, 0.05, 0.4, 0.3)};
     const auto dirs = fibonacciSphere(20000);
     std::mt19937_64 rng(24);
     std::uniform_real_distribution<double> u(-1, 1);
@@ -158,13 +161,15 @@ TEST(Ig2_Sphere_PolyEllipsoid_ScGeom, ExtremeShapesAndDeepCentres) {
         for (int k = 0; k < 40; ++k) {
             const Pose p = pose(Vector3r(u(rng), u(rng), u(rng)), test::randomRotation(rng));
             // Centres anywhere in the box around the particle, including deep inside it.
-            const Vector3r x(s.semiAxes()[0] * 1.3 * u(rng), s.semiAxes()[2] * 1.3 * u(rng), s.semiAxes()[4] * 1.3 * u(rng));
+            const Vector3r x(s.semiAxes()[0] * 1.3 * u(rng), s.semiAxes()[2] * 1.3 * u(rng),
+                             s.semiAxes()[4] * 1.3 * u(rng));
             const Sphere sp{p.centre + p.ori * x, 0.05};
             ScGeom g;
             Ig2_Sphere_PolyEllipsoid_ScGeom::go(sp, s, p, g);
             if (!std::isfinite(g.penetrationDepth) || !g.converged) ++failures;
             Real sampled = INFINITY;
-            for (const auto& n : dirs) sampled = std::min(sampled, overlap(sp, s, p, n));
+            for (const auto& n : dirs)
+                sampled = std::min(sampled, overlap(sp, s, p, n));
             if (g.iterations == 0) {
                 EXPECT_LT(sampled, 0);
                 EXPECT_LT(g.penetrationDepth, 0);

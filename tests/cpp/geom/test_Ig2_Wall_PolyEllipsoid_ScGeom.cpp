@@ -59,7 +59,8 @@ TEST(Ig2_Wall_PolyEllipsoid_ScGeom, EllipsoidClosedForm) {
         const Vector3r D(0.1 + std::abs(u(rng)), 0.1 + std::abs(u(rng)), 0.1 + std::abs(u(rng)));
         const PolyEllipsoid e(D[0], D[0], D[1], D[1], D[2], D[2]);
         const Eigen::Quaterniond q = test::randomRotation(rng);
-        const Matrix3r A = q.toRotationMatrix() * D.cwiseProduct(D).asDiagonal() * q.toRotationMatrix().transpose();
+        const Matrix3r A =
+            q.toRotationMatrix() * D.cwiseProduct(D).asDiagonal() * q.toRotationMatrix().transpose();
         const Vector3r c(u(rng), u(rng), u(rng));
         const Wall w{k % 3, 0.3 * u(rng), 1};
         ScGeom g;
@@ -88,8 +89,8 @@ TEST(Ig2_Wall_PolyEllipsoid_ScGeom, DepthIsTheSeparatingTranslation) {
         for (Real sgn : {1.0, -1.0}) {
             const Vector3r c2 = c + (g.penetrationDepth + sgn * eps) * g.normal;
             ScGeom g2;
-            Ig2_Wall_PolyEllipsoid_ScGeom::go(Wall{w.axis, w.position, w.sense == 0 ? int(g.normal[w.axis]) : w.sense},
-                                              s, pose(c2, q), g2);
+            Ig2_Wall_PolyEllipsoid_ScGeom::go(
+                Wall{w.axis, w.position, w.sense == 0 ? int(g.normal[w.axis]) : w.sense}, s, pose(c2, q), g2);
             EXPECT_NEAR(g2.penetrationDepth, -sgn * eps, 1e-13);
         }
         // The deepest point is on the surface, and the surface's normal there is -normal.
@@ -103,14 +104,17 @@ TEST(Ig2_Wall_PolyEllipsoid_ScGeom, DepthIsTheSeparatingTranslation) {
 TEST(Ig2_Wall_PolyEllipsoid_ScGeom, SenseZeroTakesTheShallowerSide) {
     const PolyEllipsoid s(1.0, 0.7, 0.6, 0.5, 0.5, 0.35);
     ScGeom g;
-    Ig2_Wall_PolyEllipsoid_ScGeom::go(Wall{2, 0, 0}, s, pose(Vector3r(0, 0, 0.3), Eigen::Quaterniond::Identity()), g);
+    Ig2_Wall_PolyEllipsoid_ScGeom::go(Wall{2, 0, 0}, s,
+                                      pose(Vector3r(0, 0, 0.3), Eigen::Quaterniond::Identity()), g);
     EXPECT_EQ(g.normal, Vector3r(0, 0, 1));
     EXPECT_NEAR(g.penetrationDepth, 0.35 - 0.3, 1e-15);
-    Ig2_Wall_PolyEllipsoid_ScGeom::go(Wall{2, 0, 0}, s, pose(Vector3r(0, 0, -0.3), Eigen::Quaterniond::Identity()), g);
+    Ig2_Wall_PolyEllipsoid_ScGeom::go(Wall{2, 0, 0}, s,
+                                      pose(Vector3r(0, 0, -0.3), Eigen::Quaterniond::Identity()), g);
     EXPECT_EQ(g.normal, Vector3r(0, 0, -1));
     EXPECT_NEAR(g.penetrationDepth, 0.5 - 0.3, 1e-15);
     // One-sided walls: the depth keeps growing past the plane.
-    Ig2_Wall_PolyEllipsoid_ScGeom::go(Wall{2, 0, 1}, s, pose(Vector3r(0, 0, -0.3), Eigen::Quaterniond::Identity()), g);
+    Ig2_Wall_PolyEllipsoid_ScGeom::go(Wall{2, 0, 1}, s,
+                                      pose(Vector3r(0, 0, -0.3), Eigen::Quaterniond::Identity()), g);
     EXPECT_EQ(g.normal, Vector3r(0, 0, 1));
     EXPECT_NEAR(g.penetrationDepth, 0.35 + 0.3, 1e-15);
 }
@@ -130,7 +134,8 @@ TEST(Ig2_Wall_PolyEllipsoid_ScGeom, ScaleAndTranslationInvariant) {
             const PolyEllipsoid sf(f * a[0], f * a[1], f * a[2], f * a[3], f * a[4], f * a[5]);
             ScGeom gf;
             Ig2_Wall_PolyEllipsoid_ScGeom::go(Wall{w.axis, f * w.position, w.sense}, sf, pose(f * c, q), gf);
-            EXPECT_NEAR(gf.penetrationDepth / f, g.penetrationDepth, 1e-12 * (1 + std::abs(g.penetrationDepth)));
+            EXPECT_NEAR(gf.penetrationDepth / f, g.penetrationDepth,
+                        1e-12 * (1 + std::abs(g.penetrationDepth)));
             EXPECT_LT((gf.contactPoint / f - g.contactPoint).norm(), 1e-12 * (1 + g.contactPoint.norm()));
         }
         // A translation in the wall's plane moves the contact point with it.

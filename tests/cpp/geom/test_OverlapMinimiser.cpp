@@ -24,9 +24,13 @@ struct Solved {
 };
 
 // One model and one evaluation: the least a warm start takes (its own evaluation, no step evaluated).
-bool inOne(const OverlapMinimiserResult& r) { return r.iterations == 1 && r.evaluations == 1; }
+bool inOne(const OverlapMinimiserResult& r) {
+    return r.iterations == 1 && r.evaluations == 1;
+}
 // Two models and two evaluations: one Newton step evaluated.
-bool inTwo(const OverlapMinimiserResult& r) { return r.iterations == 2 && r.evaluations == 2; }
+bool inTwo(const OverlapMinimiserResult& r) {
+    return r.iterations == 2 && r.evaluations == 2;
+}
 
 Solved warmSolve(ShapeClass cls, Real angle, std::mt19937_64& rng) {
     const Config c = scenario::make(cls, scenario::logUniform(rng, 1e-9, 1e-2), rng);
@@ -42,9 +46,13 @@ Solved warmSolve(ShapeClass cls, Real angle, std::mt19937_64& rng) {
 // 1e-5 rad off, the step ended to third order (finishCubically); two of each when 1e-3 rad off, one
 // Newton step evaluated and the last one on the model.
 TEST(OverlapMinimiser, WarmStartCostsOneModelNearAndTwoFar) {
-    struct Want { ShapeClass cls; double near, far; }; // least shares in one and in two
-    for (const Want& w : {Want{ShapeClass::Ellipsoid, 0.97, 0.97}, Want{ShapeClass::PolyEllipsoid, 0.97, 0.97},
-                          Want{ShapeClass::Needle, 0.75, 0.95}}) {
+    struct Want {
+        ShapeClass cls;
+        double near, far;
+    }; // least shares in one and in two
+    for (const Want& w :
+         {Want{ShapeClass::Ellipsoid, 0.97, 0.97}, Want{ShapeClass::PolyEllipsoid, 0.97, 0.97},
+          Want{ShapeClass::Needle, 0.75, 0.95}}) {
         std::mt19937_64 rng(71 + static_cast<int>(w.cls));
         int one = 0, two = 0;
         const int n = 400;
@@ -58,8 +66,9 @@ TEST(OverlapMinimiser, WarmStartCostsOneModelNearAndTwoFar) {
             EXPECT_LE(f.r.iterations, 3) << scenario::name(w.cls) << " #" << i;
             two += inTwo(f.r);
         }
-        std::printf("  %-14s warm 1e-5 rad: %d of %d in one model and one evaluation; 1e-3 rad: %d in two of each\n",
-                    scenario::name(w.cls), one, n, two);
+        std::printf(
+            "  %-14s warm 1e-5 rad: %d of %d in one model and one evaluation; 1e-3 rad: %d in two of each\n",
+            scenario::name(w.cls), one, n, two);
         EXPECT_GE(one, w.near * n) << scenario::name(w.cls);
         EXPECT_GE(two, w.far * n) << scenario::name(w.cls);
     }
@@ -86,7 +95,8 @@ TEST(OverlapMinimiser, AThirdOrderLastStepMatchesAConvergedSolve) {
         ASSERT_EQ(r.status, OverlapStatus::Overlap) << scenario::name(cls) << " #" << i;
         if (!inOne(r)) continue;
         ++one;
-        const OverlapMinimiserResult ref = minimiseOverlap(pb, r.n, OverlapMinimiserParams{1e-4 * tol, 50, true});
+        const OverlapMinimiserResult ref =
+            minimiseOverlap(pb, r.n, OverlapMinimiserParams{1e-4 * tol, 50, true});
         OverlapPoint pt;
         evaluateOverlap(pb, r.n, pt);
         EXPECT_LE((r.n - ref.n).norm(), 100 * tol / lanes::sum(pt.h)) << scenario::name(cls) << " #" << i;
@@ -96,7 +106,8 @@ TEST(OverlapMinimiser, AThirdOrderLastStepMatchesAConvergedSolve) {
         EXPECT_LE((e1 - r.s1).norm(), 1e-10 * c.scale) << scenario::name(cls) << " #" << i;
         EXPECT_LE((e2 - r.s2).norm(), 1e-10 * c.scale) << scenario::name(cls) << " #" << i;
     }
-    std::printf("  warm 1e-6..3e-5 rad, every class: %d of %d ended in one model and one evaluation\n", one, n);
+    std::printf("  warm 1e-6..3e-5 rad, every class: %d of %d ended in one model and one evaluation\n", one,
+                n);
     EXPECT_GE(one, 0.5 * n);
 }
 
@@ -115,7 +126,8 @@ TEST(OverlapMinimiser, LastStepOnTheModelMatchesAnEvaluation) {
         supportPoints(pt, e1, e2);
         EXPECT_LE((e1 - s.r.s1).norm(), 1e-10 * s.scale) << scenario::name(cls) << " #" << i;
         EXPECT_LE((e2 - s.r.s2).norm(), 1e-10 * s.scale) << scenario::name(cls) << " #" << i;
-        EXPECT_LE((s.r.turned - turnedSum(s.pb, s.r.s1, s.r.s2)).norm(), 1e-13 * (s.r.s1.norm() + s.r.s2.norm()))
+        EXPECT_LE((s.r.turned - turnedSum(s.pb, s.r.s1, s.r.s2)).norm(),
+                  1e-13 * (s.r.s1.norm() + s.r.s2.norm()))
             << scenario::name(cls) << " #" << i;
     }
 }
@@ -159,7 +171,8 @@ TEST(OverlapMinimiser, AnEllipsoidsPrincipalPlanesDoNotStopTheLastStepOnTheModel
         one += inOne(solveConstructed(c, scenario::perturb(c.normal, 1e-5, rng), i));
     }
     std::printf("  ellipsoids, normal in a principal plane, warm 1e-5 rad: %d of %d in one model and one "
-                "evaluation\n", one, n);
+                "evaluation\n",
+                one, n);
     EXPECT_GE(one, 0.97 * n);
 }
 
@@ -176,10 +189,10 @@ TEST(OverlapMinimiser, AMinimumOnAFlatPolesPrincipalPlanesEndsOnTheModel) {
         const Eigen::Quaterniond q1 = scenario::randomRotation(rng);
         const Vector3r normal = -(q1 * Vector3r::UnitZ());
         // Body 2's -z along -normal: its flat pole faces body 1's.
-        const Eigen::Quaterniond q2 =
-            (Eigen::Quaterniond::FromTwoVectors(Vector3r::UnitZ(), normal) *
-             Eigen::Quaterniond(Eigen::AngleAxisd(scenario::uniform(rng, 0, 6.283185307179586), Vector3r::UnitZ())))
-                .normalized();
+        const Eigen::Quaterniond q2 = (Eigen::Quaterniond::FromTwoVectors(Vector3r::UnitZ(), normal) *
+                                       Eigen::Quaterniond(Eigen::AngleAxisd(
+                                           scenario::uniform(rng, 0, 6.283185307179586), Vector3r::UnitZ())))
+                                          .normalized();
         const Real scale = std::min(s1.minSemiAxis(), s2.minSemiAxis());
         const Real depth = scenario::logUniform(rng, 1e-9, 1e-2) * scale;
         const Config c = scenario::assemble(s1, s2, Vector3r::Zero(), q1, q2, normal, depth);
@@ -187,8 +200,9 @@ TEST(OverlapMinimiser, AMinimumOnAFlatPolesPrincipalPlanesEndsOnTheModel) {
         EXPECT_NEAR(r.g, depth, 1e-12 * c.scale) << "#" << i;
         two += inTwo(r);
     }
-    std::printf("  half-domes flat pole on flat pole, warm 1e-5 rad: %d of %d in two models and two evaluations\n",
-                two, n);
+    std::printf(
+        "  half-domes flat pole on flat pole, warm 1e-5 rad: %d of %d in two models and two evaluations\n",
+        two, n);
     EXPECT_GE(two, 0.9 * n);
 }
 
@@ -196,15 +210,18 @@ TEST(OverlapMinimiser, AMinimumOnAFlatPolesPrincipalPlanesEndsOnTheModel) {
 // of the tolerance, or, where the Hessian's least eigenvalue lMin is below hSum, the normal's error
 // dD delta / (h lMin) against tol/hSum; a plane whose two semi-axes are equal never counts.
 TEST(OverlapMinimiser, ALandingPastAPlaneCountsByHowFarItsModelIsOff) {
-    const PolyEllipsoid s1(std::array<Real, 6>{1.0, 0.6, 0.8, 0.8, 0.5, 0.01}), s2(std::array<Real, 6>{0.7, 0.7, 0.9, 0.4, 0.3, 0.3});
+    const PolyEllipsoid s1(std::array<Real, 6>{1.0, 0.6, 0.8, 0.8, 0.5, 0.01}),
+        s2(std::array<Real, 6>{0.7, 0.7, 0.9, 0.4, 0.3, 0.3});
     OverlapProblem pb;
     pb.set(s1, s2, Eigen::Quaterniond::Identity(), Eigen::Quaterniond::Identity(), Vector3r(0, 0, -0.3));
     const lanes::D2 h{0.01, 0.3};
     const Real tol = 1e-14, hSum = 0.31;
-    const auto lands = [&](Real x1, Real y2, Real lMin) { // body 1's x and body 2's y components landed on, w = 1
+    const auto lands = [&](Real x1, Real y2,
+                           Real lMin) { // body 1's x and body 2's y components landed on, w = 1
         const lanes::D2 nu[3] = {{x1, 0.1}, {0.1, y2}, {-1, 1}};
         const lanes::D2 from[3] = {{1, 0.1}, {0.1, 1}, {-1, 1}};
-        return detail::landsPastPlane(pb, nu, detail::octantKey(nu), detail::octantKey(from), 1, h, tol, hSum, lMin, 1);
+        return detail::landsPastPlane(pb, nu, detail::octantKey(nu), detail::octantKey(from), 1, h, tol, hSum,
+                                      lMin, 1);
     };
     // body 1, x: dD = 1 - 0.36 = 0.64; lMin = 20 > hSum: the support point's share decides
     const Real allowed = tol * 0.01 / 0.64;
@@ -217,9 +234,10 @@ TEST(OverlapMinimiser, ALandingPastAPlaneCountsByHowFarItsModelIsOff) {
     const Real allowed2 = tol * 0.3 / (0.81 - 0.16);
     EXPECT_FALSE(lands(1, -0.5 * allowed2, 20));
     EXPECT_TRUE(lands(1, -2 * allowed2, 20));
-// body 2, x: a+ = a-, any distance
+    // body 2, x: a+ = a-, any distance
     const lanes::D2 nu[3] = {{1, -0.5}, {0.1, 1}, {-1, 1}}, from[3] = {{1, 0.1}, {0.1, 1}, {-1, 1}};
-    EXPECT_FALSE(detail::landsPastPlane(pb, nu, detail::octantKey(nu), detail::octantKey(from), 1, h, tol, hSum, 20, 1));
+    EXPECT_FALSE(detail::landsPastPlane(pb, nu, detail::octantKey(nu), detail::octantKey(from), 1, h, tol,
+                                        hSum, 20, 1));
 }
 
 } // namespace

@@ -8,13 +8,16 @@
 using namespace pe;
 
 namespace {
-FrictMat mat(Real E, Real nu, Real phi) { return FrictMat{E, nu, phi}; }
+FrictMat mat(Real E, Real nu, Real phi) {
+    return FrictMat{E, nu, phi};
+}
 } // namespace
 
 TEST(Ip2_FrictMat_FrictMat_FrictPhys, HandValues) {
     // E1 R1 = 2e7 * 0.05 = 1e6, E2 R2 = 5e7 * 0.03 = 1.5e6: kn = 2 * 1e6 * 1.5e6 / 2.5e6 = 1.2e6;
     // ks: 3e5 and 3e5 -> 3e5; friction min(0.35, 0.5).
-    const FrictPhys p = Ip2_FrictMat_FrictMat_FrictPhys::go(mat(2e7, 0.3, 0.35), mat(5e7, 0.2, 0.5), 0.05, 0.03);
+    const FrictPhys p =
+        Ip2_FrictMat_FrictMat_FrictPhys::go(mat(2e7, 0.3, 0.35), mat(5e7, 0.2, 0.5), 0.05, 0.03);
     EXPECT_NEAR(p.kn, 1.2e6, 1e-9);
     EXPECT_NEAR(p.ks, 3e5, 1e-9);
     EXPECT_DOUBLE_EQ(p.tangensOfFrictionAngle, std::tan(0.35));
@@ -28,7 +31,8 @@ TEST(Ip2_FrictMat_FrictMat_FrictPhys, HandValues) {
 
 TEST(Ip2_FrictMat_FrictMat_FrictPhys, EqualSpheresGiveHalfOfER) {
     // Two equal springs E R in series: kn = E R, ks = nu E R (YADE's doc: k = E1 D1 E2 D2 / (E1 D1 + E2 D2)).
-    const FrictPhys p = Ip2_FrictMat_FrictMat_FrictPhys::go(mat(1e8, 0.25, 0.4), mat(1e8, 0.25, 0.6), 0.2, 0.2);
+    const FrictPhys p =
+        Ip2_FrictMat_FrictMat_FrictPhys::go(mat(1e8, 0.25, 0.4), mat(1e8, 0.25, 0.6), 0.2, 0.2);
     EXPECT_DOUBLE_EQ(p.kn, 1e8 * 0.2);
     EXPECT_DOUBLE_EQ(p.ks, 0.25 * 1e8 * 0.2);
     EXPECT_DOUBLE_EQ(p.tangensOfFrictionAngle, std::tan(0.4));
@@ -42,7 +46,7 @@ TEST(Ip2_FrictMat_FrictMat_FrictPhys, SymmetricInTheTwoBodies) {
     EXPECT_DOUBLE_EQ(p.ks, q.ks);
     EXPECT_EQ(p.tangensOfFrictionAngle, q.tangensOfFrictionAngle);
     // Harmonic mean lies between the two spring stiffnesses' halves and the smaller one.
-    const Real k1 = 3e7 * 0.013;  // the softer spring; the other is 7e9 * 0.4
+    const Real k1 = 3e7 * 0.013; // the softer spring; the other is 7e9 * 0.4
     EXPECT_GT(p.kn, k1);
     EXPECT_LT(p.kn, 2 * k1);
 }
@@ -53,7 +57,7 @@ TEST(Ip2_FrictMat_FrictMat_FrictPhys, ZeroRadiusBorrowsTheOther) {
     const FrictPhys q = Ip2_FrictMat_FrictMat_FrictPhys::go(mat(2e7, 0.3, 0.3), mat(4e7, 0.3, 0.3), 0.1, 0.1);
     EXPECT_EQ(p.kn, q.kn);
     EXPECT_EQ(p.ks, q.ks);
-    EXPECT_EQ(p.radius1, 0);  // the contact keeps what it was given
+    EXPECT_EQ(p.radius1, 0); // the contact keeps what it was given
 }
 
 TEST(Ip2_FrictMat_FrictMat_FrictPhys, ZeroPoissonGivesZeroShearStiffnessNotNaN) {
@@ -99,7 +103,7 @@ TEST(Ip2_FrictMat_FrictMat_FrictPhys, DampingRatios) {
     const Real m = 2.0 * 3.0 / 5.0;
     EXPECT_DOUBLE_EQ(p.cn, 2 * 0.1 * std::sqrt(p.kn * m));
     EXPECT_DOUBLE_EQ(p.cs, 2 * 0.05 * std::sqrt(p.ks * m));
-    setDampingRatios(p, 0, 3.0, 1, 1);  // fixed body 1: the other mass
+    setDampingRatios(p, 0, 3.0, 1, 1); // fixed body 1: the other mass
     EXPECT_DOUBLE_EQ(p.cn, 2 * std::sqrt(p.kn * 3.0));
     setDampingRatios(p, 2.0, INFINITY, 1, 0);
     EXPECT_DOUBLE_EQ(p.cn, 2 * std::sqrt(p.kn * 2.0));

@@ -3,8 +3,8 @@
 #include "law/SphereContact.hpp"
 
 #include <cmath>
-#include <limits>
 #include <gtest/gtest.h>
+#include <limits>
 #include <stdexcept>
 
 using namespace pe;
@@ -53,7 +53,8 @@ TEST(Law2_ScGeom_MindlinPhys_Mindlin, HertzNormalForceAndTangentStiffnesses) {
     Vector3r x2(0, 0, 0.02 - d);
     for (int i = 0; i < 100; ++i) {
         const ScGeom gi = test::sphereSphereGeom(Vector3r::Zero(), 0.01, x2, 0.01);
-        ASSERT_TRUE(law.go(gi, p, {}, b2, Vector3r::Zero(), 1e-7, false, ContactKinematics::BranchVectors, out));
+        ASSERT_TRUE(
+            law.go(gi, p, {}, b2, Vector3r::Zero(), 1e-7, false, ContactKinematics::BranchVectors, out));
         x2 += 1e-7 * b2.vel;
     }
     const Real u = 100 * 1e-7 * 1e-3;

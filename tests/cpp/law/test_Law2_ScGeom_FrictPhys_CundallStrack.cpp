@@ -20,7 +20,9 @@ FrictPhys makePhys(Real r1, Real r2, Real phi = 0.5, bool swapMaterials = false)
                          : Ip2_FrictMat_FrictMat_FrictPhys::go(a, b, r1, r2);
 }
 
-double rel(const Vector3r& a, const Vector3r& b) { return (a - b).norm() / std::max(b.norm(), 1e-300); }
+double rel(const Vector3r& a, const Vector3r& b) {
+    return (a - b).norm() / std::max(b.norm(), 1e-300);
+}
 
 // A sphere pair driven kinematically: each step the law sees the state, then the bodies move with the
 // given velocities (positions by exact rigid motion where asked).
@@ -63,16 +65,16 @@ TEST(Law2_ScGeom_FrictPhys_CundallStrack, NormalForceIsKnTimesDepthAlongNormal) 
 
 TEST(Law2_ScGeom_FrictPhys_CundallStrack, CoulombLimitCapsShearAndOpposesSliding) {
     Pair p{Vector3r(0, 0, 0), Vector3r(0, 0, 0.199), 0.1, 0.1, {}, {}, makePhys(0.1, 0.1, 0.3)};
-    p.b2.vel = Vector3r(1.0, -0.5, 0);  // slides over body 1
+    p.b2.vel = Vector3r(1.0, -0.5, 0); // slides over body 1
     for (int i = 0; i < 200; ++i) {
         ASSERT_TRUE(p.step(1e-5));
         p.translate(1e-5);
-        p.x2.z() = std::sqrt(std::pow(0.199, 2) - p.x2.head<2>().squaredNorm());  // keep the depth
+        p.x2.z() = std::sqrt(std::pow(0.199, 2) - p.x2.head<2>().squaredNorm()); // keep the depth
     }
     const Real fn = p.phys.normalForce.norm(), fs = p.phys.shearForce.norm();
     EXPECT_NEAR(fs, std::tan(0.3) * fn, 1e-12 * fn);
     const Vector3r t = (p.b2.vel - p.b2.vel.dot(p.geom.normal) * p.geom.normal).normalized();
-    EXPECT_LT(rel(p.phys.shearForce / fs, -t), 1e-6);  // on body 2, against its sliding
+    EXPECT_LT(rel(p.phys.shearForce / fs, -t), 1e-6); // on body 2, against its sliding
     EXPECT_LT(std::abs(p.phys.shearForce.dot(p.geom.normal)), 1e-6 * fs);
 }
 
@@ -82,7 +84,7 @@ TEST(Law2_ScGeom_FrictPhys_CundallStrack, ElasticShearIsKsTimesDisplacementAndRe
         p.kin = kin;
         p.b2.vel = Vector3r(0.3, 0.1, 0);
         const Real dt = 1e-6;
-        const int N = 100;  // displacement 3.2e-5, far below sliding (ks u / (kn depth tan phi) ~ 0.01)
+        const int N = 100; // displacement 3.2e-5, far below sliding (ks u / (kn depth tan phi) ~ 0.01)
         ASSERT_TRUE(p.step(dt));
         const Real ks = p.phys.ks;
         for (int i = 1; i < N; ++i) {
@@ -93,14 +95,14 @@ TEST(Law2_ScGeom_FrictPhys_CundallStrack, ElasticShearIsKsTimesDisplacementAndRe
         // alpha = 2r / (2r - depth) to the touching points).
         const Real alpha = kin == ContactKinematics::SphereRadii ? 0.2 / 0.199 : 1.0;
         const Vector3r u = alpha * N * dt * p.b2.vel;
-        EXPECT_LT(rel(p.phys.shearForce, -ks * u), 2e-4) << (int)kin;  // normal turns by u/d ~ 1.6e-4
+        EXPECT_LT(rel(p.phys.shearForce, -ks * u), 2e-4) << (int)kin; // normal turns by u/d ~ 1.6e-4
         // Closed path: the same displacement back gives no force (elastic, no ratcheting).
         p.b2.vel = -p.b2.vel;
         for (int i = 0; i < N; ++i) {
             p.translate(dt);
             ASSERT_TRUE(p.step(dt));
         }
-        p.translate(dt);  // undo the last step's move, then one last zero-velocity look
+        p.translate(dt); // undo the last step's move, then one last zero-velocity look
         EXPECT_LT(p.phys.shearForce.norm(), 1e-6 * ks * u.norm()) << (int)kin;
     }
 }
@@ -108,8 +110,13 @@ TEST(Law2_ScGeom_FrictPhys_CundallStrack, ElasticShearIsKsTimesDisplacementAndRe
 TEST(Law2_ScGeom_FrictPhys_CundallStrack, RigidRotationOfThePairTurnsTheShearForceWithIt) {
     for (ContactKinematics kin : {ContactKinematics::SphereRadii, ContactKinematics::BranchVectors}) {
         std::mt19937_64 rng(7);
-        Pair p{Vector3r(0.1, -0.2, 0.3), Vector3r(0.1, -0.2, 0.3) + Vector3r(0.02, 0.19, -0.05).normalized() * 0.2485,
-               0.1, 0.15, {}, {}, makePhys(0.1, 0.15)};
+        Pair p{Vector3r(0.1, -0.2, 0.3),
+               Vector3r(0.1, -0.2, 0.3) + Vector3r(0.02, 0.19, -0.05).normalized() * 0.2485,
+               0.1,
+               0.15,
+               {},
+               {},
+               makePhys(0.1, 0.15)};
         p.kin = kin;
         // Build up a shear force: body 2 slides a little, then stops.
         p.b2.vel = Vector3r(0.05, 0, 0.07);
@@ -125,12 +132,12 @@ TEST(Law2_ScGeom_FrictPhys_CundallStrack, RigidRotationOfThePairTurnsTheShearFor
         const Vector3r omega = Vector3r(3.0, -2.0, 5.0);
         const Vector3r c = 0.5 * (p.x1 + p.x2);
         const Real dt = 1e-5;
-        const int N = 10000;  // 0.62 rad in total
+        const int N = 10000; // 0.62 rad in total
         for (int i = 0; i < N; ++i) {
             const Eigen::AngleAxisd R(omega.norm() * dt, omega.normalized());
             p.x1 = c + R * (p.x1 - c);
             p.x2 = c + R * (p.x2 - c);
-            p.b1 = {omega.cross(p.x1 - c), omega};  // rigid velocity field at the positions the law sees
+            p.b1 = {omega.cross(p.x1 - c), omega}; // rigid velocity field at the positions the law sees
             p.b2 = {omega.cross(p.x2 - c), omega};
             ASSERT_TRUE(p.step(dt));
             EXPECT_LT(p.phys.shearInc.norm(), 1e-15) << "a rigid motion makes no shear";
@@ -151,7 +158,8 @@ TEST(Law2_ScGeom_FrictPhys_CundallStrack, TorqueIsBranchCrossForce) {
     for (bool spherical : {true, false}) {
         p.law.sphericalBodies = spherical;
         p.inContact = false;
-        for (int i = 0; i < 30; ++i) ASSERT_TRUE(p.step(1e-5));
+        for (int i = 0; i < 30; ++i)
+            ASSERT_TRUE(p.step(1e-5));
         const Vector3r f1 = -p.out.force2;
         ASSERT_GT(p.phys.shearForce.norm(), 0);
         EXPECT_LT(rel(p.out.torque1, p.geom.branch1.cross(f1)), 1e-12) << spherical;
@@ -169,7 +177,7 @@ TEST(Law2_ScGeom_FrictPhys_CundallStrack, LostContactIsErasedUnlessNeverErase) {
     p.x2.z() = 0.2001;
     ContactForces before = p.out;
     EXPECT_FALSE(p.step(1e-5));
-    EXPECT_EQ(p.out.force2, before.force2);  // untouched
+    EXPECT_EQ(p.out.force2, before.force2); // untouched
     p.law.neverErase = true;
     p.inContact = true;
     EXPECT_TRUE(p.step(1e-5));
@@ -204,11 +212,11 @@ TEST(Law2_ScGeom_FrictPhys_CundallStrack, SphereKinematicsAvoidRatchetingBranchV
         phase(zero, Vector3r(0, -10, 0), 100); // turn back
         p.b2 = {};
         ASSERT_TRUE(p.step(dt));
-        const Real scale = p.phys.ks * 0.1 * 1e-3;  // shear force of the rotation phase
+        const Real scale = p.phys.ks * 0.1 * 1e-3; // shear force of the rotation phase
         if (kin == ContactKinematics::SphereRadii)
             EXPECT_LT(p.phys.shearForce.norm(), 1e-9 * scale);
         else
-            EXPECT_GT(p.phys.shearForce.norm(), 1e-4 * scale);  // ratchets by ~ depth change / r
+            EXPECT_GT(p.phys.shearForce.norm(), 1e-4 * scale); // ratchets by ~ depth change / r
     }
 }
 
@@ -219,13 +227,16 @@ TEST(Law2_ScGeom_FrictPhys_CundallStrack, PeriodicShiftVelocityEntersLikeAVeloci
     const Vector3r s(0.5, -0.7, 0.2);
     for (ContactKinematics kin : {ContactKinematics::SphereRadii, ContactKinematics::BranchVectors}) {
         const BodyVelocity b2s{b2.vel + s, b2.angVel};
-        EXPECT_LT(rel(incidentVelocity(g, 0.1, 0.12, b1, b2, s, kin), incidentVelocity(g, 0.1, 0.12, b1, b2s, zero, kin)),
+        EXPECT_LT(rel(incidentVelocity(g, 0.1, 0.12, b1, b2, s, kin),
+                      incidentVelocity(g, 0.1, 0.12, b1, b2s, zero, kin)),
                   1e-15);
     }
     // YADE's sphere form: alpha (v2 - v1 + shiftVel) - (r2 w2 + r1 w1) x n.
     const Real alpha = 0.22 / (0.22 - g.penetrationDepth);
-    const Vector3r expected = alpha * (b2.vel - b1.vel + s) - (0.12 * b2.angVel + 0.1 * b1.angVel).cross(g.normal);
-    EXPECT_LT(rel(incidentVelocity(g, 0.1, 0.12, b1, b2, s, ContactKinematics::SphereRadii), expected), 1e-15);
+    const Vector3r expected =
+        alpha * (b2.vel - b1.vel + s) - (0.12 * b2.angVel + 0.1 * b1.angVel).cross(g.normal);
+    EXPECT_LT(rel(incidentVelocity(g, 0.1, 0.12, b1, b2, s, ContactKinematics::SphereRadii), expected),
+              1e-15);
 }
 
 TEST(Law2_ScGeom_FrictPhys_CundallStrack, InvariantUnderRotationOfTheSceneAndSwapOfTheBodies) {
@@ -234,10 +245,10 @@ TEST(Law2_ScGeom_FrictPhys_CundallStrack, InvariantUnderRotationOfTheSceneAndSwa
     Pair a{Vector3r(0, 0, 0), Vector3r(0.03, 0.2, 0.05), 0.1, 0.12, {}, {}, makePhys(0.1, 0.12, 0.25)};
     a.b1 = {Vector3r(0.1, 0, 0), Vector3r(0, 20, 5)};
     a.b2 = {Vector3r(-0.2, -0.6, 0.3), Vector3r(-10, 3, 30)};
-    Pair b = a;  // rotated copy
+    Pair b = a; // rotated copy
     b.x1 = Q * a.x1, b.x2 = Q * a.x2;
     b.b1 = {Q * a.b1.vel, Q * a.b1.angVel}, b.b2 = {Q * a.b2.vel, Q * a.b2.angVel};
-    Pair c{a.x2, a.x1, a.r2, a.r1, a.b2, a.b1, makePhys(0.12, 0.1, 0.25, true)};  // swapped copy
+    Pair c{a.x2, a.x1, a.r2, a.r1, a.b2, a.b1, makePhys(0.12, 0.1, 0.25, true)}; // swapped copy
     int slipping = 0;
     for (int i = 0; i < 400; ++i) {
         const bool ia = a.step(1e-5), ib = b.step(1e-5), ic = c.step(1e-5);
@@ -251,10 +262,12 @@ TEST(Law2_ScGeom_FrictPhys_CundallStrack, InvariantUnderRotationOfTheSceneAndSwa
         EXPECT_LT((c.out.force2 + a.out.force2).norm(), 1e-12 * F);
         EXPECT_LT((c.out.torque1 - a.out.torque2).norm(), 1e-12 * F * 0.1);
         EXPECT_LT((c.out.torque2 - a.out.torque1).norm(), 1e-12 * F * 0.1);
-        if (a.phys.shearForce.norm() >= 0.999999 * a.phys.normalForce.norm() * a.phys.tangensOfFrictionAngle) ++slipping;
-        for (Pair* p : {&a, &b, &c}) p->translate(1e-5);
+        if (a.phys.shearForce.norm() >= 0.999999 * a.phys.normalForce.norm() * a.phys.tangensOfFrictionAngle)
+            ++slipping;
+        for (Pair* p : {&a, &b, &c})
+            p->translate(1e-5);
     }
-    EXPECT_GT(slipping, 10);  // the sequence exercised the Coulomb cap too
+    EXPECT_GT(slipping, 10); // the sequence exercised the Coulomb cap too
 }
 
 TEST(Law2_ScGeom_FrictPhys_CundallStrack, ViscousDampingNeverAttractsAndDissipates) {
@@ -286,7 +299,8 @@ TEST(Law2_ScGeom_FrictPhys_CundallStrack, ViscousDampingNeverAttractsAndDissipat
     };
     const Real e0 = restitution(0), e1 = restitution(0.1), e3 = restitution(0.3);
     EXPECT_NEAR(e0, 1.0, 1e-3);
-    const Real f1 = std::exp(-0.1 * M_PI / std::sqrt(1 - 0.01)), f3 = std::exp(-0.3 * M_PI / std::sqrt(1 - 0.09));
+    const Real f1 = std::exp(-0.1 * M_PI / std::sqrt(1 - 0.01)),
+               f3 = std::exp(-0.3 * M_PI / std::sqrt(1 - 0.09));
     EXPECT_GT(e1, f1);
     EXPECT_LT(e1, f1 + 0.05);
     EXPECT_GT(e3, f3);
@@ -296,7 +310,7 @@ TEST(Law2_ScGeom_FrictPhys_CundallStrack, ViscousDampingNeverAttractsAndDissipat
 
 TEST(Law2_ScGeom_FrictPhys_CundallStrack, RollingResistanceElasticThenCapped) {
     const Real dt = 1e-6;
-    for (const Vector3r& w : {Vector3r(3, 0, 0), Vector3r(0, 0, 4)}) {  // pure bending, pure twist
+    for (const Vector3r& w : {Vector3r(3, 0, 0), Vector3r(0, 0, 4)}) { // pure bending, pure twist
         Pair p{Vector3r(0, 0, 0), Vector3r(0, 0, 0.199), 0.1, 0.1, {}, {}, makePhys(0.1, 0.1)};
         RollingResistance roll = rollingResistance(2.0, 1.0, 0.001, 0.1, 0.1);
         EXPECT_DOUBLE_EQ(roll.maxBendPl, 0.001 * 0.1);
@@ -325,7 +339,8 @@ TEST(Law2_ScGeom_FrictPhys_CundallStrack, RollingResistanceElasticThenCapped) {
         if (w.x() != 0) {
             EXPECT_NEAR(roll.momentBend.norm(), cap, 1e-12 * cap);
         }
-        EXPECT_LT((roll.momentTwist + 1.0 * twist * 100010 * dt).norm(), 1e-9 * (1 + roll.momentTwist.norm()));
-        EXPECT_GT(1.0 * 4 * 100010 * dt, cap);  // the twist did pass the bending cap
+        EXPECT_LT((roll.momentTwist + 1.0 * twist * 100010 * dt).norm(),
+                  1e-9 * (1 + roll.momentTwist.norm()));
+        EXPECT_GT(1.0 * 4 * 100010 * dt, cap); // the twist did pass the bending cap
     }
 }

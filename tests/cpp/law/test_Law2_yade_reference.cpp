@@ -22,12 +22,12 @@
 namespace {
 struct YadeStep {
     int iter, real, isNew, lost;
-    double pre[6][3];  // pos1, vel1, angVel1, pos2, vel2, angVel2 as InteractionLoop saw them
+    double pre[6][3]; // pos1, vel1, angVel1, pos2, vel2, angVel2 as InteractionLoop saw them
     double pen;
     double normal[3], contactPoint[3], shearInc[3];
     double refR1, refR2, kn, ks, tanPhi;
     double normalForce[3], shearForce[3];
-    double forces[4][3];  // force1, torque1, force2, torque2
+    double forces[4][3]; // force1, torque1, force2, torque2
 };
 #include "law/data/yade_reference.inc"
 } // namespace
@@ -52,13 +52,13 @@ struct Case {
     bool fixed1;
 };
 
-#define PE_CASE(ns, kind, law)                                                                                \
-    Case {                                                                                                    \
-        #ns, kind, law, ns::steps, sizeof(ns::steps) / sizeof(YadeStep), ns::dt, ns::radius1, ns::radius2,         \
-            FrictMat{ns::young1, ns::poisson1, ns::frictionAngle1},                                           \
-            FrictMat{ns::young2, ns::poisson2, ns::frictionAngle2}, ns::mass1, ns::mass2,                     \
-            Vector3r(ns::inertia1[0], ns::inertia1[1], ns::inertia1[2]),                                      \
-            Vector3r(ns::inertia2[0], ns::inertia2[1], ns::inertia2[2]), ns::fixed1                            \
+#define PE_CASE(ns, kind, law)                                                                               \
+    Case {                                                                                                   \
+#ns, kind, law, ns::steps, sizeof(ns::steps) / sizeof(YadeStep), ns::dt, ns::radius1, ns::radius2,   \
+            FrictMat{ns::young1, ns::poisson1, ns::frictionAngle1 },                                         \
+                     FrictMat{ns::young2, ns::poisson2, ns::frictionAngle2 }, ns::mass1, ns::mass2,          \
+                              Vector3r(ns::inertia1[0], ns::inertia1[1], ns::inertia1[2]),                   \
+                              Vector3r(ns::inertia2[0], ns::inertia2[1], ns::inertia2[2]), ns::fixed1        \
     }
 
 const Case cases[] = {PE_CASE(sphereSphere, Kind::SphereSphere, LawKind::CundallStrack),
@@ -68,13 +68,18 @@ const Case cases[] = {PE_CASE(sphereSphere, Kind::SphereSphere, LawKind::Cundall
                       PE_CASE(mindlinDampedSphereSphere, Kind::SphereSphere, LawKind::MindlinDamped),
                       PE_CASE(mindlinMomentSphereSphere, Kind::SphereSphere, LawKind::MindlinMoment)};
 
-Vector3r v(const double* a) { return Vector3r(a[0], a[1], a[2]); }
+Vector3r v(const double* a) {
+    return Vector3r(a[0], a[1], a[2]);
+}
 
 ReferenceRadii radii(const Case& c) {
     switch (c.kind) {
-    case Kind::SphereSphere: return refRadiiSphereSphere(c.radius1, c.radius2);
-    case Kind::WallSphere: return refRadiiWallSphere(c.radius2);
-    default: return refRadiiFacetSphere(c.radius2);
+    case Kind::SphereSphere:
+        return refRadiiSphereSphere(c.radius1, c.radius2);
+    case Kind::WallSphere:
+        return refRadiiWallSphere(c.radius2);
+    default:
+        return refRadiiFacetSphere(c.radius2);
     }
 }
 
@@ -82,9 +87,15 @@ ReferenceRadii radii(const Case& c) {
 ScGeom geometry(const Case& c, const Vector3r& x1, const Vector3r& x2, bool& creates) {
     ScGeom g;
     switch (c.kind) {
-    case Kind::SphereSphere: g = test::sphereSphereGeom(x1, c.radius1, x2, c.radius2); break;
-    case Kind::WallSphere: g = test::wallSphereGeom(x1, 2, x2, c.radius2); break;
-    default: g = test::facetFaceSphereGeom(x1, x1, Vector3r::UnitZ(), x2, c.radius2); break;
+    case Kind::SphereSphere:
+        g = test::sphereSphereGeom(x1, c.radius1, x2, c.radius2);
+        break;
+    case Kind::WallSphere:
+        g = test::wallSphereGeom(x1, 2, x2, c.radius2);
+        break;
+    default:
+        g = test::facetFaceSphereGeom(x1, x1, Vector3r::UnitZ(), x2, c.radius2);
+        break;
     }
     creates = c.kind == Kind::FacetSphere ? g.penetrationDepth > 0 : g.penetrationDepth >= 0;
     return g;
@@ -104,7 +115,7 @@ struct Contact {
     FrictPhys phys{};
     MindlinPhys mphys{};
     RollingResistance rolling{};
-    int rollingCapped = 0;  // steps with the bending moment at its plastic limit
+    int rollingCapped = 0; // steps with the bending moment at its plastic limit
     bool real = false;
     bool isNew = false, lost = false;
     ScGeom geom{};
@@ -115,8 +126,12 @@ struct Contact {
     Real tanPhi() const {
         return c.law == LawKind::CundallStrack ? phys.tangensOfFrictionAngle : mphys.tangensOfFrictionAngle;
     }
-    const Vector3r& normalForce() const { return c.law == LawKind::CundallStrack ? phys.normalForce : mphys.normalForce; }
-    const Vector3r& shearForce() const { return c.law == LawKind::CundallStrack ? phys.shearForce : mphys.shearForce; }
+    const Vector3r& normalForce() const {
+        return c.law == LawKind::CundallStrack ? phys.normalForce : mphys.normalForce;
+    }
+    const Vector3r& shearForce() const {
+        return c.law == LawKind::CundallStrack ? phys.shearForce : mphys.shearForce;
+    }
     Real radius1() const { return c.law == LawKind::CundallStrack ? phys.radius1 : mphys.radius1; }
     Real radius2() const { return c.law == LawKind::CundallStrack ? phys.radius2 : mphys.radius2; }
 
@@ -137,7 +152,8 @@ struct Contact {
                 // The generator's Ip2_FrictMat_FrictMat_MindlinPhys(betan=0.3, betas=0.2).
                 if (c.law == LawKind::MindlinDamped) setMindlinDamping(mphys, c.mass1, c.mass2, 0.3, 0.2);
                 // Ip2_FrictMat_FrictMat_MindlinPhys(krot=10, ktwist=5, eta=0.1), includeMoment.
-                if (c.law == LawKind::MindlinMoment) rolling = rollingResistance(10, 5, 0.1, r.radius1, r.radius2);
+                if (c.law == LawKind::MindlinMoment)
+                    rolling = rollingResistance(10, 5, 0.1, r.radius1, r.radius2);
             }
             const bool moments = c.law == LawKind::MindlinMoment;
             real = mindlin.go(geom, mphys, b1, b2, Vector3r::Zero(), c.dt, isNew, kinematics(c), out,
@@ -153,7 +169,8 @@ struct Contact {
 
 double maxNorm(const Case& c, int what) {
     double m = 0;
-    for (size_t k = 0; k < c.n; ++k) m = std::max(m, v(c.steps[k].pre[what]).norm());
+    for (size_t k = 0; k < c.n; ++k)
+        m = std::max(m, v(c.steps[k].pre[what]).norm());
     return m;
 }
 
@@ -162,7 +179,8 @@ double maxNorm(const Case& c, int what) {
 TEST(Law2_YadeReference, ReplayMatchesYadeStepByStep) {
     for (const Case& c : cases) {
         double fScale = 0;
-        for (size_t k = 0; k < c.n; ++k) fScale = std::max(fScale, v(c.steps[k].normalForce).norm());
+        for (size_t k = 0; k < c.n; ++k)
+            fScale = std::max(fScale, v(c.steps[k].normalForce).norm());
         ASSERT_GT(fScale, 0) << c.name;
         const double tScale = fScale * std::max(c.radius1, c.radius2);
         Contact ct{c};
@@ -188,8 +206,9 @@ TEST(Law2_YadeReference, ReplayMatchesYadeStepByStep) {
             EXPECT_DOUBLE_EQ(ct.tanPhi(), s.tanPhi) << c.name;
             EXPECT_NEAR(ct.geom.penetrationDepth, s.pen, 1e-15) << c.name << " step " << s.iter;
             EXPECT_LT((ct.geom.normal - v(s.normal)).norm(), 1e-15) << c.name << " step " << s.iter;
-            EXPECT_LT((ct.geom.contactPoint - v(s.contactPoint)).norm(), 1e-15) << c.name << " step " << s.iter;
-            if (c.law == LawKind::CundallStrack)  // YADE's Mindlin law does not use the Ig2's shearInc
+            EXPECT_LT((ct.geom.contactPoint - v(s.contactPoint)).norm(), 1e-15)
+                << c.name << " step " << s.iter;
+            if (c.law == LawKind::CundallStrack) // YADE's Mindlin law does not use the Ig2's shearInc
                 errInc = std::max(errInc, (ct.phys.shearInc - v(s.shearInc)).norm() / (fScale / s.ks));
             errShear = std::max(errShear, (ct.shearForce() - v(s.shearForce)).norm() / fScale);
             errF = std::max({errF, (ct.normalForce() - v(s.normalForce)).norm() / fScale,
@@ -200,9 +219,10 @@ TEST(Law2_YadeReference, ReplayMatchesYadeStepByStep) {
             const double cap = s.tanPhi * v(s.normalForce).norm(), fs = v(s.shearForce).norm();
             (fs >= cap * (1 - 1e-12) ? slipSteps : stickSteps)++;
         }
-        std::cout << c.name << ": " << realSteps << " contact steps (" << slipSteps << " sliding), max error / scale:"
-                  << " force " << errF << " torque " << errT << " shear " << errShear << " shearInc " << errInc
-                  << "\n";
+        std::cout << c.name << ": " << realSteps << " contact steps (" << slipSteps
+                  << " sliding), max error / scale:"
+                  << " force " << errF << " torque " << errT << " shear " << errShear << " shearInc "
+                  << errInc << "\n";
         EXPECT_GT(realSteps, 100) << c.name;
         if (c.law == LawKind::MindlinMoment) {
             EXPECT_GT(ct.rollingCapped, 5) << "the rolling limit was not exercised";
@@ -231,7 +251,8 @@ TEST(Law2_YadeReference, TrajectoryIntegratedHereMatchesYade) {
             const YadeStep& s = c.steps[k];
             errX = std::max({errX, (x1 - v(s.pre[0])).norm() / xs, (x2 - v(s.pre[3])).norm() / xs});
             errV = std::max({errV, (b1.vel - v(s.pre[1])).norm() / vs, (b2.vel - v(s.pre[4])).norm() / vs});
-            errW = std::max({errW, (b1.angVel - v(s.pre[2])).norm() / ws, (b2.angVel - v(s.pre[5])).norm() / ws});
+            errW = std::max(
+                {errW, (b1.angVel - v(s.pre[2])).norm() / ws, (b2.angVel - v(s.pre[5])).norm() / ws});
             ct.step(x1, b1, x2, b2);
             EXPECT_EQ(ct.real, bool(s.real)) << c.name << " step " << s.iter;
             if (ct.lost) lostAt = s.iter;
@@ -246,7 +267,8 @@ TEST(Law2_YadeReference, TrajectoryIntegratedHereMatchesYade) {
             x2 += b2.vel * c.dt;
         }
         std::cout << c.name << ": contact lost at step " << lostAt << "; max error / scale over " << c.n
-                  << " steps: position " << errX << " velocity " << errV << " angular velocity " << errW << "\n";
+                  << " steps: position " << errX << " velocity " << errV << " angular velocity " << errW
+                  << "\n";
         EXPECT_GT(lostAt, 0) << c.name;
         EXPECT_LT(errX, 1e-9) << c.name;
         EXPECT_LT(errV, 1e-9) << c.name;

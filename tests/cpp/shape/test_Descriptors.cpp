@@ -37,7 +37,8 @@ double octantAreaQuadrature(double a, double b, double c, int n) {
             const double t = x[i], p = x[j], sp = std::sin(p), cp = std::cos(p);
             const double st = std::sin(t), ct = std::cos(t);
             A += w[i] * w[j] * sp *
-                 std::sqrt(b * b * c * c * sp * sp * ct * ct + a * a * c * c * sp * sp * st * st + a * a * b * b * cp * cp);
+                 std::sqrt(b * b * c * c * sp * sp * ct * ct + a * a * c * c * sp * sp * st * st +
+                           a * a * b * b * cp * cp);
         }
     return A;
 }
@@ -57,7 +58,8 @@ TEST(Descriptors, SphereAndSpheroidAreas) {
     EXPECT_NEAR(sphericity(PolyEllipsoid(r, r, r, r, r, r)), 1, 1e-14);
     // Oblate spheroid a = b = 1, c = 0.5: 2 pi a^2 (1 + (1 - e^2)/e atanh e).
     const double e = std::sqrt(1 - 0.25);
-    EXPECT_NEAR(surfaceArea(PolyEllipsoid(1, 1, 1, 1, .5, .5)), 2 * M_PI * (1 + (1 - e * e) / e * std::atanh(e)), 1e-13);
+    EXPECT_NEAR(surfaceArea(PolyEllipsoid(1, 1, 1, 1, .5, .5)),
+                2 * M_PI * (1 + (1 - e * e) / e * std::atanh(e)), 1e-13);
     // Prolate a = 2, b = c = 1: 2 pi b^2 (1 + a/(b e) asin e).
     const double ep = std::sqrt(1 - 0.25);
     EXPECT_NEAR(surfaceArea(PolyEllipsoid(2, 2, 1, 1, 1, 1)), 2 * M_PI * (1 + 2 / ep * std::asin(ep)), 1e-13);
@@ -65,8 +67,10 @@ TEST(Descriptors, SphereAndSpheroidAreas) {
 
 TEST(Descriptors, AreaAgreesWithQuadratureTo1e10) {
     std::mt19937_64 rng(3);
-    std::vector<PolyEllipsoid> shapes{PolyEllipsoid(1.0, 0.7, 0.6, 0.5, 0.5, 0.35), PolyEllipsoid(1, 1, .1, .1, .1, .1)};
-    for (int k = 0; k < 5; ++k) shapes.push_back(test::randomShape(rng, 0.1, 1));
+    std::vector<PolyEllipsoid> shapes{PolyEllipsoid(1.0, 0.7, 0.6, 0.5, 0.5, 0.35),
+                                      PolyEllipsoid(1, 1, .1, .1, .1, .1)};
+    for (int k = 0; k < 5; ++k)
+        shapes.push_back(test::randomShape(rng, 0.1, 1));
     for (const auto& s : shapes) {
         const double A = surfaceArea(s), Q = areaQuadrature(s, 200);
         EXPECT_NEAR(A, Q, 1e-10 * A);
@@ -103,7 +107,8 @@ TEST(Tessellation, ClosedOutwardMeshOnTheSurface) {
     const TriangleMesh m = tessellate(s, N);
     EXPECT_EQ(m.vertices.size(), size_t(4 * N * N + 2));
     EXPECT_EQ(m.triangles.size(), size_t(8 * N * N));
-    for (const auto& v : m.vertices) EXPECT_LE(std::abs(s.F(v)), 1e-14);
+    for (const auto& v : m.vertices)
+        EXPECT_LE(std::abs(s.F(v)), 1e-14);
     for (const auto& t : m.triangles) {
         const Vector3r &a = m.vertices[t[0]], &b = m.vertices[t[1]], &c = m.vertices[t[2]];
         EXPECT_GT((b - a).cross(c - a).dot(a + b + c), 0);

@@ -10,7 +10,9 @@ using namespace pe;
 namespace {
 const PolyEllipsoid asym(1.0, 0.7, 0.6, 0.5, 0.5, 0.35);
 
-double rel(const Matrix3r& a, const Matrix3r& b) { return (a - b).norm() / b.norm(); }
+double rel(const Matrix3r& a, const Matrix3r& b) {
+    return (a - b).norm() / b.norm();
+}
 
 // Independent reference 1: the polyhedron of a fine mesh, split into tetrahedra from the origin
 // (integral of x x^T over a tetrahedron = V/20 (sum v v^T + (sum v)(sum v)^T)); the mesh error is
@@ -29,7 +31,8 @@ Moments meshMoments(const PolyEllipsoid& s, int N) {
         const Vector3r sum = a + b + c;
         r.V += V;
         r.first += V * sum / 4;
-        r.second += V / 20 * (a * a.transpose() + b * b.transpose() + c * c.transpose() + sum * sum.transpose());
+        r.second +=
+            V / 20 * (a * a.transpose() + b * b.transpose() + c * c.transpose() + sum * sum.transpose());
     }
     return r;
 }
@@ -84,7 +87,8 @@ TEST(MassProperties, HalfDomeCentroidAndParallelAxisSign) {
 TEST(MassProperties, AsymmetricShapeAgreesWithMeshIntegration) {
     std::mt19937_64 rng(5);
     std::vector<PolyEllipsoid> shapes{asym, PolyEllipsoid(1, 0.2, 0.8, 0.3, 0.5, 0.02)};
-    for (int k = 0; k < 3; ++k) shapes.push_back(test::randomShape(rng));
+    for (int k = 0; k < 3; ++k)
+        shapes.push_back(test::randomShape(rng));
     for (const auto& s : shapes) {
         const MassProperties m = massProperties(s), ref = richardson(s, 200);
         EXPECT_NEAR(m.volume, ref.volume, 1e-8 * m.volume);
@@ -143,10 +147,13 @@ TEST(MassProperties, ScaleInvariance) {
     const MassProperties m = massProperties(asym);
     for (double L : {1e-3, 1e3}) {
         const auto& a = asym.semiAxes();
-        const MassProperties k = massProperties(PolyEllipsoid(L * a[0], L * a[1], L * a[2], L * a[3], L * a[4], L * a[5]));
+        const MassProperties k =
+            massProperties(PolyEllipsoid(L * a[0], L * a[1], L * a[2], L * a[3], L * a[4], L * a[5]));
         EXPECT_NEAR(k.volume, m.volume * L * L * L, 1e-14 * k.volume);
         EXPECT_LT((k.centroid - L * m.centroid).norm(), 1e-14 * L);
         EXPECT_LT(rel(k.inertia, std::pow(L, 5) * m.inertia), 1e-14);
-        EXPECT_LT((k.principalOrientation.toRotationMatrix() - m.principalOrientation.toRotationMatrix()).norm(), 1e-12);
+        EXPECT_LT(
+            (k.principalOrientation.toRotationMatrix() - m.principalOrientation.toRotationMatrix()).norm(),
+            1e-12);
     }
 }

@@ -93,7 +93,8 @@ TEST(PolyEllipsoid, SupportFunctionIsTheMaximumOverTheSurface) {
         const Vector3r n = test::randomRotation(rng) * Vector3r::UnitZ();
         double best = -1e9;
         for (double th = 0; th < 2 * M_PI; th += 0.01)
-            for (double ph = 0; ph <= M_PI; ph += 0.01) best = std::max(best, n.dot(s.surfacePoint(th, ph)));
+            for (double ph = 0; ph <= M_PI; ph += 0.01)
+                best = std::max(best, n.dot(s.surfacePoint(th, ph)));
         EXPECT_GE(s.supportFunction(n), best - 1e-15);
         EXPECT_LT(s.supportFunction(n) - best, 1e-3 * s.maxSemiAxis());
         // Homogeneous of degree 1.
@@ -122,7 +123,8 @@ TEST(PolyEllipsoid, EllipsoidCurvaturesAtAxisTips) {
     EXPECT_NEAR(std::abs(k.dir1.z()), 1, 1e-13);
     // Gaussian curvature of an ellipsoid: 1 / (a b c)^2 / (x^2/a^4 + y^2/b^4 + z^2/c^4)^2.
     const Vector3r x = s.surfacePoint(0.7, 1.1);
-    const double q = x[0] * x[0] / std::pow(a, 4) + x[1] * x[1] / std::pow(b, 4) + x[2] * x[2] / std::pow(c, 4);
+    const double q =
+        x[0] * x[0] / std::pow(a, 4) + x[1] * x[1] / std::pow(b, 4) + x[2] * x[2] / std::pow(c, 4);
     const auto kk = s.curvatures(x);
     EXPECT_NEAR(kk.k1 * kk.k2, 1 / (std::pow(a * b * c, 2) * q * q), 1e-12 * kk.k1 * kk.k2);
 }

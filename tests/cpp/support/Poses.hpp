@@ -5,7 +5,9 @@
 namespace pe::test {
 
 // A pose whose centroid sits off the geometric centre, so that branch vectors are checked too.
-inline Pose pose(const Vector3r& c, const Eigen::Quaterniond& q) { return {c, q, c + q * Vector3r(0.01, -0.02, 0.03)}; }
+inline Pose pose(const Vector3r& c, const Eigen::Quaterniond& q) {
+    return {c, q, c + q * Vector3r(0.01, -0.02, 0.03)};
+}
 
 // The shape with every semi-axis multiplied by f.
 inline PolyEllipsoid scaled(const PolyEllipsoid& s, Real f) {

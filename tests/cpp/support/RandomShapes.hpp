@@ -16,7 +16,8 @@ inline Eigen::Quaterniond randomRotation(std::mt19937_64& rng) {
 inline PolyEllipsoid randomShape(std::mt19937_64& rng, double lo = 0.1, double hi = 1.0) {
     std::uniform_real_distribution<double> u(std::log(lo), std::log(hi));
     std::array<double, 6> a;
-    for (auto& x : a) x = std::exp(u(rng));
+    for (auto& x : a)
+        x = std::exp(u(rng));
     return PolyEllipsoid(a);
 }
 

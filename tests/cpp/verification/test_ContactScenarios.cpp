@@ -14,7 +14,8 @@ namespace {
 TEST(ContactScenarios, DemTurnsFollowTheMeasuredDecades) {
     std::mt19937_64 rng(5);
     std::vector<Real> t;
-    for (int i = 0; i < 200000; ++i) t.push_back(scenario::demTurn(rng));
+    for (int i = 0; i < 200000; ++i)
+        t.push_back(scenario::demTurn(rng));
     std::sort(t.begin(), t.end());
     const Real median = t[t.size() / 2];
     EXPECT_GE(median, 1e-6);
