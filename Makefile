@@ -3,7 +3,7 @@ PY      := /usr/bin/python3
 BUILD   := build
 JOBS    ?= 2
 
-.PHONY: all deps build format test test-cpp test-python demo demo-walls demo-periodic demo-cyclic paper bench bench-contact bench-engine stress clean
+.PHONY: all deps build format test test-cpp test-python demo demo-walls demo-periodic demo-cyclic demo-pluviation paper bench bench-contact bench-engine stress clean
 
 all: build
 
@@ -35,6 +35,9 @@ demo-periodic: build
 	@$(PY) scripts/triaxialPeriodic.py outDir=$(BUILD)/demo/triaxialPeriodic-$(STAMP)
 demo-cyclic: build
 	@$(PY) scripts/triaxialMembrane.py loading=cyclic outDir=$(BUILD)/demo/triaxialMembrane-cyclic-$(STAMP)
+# Pebbles rained into a box of walls in 5 layers while the earlier ones settle: a template for deposits.
+demo-pluviation: build
+	@$(PY) scripts/pluviation.py outDir=$(BUILD)/demo/pluviation-$(STAMP)
 paper: build
 	@$(PY) scripts/triaxialMembrane.py nParticles=1700 loading=cyclic outDir=$(BUILD)/demo/triaxialMembrane-1700-$(STAMP)
 
