@@ -38,8 +38,6 @@ class BodyRegistry {
     // The roles below are sorted out by sortRoles, and current while no body was added since.
     void sortRoles();
     bool rolesCurrent() const { return int(inBroad_.size()) == bodies_.size(); }
-    // Makes the next step sort the roles out again (a restored state).
-    void forgetRoles() { inBroad_.clear(); }
     // Per slot: 0 not in the broad phase (walls, nodes), 1 a particle, 2 a passive boundary.
     const std::vector<char>& inBroad() const { return inBroad_; }
     const std::vector<int>& particles() const { return particles_; }

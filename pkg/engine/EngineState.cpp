@@ -198,7 +198,7 @@ void PolyEllipsoidEngine::stateFromText(const std::string& text) {
     pairSum_.clear(); // no forces until the next step (pairForces() reads zero)
     // (the counters stay this engine's own: steps, pairs and seconds alike)
     stepsBefore_ = steps - counters_.steps;
-    registry_.forgetRoles(); // the next step sets up the broad phase afresh
+    setUp_ = false; // the next step sets up the broad phase afresh
     pairsChanged();
 }
 

@@ -2,6 +2,7 @@
 
 #include "engine/Membrane.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <stdexcept>
@@ -24,6 +25,21 @@ void MembraneLoads::setPressure(const std::vector<int>& slots, Real pressure, co
     pressure_ = pressure;
     pressureAxisPoint_ = axisPoint;
     pressureAxisDir_ = axisDir.normalized();
+}
+
+void MembraneLoads::adoptSenses(const MembraneLoads& from, const std::vector<int>& slotMap) {
+    if (pressureFacets_.empty() || from.pressureFacets_.empty()) return;
+    int n = 0;
+    for (int s : pressureFacets_)
+        n = std::max(n, s + 1);
+    std::vector<int> senseOf(n, 0);
+    for (std::size_t i = 0; i < from.pressureFacets_.size(); ++i) {
+        const int old = from.pressureFacets_[i];
+        const int s = old < int(slotMap.size()) ? slotMap[old] : -1;
+        if (s >= 0 && s < n) senseOf[s] = from.pressureSense_[i];
+    }
+    for (std::size_t i = 0; i < pressureFacets_.size(); ++i)
+        if (pressureSense_[i] == 0) pressureSense_[i] = senseOf[pressureFacets_[i]];
 }
 
 void MembraneLoads::addLoads(const std::vector<EngineContact>& pairs,

@@ -24,6 +24,9 @@ class MembraneLoads {
     void addLoads(const std::vector<EngineContact>& pairs, const std::vector<ContactForces>& forces,
                   const EngineBodies& bodies, bool hasFacets, const std::vector<Facet>& facets,
                   ForceSums& sums);
+    // After PolyEllipsoidEngine::adoptContacts: each pressure facet that `from` loaded too (slotMap:
+    // from's slot -> this one's, -1 if gone) keeps the inward sense `from` fixed for it.
+    void adoptSenses(const MembraneLoads& from, const std::vector<int>& slotMap);
     // The pair list changed: the next addLoads finds the PFacets' pairs again.
     void invalidate() { valid_ = false; }
 

@@ -41,6 +41,7 @@ void PolyEllipsoidEngine::setUp() {
     broad_.setPeriodic(hasCell_ ? &cell_ : nullptr);
     pairList_.invalidate();
     pairsChanged();
+    setUp_ = true;
 }
 
 void PolyEllipsoidEngine::pairsChanged() {
@@ -61,7 +62,7 @@ void PolyEllipsoidEngine::step(Real dt) {
     const auto t0 = WallClock::now();
     if (!(std::isfinite(dt) && dt > 0))
         throw std::invalid_argument("dt = " + std::to_string(dt) + " must be > 0");
-    if (counters_.steps == 0 || !registry_.rolesCurrent()) setUp();
+    if (!setUp_ || !registry_.rolesCurrent()) setUp();
     WorkerPool* pool = threads_.forStep(params_.threads);
     broad_.setPool(pool);
     const EngineBodies& bodies = registry_.bodies();

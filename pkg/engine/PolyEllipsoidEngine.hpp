@@ -42,7 +42,9 @@
 
 namespace pe {
 
-// This engine object's own, from its construction: a restored state's earlier steps are not counted.
+// This engine object's own from its construction, and those of the engine it adopted its contacts
+// from (adoptContacts): a run's counters go on through a change of its bodies. A restored state's
+// earlier steps are not counted.
 struct EngineCounters {
     long steps = 0;
     long pairsTested =
@@ -108,9 +110,10 @@ class PolyEllipsoidEngine {
     // EngineParams::threads in the constructor).
     void setThreads(int threads);
 
-    // Per slot, after step: the sums over this step's contacts [force], [force*length].
-    const Vector3r& force(int slot) const { return sums_.forces()[slot]; }
-    const Vector3r& torque(int slot) const { return sums_.torques()[slot]; }
+    // Per slot, after step: the sums over this step's contacts [force], [force*length] (zero before
+    // this engine's first step).
+    const Vector3r& force(int slot) const { return summed(sums_.forces(), slot); }
+    const Vector3r& torque(int slot) const { return summed(sums_.torques(), slot); }
     // Slots that got any force this step (what the host must write back), ascending.
     const std::vector<int>& loadedSlots() const { return sums_.loaded(); }
 
@@ -139,12 +142,32 @@ class PolyEllipsoidEngine {
     std::string stateToText() const;
     void stateFromText(const std::string& text);
 
+    // The bodies of the scene changed (added, erased, materials changed): this engine, set up afresh
+    // for the new body set and not stepped yet, takes over from `from` every pair whose two bodies it
+    // still has, matched by YADE id (same kind), with all of the pair's state: shear history,
+    // normal, stiffnesses, the optional laws' state, warm start, last forces. Pairs with a body in
+    // goneIds (YADE ids erased since `from` was set up, even if an id now holds a new body) or no
+    // longer here are dropped. The first step then merges them as between two ordinary steps (the
+    // broad phase is made afresh there, as after a checkpoint), so a refresh that changes nothing
+    // changes no bit. With refreshFriction, each adopted pair's tan(phi) is made again from this
+    // engine's materials as Ip2 makes it (FrictPhys, and MindlinPhys under the Mindlin law), nothing
+    // else of it: YADE keeps a live interaction's stiffnesses when a material changes. The counters,
+    // the step count and a membrane's inward senses carry on. Throws std::invalid_argument for
+    // another law or duplicate ids, std::logic_error if this engine stepped already or a remap would
+    // put two poly-ellipsoids of a pair in the other order; on a throw nothing is changed.
+    void adoptContacts(const PolyEllipsoidEngine& from, bool refreshFriction,
+                       const std::vector<int>& goneIds = {});
+
   private:
     // On the first step and whenever bodies were added: their roles, and a broad phase made afresh.
     void setUp();
     // The pairs' records were made anew: what was derived from the old list is made again.
     void pairsChanged();
     [[noreturn]] void throwNotFinite() const;
+    static const Vector3r& summed(const std::vector<Vector3r>& v, int slot) {
+        static const Vector3r zero = Vector3r::Zero();
+        return slot < int(v.size()) ? v[slot] : zero;
+    }
 
     EngineParams params_;
     BodyRegistry registry_;
@@ -162,6 +185,7 @@ class PolyEllipsoidEngine {
     ForceSums sums_;
     MembraneLoads membrane_;
     EngineCounters counters_;
+    bool setUp_ = false;   // the roles and the broad phase were set up for these bodies (setUp)
     long stepsBefore_ = 0; // steps of the run before this engine's (a restored state's), for stateToText
     EngineThreads threads_;
 };

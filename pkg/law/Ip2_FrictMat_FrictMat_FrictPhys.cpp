@@ -16,7 +16,7 @@ FrictPhys Ip2_FrictMat_FrictMat_FrictPhys::go(const FrictMat& m1, const FrictMat
     FrictPhys p;
     p.kn = 2 * kna * knb / (kna + knb);
     p.ks = ksa + ksb > 0 ? 2 * ksa * ksb / (ksa + ksb) : 0;
-    p.tangensOfFrictionAngle = std::tan(std::min(m1.frictionAngle, m2.frictionAngle));
+    p.tangensOfFrictionAngle = frictionTangent(m1, m2);
     p.radius1 = radius1;
     p.radius2 = radius2;
     return p;

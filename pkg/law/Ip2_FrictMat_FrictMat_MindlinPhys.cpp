@@ -19,7 +19,7 @@ MindlinPhys Ip2_FrictMat_FrictMat_MindlinPhys::go(const FrictMat& m1, const Fric
     MindlinPhys p;
     p.kno = 4. / 3. * E * std::sqrt(R);
     p.kso = 8 * std::sqrt(R) * G;
-    p.tangensOfFrictionAngle = std::tan(std::min(m1.frictionAngle, m2.frictionAngle));
+    p.tangensOfFrictionAngle = frictionTangent(m1, m2);
     p.radius1 = radius1;
     p.radius2 = radius2;
     return p;

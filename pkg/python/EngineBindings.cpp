@@ -337,6 +337,18 @@ bp::list forcesOf(const PyEngine& e) {
     return l;
 }
 
+// Takes over from's contacts after the scene's bodies changed (PolyEllipsoidEngine::adoptContacts),
+// and from's timing, so that counters() runs on.
+void adoptContacts(PyEngine& e, const PyEngine& from, bool refreshFriction, const bp::object& goneIds) {
+    std::vector<int> gone;
+    const int n = int(bp::len(goneIds));
+    gone.reserve(n);
+    for (int i = 0; i < n; ++i)
+        gone.push_back(bp::extract<int>(goneIds[i])());
+    e.engine.adoptContacts(from.engine, refreshFriction, gone);
+    e.timing = from.timing;
+}
+
 std::string stateToText(const PyEngine& e) {
     return e.engine.stateToText();
 }
@@ -403,6 +415,11 @@ void exportEngine() {
              (bp::arg("forces"), bp::arg("ids"), bp::arg("gravity"), bp::arg("useMaxForce")),
              "YADE's unbalanced force over the bodies ids (polyellipsoid.unbalancedForce).")
         .def("forces", &forcesOf, "[(force, torque)] per slot, this step's contact sums.")
+        .def("adoptContacts", &adoptContacts,
+             (bp::arg("other"), bp::arg("refreshFriction") = false, bp::arg("goneIds") = bp::list()),
+             "Before this core's first step: take over other's contacts (matched by YADE id pair, all "
+             "their state), its counters and timing; drop those of bodies gone or in goneIds (ids erased "
+             "since other was bound). refreshFriction: tan(phi) again from this core's materials.")
         .def("stateToText", &stateToText)
         .def("stateFromText", &stateFromText)
         .def("smallestSize", &smallestSize)
