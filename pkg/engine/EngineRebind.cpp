@@ -26,11 +26,11 @@ void PolyEllipsoidEngine::adoptContacts(const PolyEllipsoidEngine& from, bool re
         throw std::logic_error("adoptContacts: this engine has stepped or holds contacts already; adopt "
                                "into an engine freshly set up for the new bodies");
     if (from.params_.law != params_.law || from.params_.hasRolling() != params_.hasRolling())
-        throw std::invalid_argument(std::string("adoptContacts: the contacts were made with law ") +
-                                    contactLawName(from.params_.law) +
-                                    (from.params_.hasRolling() ? " and" : " without") +
-                                    " rolling resistance; this engine has law " + contactLawName(params_.law) +
-                                    (params_.hasRolling() ? " and" : " without") + " rolling resistance");
+        throw std::invalid_argument(
+            std::string("adoptContacts: the contacts were made with law ") +
+            contactLawName(from.params_.law) + (from.params_.hasRolling() ? " and" : " without") +
+            " rolling resistance; this engine has law " + contactLawName(params_.law) +
+            (params_.hasRolling() ? " and" : " without") + " rolling resistance");
     const EngineBodies& nb = registry_.bodies();
     const EngineBodies& ob = from.bodies();
 
@@ -65,7 +65,8 @@ void PolyEllipsoidEngine::adoptContacts(const PolyEllipsoidEngine& from, bool re
     const std::vector<EngineContact>& oldPairs = from.pairList_.pairs();
     const std::vector<ContactLawState>& oldLaw = from.pairList_.lawStates();
     const bool withLaw = params_.hasLawState();
-    const bool withForces = from.pairSum_.size() == oldPairs.size() && from.pairReal_.size() == oldPairs.size();
+    const bool withForces =
+        from.pairSum_.size() == oldPairs.size() && from.pairReal_.size() == oldPairs.size();
     std::vector<EngineContact> pairs;
     std::vector<ContactLawState> law;
     std::vector<ContactForces> forces;

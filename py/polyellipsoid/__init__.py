@@ -18,7 +18,13 @@ OMP_NUM_THREADS=1 unless it is set already, before it loads YADE, so that YADE's
 run on one thread as under the yade launcher without -j (on all cores they made NewtonIntegrator
 500x slower on a loaded 2-core machine; OpenMP reads the variable once, when YADE loads it). Set
 OMP_NUM_THREADS before the import to choose another count. Inside ``yade`` nothing is set.
-``Engine()`` lowers sys.setswitchinterval (see its docstring).
+``Engine()`` lowers sys.setswitchinterval (see its docstring). Importing the package also wraps the
+methods of YADE's ``BodyContainer`` that erase, insert, clear, replace or clump bodies (erase,
+insertAtId, clear, replace, clump, appendClumped, addToClump, releaseFromClump, replaceByClumps,
+deleteClumpMember, deleteClumpBody), for every scene of the process: each calls YADE's own method,
+then counts the change, so that the engine rebinds at its next step (keeping its contacts) at the cost
+of an O(1) check per step. Erasures made by YADE's C++ engines are not seen this way (see
+``polyellipsoid.engine``).
 
 Read-outs of the engine's contacts (which are not in O.interactions): ``getStress``,
 ``fabricTensor``, ``avgNumInteractions``, ``unbalancedForce``, ``contacts`` (numpy arrays),
@@ -32,6 +38,7 @@ from .body import body, shapePose, shapeOf, isPolyEllipsoid, setAngularVelocity 
 __all__ = ['PolyEllipsoid', 'contact', 'contactWall', 'contactBox', 'contactSphere', 'contactFacet', 'body', 'shapePose', 'shapeOf', 'isPolyEllipsoid', 'setAngularVelocity']
 from .engine import Engine, save, counters, criticalTimeStep, getStress, fabricTensor, avgNumInteractions  # noqa: E402,F401
 from .engine import unbalancedForce, contacts, CONTACT_COLUMNS, norms, setMembranePressure, setThreads  # noqa: E402,F401
+from .engine import refresh  # noqa: E402,F401
 
 __all__ += ['Engine', 'save', 'counters', 'criticalTimeStep', 'getStress', 'fabricTensor', 'avgNumInteractions',
-            'unbalancedForce', 'contacts', 'CONTACT_COLUMNS', 'norms', 'setMembranePressure', 'setThreads']
+            'unbalancedForce', 'contacts', 'CONTACT_COLUMNS', 'norms', 'setMembranePressure', 'setThreads', 'refresh']

@@ -104,10 +104,14 @@ def body(shape, material=-1, pos=Vector3(0, 0, 0), ori=Quaternion((1, 0, 0), 0),
 def shapeOf(b):
     """The PolyEllipsoid of a body made by ``body()`` (a Body or its id in O.bodies), else None.
 
+    A body made in this process is known by identity; one of a scene loaded from a file (whose Python
+    objects are new ones) by its id, from the shapes the scene carries in O.tags.
+
     >>> shapeOf(O.bodies.append(utils.sphere((0, 0, 0), 1))) is None   # a plain sphere
     True
     """
-    bodies = wrapper.Omega().bodies
+    O = wrapper.Omega()
+    bodies = O.bodies
     if isinstance(b, int):
         if not 0 <= b < len(bodies) or bodies[b] is None:
             return None
@@ -115,6 +119,11 @@ def shapeOf(b):
     for made, shape in reversed(registry.madeBodies()):
         if made is b:
             return shape
+    i = b.id
+    if 0 <= i < len(bodies) and bodies[i] is not None:
+        axes = registry.taggedAxes(O).get(i)
+        if axes is not None:
+            return PolyEllipsoid(axes)
     return None
 
 

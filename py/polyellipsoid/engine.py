@@ -10,8 +10,20 @@ The engine finds by itself the poly-ellipsoids made by ``polyellipsoid.body()`` 
 they can touch: Sphere (and a GridNode of no PFacet), Box (e.g. aabbWalls), Facet, Wall and PFacet
 (a membrane: the forces on a PFacet go to its three GridNodes; ``setMembranePressure`` adds a
 confining pressure). GridConnections on their own are not touched. It binds to the scene
-at its first step, and again whenever the number of bodies changes (losing the shear history of the
-contacts then: add bodies before running).
+at its first step, and again whenever the body set changes: bodies appended (by a script or by a
+YADE engine such as a SpheresFactory) or erased, inserted, cleared, clumped through O.bodies' Python
+methods. A rebind keeps every contact between bodies that stay, matched by their YADE ids, with all
+of its state (shear force, normal, stiffnesses, law state), in memory: a pluviation, the deletion of
+escaped particles or a change of friction (triaxial.setFriction) costs no contact its history, and a
+rebind that changes nothing changes no bit of the run. Steps with an unchanged body set pay an O(1)
+check. What the engine cannot see: changes to a body in place (its shape, material, mask, the
+clump it belongs to, by assignment), and erasures by YADE's own C++ engines (e.g. DomainLimiter)
+after the scene's first erasure (YADE's O.bodies.useRedirection turning true shows the first); after
+those call ``refresh()``, or the next step may read an erased body's state, which aborts YADE.
+
+Shapes: a poly-ellipsoid is found at bind by identity (the Body that ``polyellipsoid.body()`` made)
+or by id from the map the scene carries in O.tags (registry.SHAPES_TAG, written at each bind that
+found new bodies), so a scene loaded from a file needs no special path.
 
 Checkpoints: ``polyellipsoid.save(path)`` stores the engine's contact state in the scene (O.tags) and
 calls O.save; after ``O.load(path)`` the engine resumes from it as if never stopped. A scene saved
@@ -30,6 +42,73 @@ from . import registry
 
 _TAG = 'polyellipsoid.engine'
 _engines = {}  # label -> _Handle, in this process
+
+# Changes of O.bodies that len(O.bodies) does not show, counted by the watched methods below
+# (_watchBodyContainer): a step compares this number with the one its bind saw, which costs O(1).
+_generation = 0
+# The ids those methods erased or put a new body at, in order over the process (None: all of a scene's
+# ids, after clear or replace); a handle reads what came after its last bind.
+_erased = []
+
+
+def _noteBodyChange(ids):
+    global _generation
+    _generation += 1
+    if ids is None:
+        _erased.append(None)
+        registry.untag(wrapper.Omega())
+    elif ids:
+        _erased.extend(ids)
+
+
+def _erasedIds(args, kw):
+    """O.bodies.erase's ids: the body and, with eraseClumpMembers, a clump's members."""
+    i = int(args[0])
+    ids = [i]
+    O = wrapper.Omega()
+    if (args[1:2] or [kw.get('eraseClumpMembers', False)])[0] and 0 <= i < len(O.bodies) and O.bodies[i] is not None \
+            and O.bodies[i].isClump:
+        ids += [int(m) for m in O.bodies[i].shape.members.keys()]
+    return ids
+
+
+def _watchBodyContainer():
+    """Wraps the methods of YADE's BodyContainer that change O.bodies without always changing
+    len(O.bodies), so that the engine sees the change at its next step (process-wide: the package
+    docstring says so). Each wrapper calls YADE's method unchanged, then counts the change."""
+    C = wrapper.BodyContainer
+    if getattr(C, '_polyellipsoidWatched', False):
+        return
+    first = lambda a, kw: [int(a[0])]  # noqa: E731
+    none = lambda a, kw: []  # noqa: E731
+    watched = dict(
+        erase=_erasedIds,
+        insertAtId=lambda a, kw: [int(a[1] if len(a) > 1 else kw['insertatid'])],
+        clear=lambda a, kw: None, replace=lambda a, kw: None,
+        deleteClumpMember=lambda a, kw: [int(a[1].id)], deleteClumpBody=lambda a, kw: [int(a[0].id)],
+        clump=none, appendClumped=none, addToClump=none, releaseFromClump=none, replaceByClumps=none)
+
+    def wrap(name, ids):
+        original = getattr(C, name)
+
+        def method(self, *args, **kw):
+            gone = ids(args, kw)
+            result = original(self, *args, **kw)
+            _noteBodyChange(gone)
+            if gone and name == 'insertAtId':
+                registry.untag(wrapper.Omega(), gone)
+            return result
+        method.__name__ = name
+        method.__wrapped__ = original
+        method.__doc__ = (original.__doc__ or '') + '\n(polyellipsoid: the engine rebinds at its next step.)'
+        setattr(C, name, method)
+    for name, ids in watched.items():
+        if hasattr(C, name):
+            wrap(name, ids)
+    C._polyellipsoidWatched = True
+
+
+_watchBodyContainer()
 
 
 def Engine(label='polyEllipsoidEngine', verletFraction=0.1, tolerance=1e-12, normalDamping=0.,
@@ -126,36 +205,54 @@ class _Handle:
         self.nBodies = -1
         self.nextIter = None
         self.token = None
-        self.loadedShapes = {}  # id -> shape for bodies that came from a checkpoint
+        self.shapes = None  # id -> PolyEllipsoid of the bodies bound last (None: not bound yet)
         self.seconds = 0.  # wall time of the engine's steps, exchange with YADE included [s]
         self.sub = wrapper.Subdomain()
-        self.pastCounters = {}  # the cumulative counters of the cores this handle bound before
+        self.generation = self.erasedMark = self.redirected = None
 
-    def bind(self):
+    def _knownShapes(self, O):
+        """{id: PolyEllipsoid} for this bind: the ones bound last (less those erased since), or at a
+        first bind the map the scene carries, then the bodies pe.body() made, found by identity."""
+        gone = _erased[self.erasedMark:] if self.shapes is not None else []
+        if None in gone:
+            known = {}
+        elif self.shapes is not None:
+            known = dict(self.shapes)
+            for i in gone:
+                known.pop(i, None)
+        else:
+            from ._polyellipsoid import PolyEllipsoid
+            axes = registry.taggedAxes(O)
+            if not axes:  # a checkpoint of before the scene-wide map: its engine's own
+                axes = registry.taggedAxes(O, _TAG + '.' + self.label + '.shapes')
+            made = {}
+            known = {}
+            for i, a in axes.items():
+                if a not in made:
+                    made[a] = PolyEllipsoid(a)
+                known[i] = made[a]
+        known.update(registry.inScene(O.bodies))
+        return known
+
+    def bind(self, only=None):
+        """A new core for the bodies of O.bodies (only: those of these ids, as a checkpoint's state
+        names them; the others then enter at the next step, by a refresh)."""
         O = wrapper.Omega()
-        if self.core is not None:
-            # A rebind (triaxial.setFriction, bodies added or removed) starts a new core: its counters
-            # carry on from the old one's.
-            for k, v in self.core.counters().items():
-                if k in _CUMULATIVE:
-                    self.pastCounters[k] = self.pastCounters.get(k, 0) + v
         core = EngineCore(**self.params)
         mats = {}
-        # Bodies loaded from a file are new Python objects on every access, so the registry cannot
-        # recognise them; the checkpoint's id -> shape map stands in for it.
-        shapes = {i: s for i, s in self.loadedShapes.items() if i < len(O.bodies) and O.bodies[i] is not None}
-        shapes.update(registry.inScene(O.bodies))
-        self.shapes = shapes
+        known = self._knownShapes(O)
+        shapes = {}
         # GridNodes that span PFacets are membrane nodes: they touch nothing themselves (their
         # PFacets do, as in YADE, where such nodes have mask 0 and no bound) and take the PFacets' forces.
-        pfacets = [b for b in O.bodies if b is not None and isinstance(b.shape, wrapper.PFacet)]
+        pfacets = [b for b in O.bodies if b is not None and isinstance(b.shape, wrapper.PFacet)
+                   and (only is None or b.id in only)]
         membraneNodes = {n.id for b in pfacets for n in (b.shape.node1, b.shape.node2, b.shape.node3)}
         slotOf = {}
         for b in O.bodies:
-            if b is None:
+            if b is None or (only is not None and b.id not in only):
                 continue
             what = 'body %d' % b.id
-            s = shapes.get(b.id)
+            s = known.get(b.id)
             sh = b.shape
             if b.id in membraneNodes:
                 slotOf[b.id] = core.addNode(b.id, b.state.mass)
@@ -165,6 +262,7 @@ class _Handle:
                 continue
             elif s is not None:
                 core.addPolyEllipsoid(b.id, s, _material(core, mats, b.material, what), b.state.mass)
+                shapes[b.id] = s
             elif isinstance(sh, wrapper.Sphere):
                 if b.isClump or b.isClumpMember or not isinstance(b.material, wrapper.FrictMat):
                     continue
@@ -185,7 +283,13 @@ class _Handle:
         self._applyMembrane()
         self.ids = core.ids()
         self.stateIds = core.stateIds()
-        self.nBodies = len(O.bodies)
+        bodies = O.bodies
+        self.nBodies = len(bodies) if only is None else -1
+        self.generation, self.erasedMark, self.redirected = _generation, len(_erased), bodies.useRedirection
+        # The scene's map, where a loaded scene finds its shapes: written only when it changed.
+        if shapes != self.shapes or not O.tags.has_key(registry.SHAPES_TAG):
+            registry.tagShapes(O, shapes)
+        self.shapes = shapes
         self.storeParams()
         # Marks the scene this handle serves: a reset scene lacks it, and a loaded one comes back at
         # another step than the handle expects next.
@@ -212,10 +316,34 @@ class _Handle:
             raise ValueError('membrane pressure: bodies %s are not PFacets of the scene' % missing[:5])
         self.core.setMembranePressure([self.slotOf[i] for i in ids], p, Vector3(*point), Vector3(*direction))
 
+    def refresh(self, refreshFriction=False):
+        """Binds a new core to O.bodies as they are now and hands it every contact of the old core
+        whose two bodies are still there (by YADE id; those erased since the last bind are not),
+        with all its state, the counters too; refreshFriction: the contacts' tan(phi) from the
+        materials as they are now (FrictPhys and MindlinPhys)."""
+        old = self.core
+        if old is None:
+            self.bind()
+            return
+        gone = _erased[self.erasedMark:]
+        gone = list(old.ids()) if None in gone else gone
+        saved = dict(self.__dict__)
+        self.bind()
+        try:
+            self.core.adoptContacts(old, bool(refreshFriction), gone)
+        except Exception:
+            self.__dict__.update(saved)  # the old core goes on, untouched
+            wrapper.Omega().tags[_TAG + '.' + self.label + '.token'] = self.token
+            raise
+
     def step(self):
         O = wrapper.Omega()
-        if self.core is None or len(O.bodies) != self.nBodies:
-            self.bind()
+        bodies = O.bodies
+        # O(1): len grows with every append; the watched methods count erasures and the rest; YADE's
+        # useRedirection turns true at a scene's first erasure, whoever made it.
+        if self.core is None or len(bodies) != self.nBodies or _generation != self.generation \
+                or bodies.useRedirection != self.redirected:
+            self.refresh()
         t0 = time.perf_counter()
         states = self.sub.getStateValuesFromIds(self.stateIds)
         self.nextIter = O.iter + 1
@@ -280,31 +408,24 @@ def _restore(label):
         if it != O.iter:
             raise ValueError('engine %r: engine state is from step %d but the scene is at step %d; save '
                              'checkpoints with polyellipsoid.save(path), not O.save' % (label, it, O.iter))
-        h.loadedShapes = _shapesFromTags(label)
-        h.bind()
+        if not (O.tags.has_key(registry.SHAPES_TAG) or O.tags.has_key(_TAG + '.' + label + '.shapes')):
+            raise ValueError('engine %r: the checkpoint holds no poly-ellipsoid shapes' % label)
+        # Bound to the bodies the state names: bodies appended after the load join at the first step.
+        h.bind(only=_stateIds(body))
         h.core.stateFromText(body)
     return h
 
 
-def _shapesFromTags(label):
-    """After O.load the Python bodies are new objects: re-register the poly-ellipsoids by id from the
-    shapes the checkpoint stored."""
-    from ._polyellipsoid import PolyEllipsoid
-    O = wrapper.Omega()
-    key = _TAG + '.' + label + '.shapes'
-    if not O.tags.has_key(key):
-        raise ValueError('engine %r: the checkpoint holds no poly-ellipsoid shapes' % label)
+def _stateIds(text):
+    """The YADE ids of the bodies an engine state (stateToText) was saved with; None if it names
+    none (stateFromText then says what is wrong)."""
+    rows = text.split('\n')
     try:
-        shapes = json.loads(O.tags[key])
-    except ValueError:
-        raise ValueError('engine %r: the shapes in O.tags are corrupt' % label)
-    out = {}
-    for sid, axes in shapes.items():
-        i = int(sid)
-        if not 0 <= i < len(O.bodies) or O.bodies[i] is None:
-            raise ValueError('engine %r: checkpoint names poly-ellipsoid %s, absent from O.bodies' % (label, sid))
-        out[i] = PolyEllipsoid(tuple(axes))
-    return out
+        at = next(k for k in range(min(5, len(rows))) if rows[k].startswith('bodies '))
+        n = int(rows[at].split()[1])
+        return {int(r.split()[0]) for r in rows[at + 1:at + 1 + n]}
+    except (StopIteration, ValueError, IndexError):
+        return None
 
 
 def save(path):
@@ -316,11 +437,11 @@ def save(path):
     """
     O = wrapper.Omega()
     for label, h in _engines.items():
-        if h.core is None:
+        if h.core is None or _stale(h):
             continue
         O.tags[_TAG + '.' + label + '.state'] = 'iter %d\n' % O.iter + h.core.stateToText()
-        O.tags[_TAG + '.' + label + '.shapes'] = json.dumps(
-            {str(i): list(s.semiAxes) for i, s in sorted(h.shapes.items())})
+        # The shapes of the bodies the engine holds (the scene's map may name bodies erased since).
+        registry.tagShapes(O, h.shapes)
     O.save(path)
 
 
@@ -364,11 +485,13 @@ def setMembranePressure(pfacetIds, pressure, axisPoint=(0, 0, 0), axisDirection=
 def sceneShapes():
     """{id: PolyEllipsoid} of every poly-ellipsoid in O.bodies, including those loaded from a
     checkpoint (which the engine knows, the body registry not)."""
+    from ._polyellipsoid import PolyEllipsoid
     O = wrapper.Omega()
-    out = {}
+    n = len(O.bodies)
+    out = {i: PolyEllipsoid(a) for i, a in registry.taggedAxes(O).items() if i < n and O.bodies[i] is not None}
     for h in _engines.values():
         if h.core is not None and not _stale(h):
-            out.update({i: s for i, s in h.loadedShapes.items() if i < len(O.bodies) and O.bodies[i] is not None})
+            out.update({i: s for i, s in h.shapes.items() if i < n and O.bodies[i] is not None})
     out.update(registry.inScene(O.bodies))
     return out
 
@@ -384,8 +507,23 @@ def handle(label='polyEllipsoidEngine'):
     return h
 
 
-_CUMULATIVE = ('steps', 'pairsTested', 'newContacts', 'nonConverged', 'broadPhaseRebuilds', 'posesSeconds',
-               'broadPhaseSeconds', 'pairsSeconds', 'sumsSeconds', 'computeSeconds')
+def refresh(label='polyEllipsoidEngine', refreshFriction=False):
+    """Rebind the engine to O.bodies now, keeping its contacts: every contact between two bodies that
+    are still in the scene (matched by YADE id) carries on with all of its state. The engine does this
+    by itself at its next step after bodies are appended, or erased/inserted/cleared/clumped through
+    O.bodies' methods; call it after changes it cannot see: a body's shape, material or mask changed
+    in place, or bodies erased by a YADE C++ engine (DomainLimiter) once the scene had an erasure.
+    With ``refreshFriction`` the contacts' friction is made again from their bodies' materials,
+    tan(phi) = tan(min(phi1, phi2)) [-] (under both laws; nothing else of a contact changes, as YADE
+    keeps live interactions' stiffnesses when a material changes): what triaxial.setFriction does.
+
+    :param label: the engine's label (ValueError naming it if there is no such engine).
+    :param refreshFriction: take the materials' frictionAngle [rad] into the live contacts.
+
+    >>> O.bodies[5].material = O.materials['rough']   # unseen by the engine
+    >>> refresh(refreshFriction=True)
+    """
+    handle(label).refresh(bool(refreshFriction))
 
 
 def counters(label='polyEllipsoidEngine'):
@@ -395,16 +533,15 @@ def counters(label='polyEllipsoidEngine'):
     compiled work's phases: posesSeconds (states checked, poses, bounding boxes), broadPhaseSeconds
     (broad phase and pair list), pairsSeconds (contact geometry and laws, the parallel loop),
     sumsSeconds (forces summed per body). Times are wall-clock seconds. All of them count from the
-    engine's first step in this process (a run resumed from a checkpoint: from the load), rebinds
-    (triaxial.setFriction, bodies added or removed) included.
+    engine's first step in this process (a run resumed from a checkpoint: from the load), and run on
+    through rebinds (bodies added or erased, refresh, triaxial.setFriction): the compiled core
+    hands them on.
 
     >>> counters()['nonConverged']
     0
     """
     h = handle(label)
     c = h.core.counters()
-    for k, v in h.pastCounters.items():
-        c[k] += v
     # Everything but the compiled work is exchange with YADE: the bulk read of states in Python,
     # parsing them, and the addF/addT calls.
     c['stepSeconds'] = h.seconds
@@ -579,12 +716,3 @@ def norms(vectors):
     import numpy as np
     v = np.asarray(vectors, dtype=float).reshape(-1, 3)
     return np.sqrt(v[:, 0] * v[:, 0] + (v[:, 1] * v[:, 1] + v[:, 2] * v[:, 2]))
-
-
-def _rebindWithState(rewrite, label='polyEllipsoidEngine'):
-    """Rebind the engine (it then reads materials and bodies anew) and restore its contact state,
-    first passed through rewrite(text, ids) with ids the YADE ids in the engine's slot order."""
-    h = handle(label)
-    text = h.core.stateToText()
-    h.bind()
-    h.core.stateFromText(rewrite(text, h.ids))

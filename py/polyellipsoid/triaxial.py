@@ -19,35 +19,24 @@ def setFriction(frictionAngle, materials, label='polyEllipsoidEngine'):
     contacts, keeping their normal and shear forces (the YADE habit of changing
     ``i.phys.tangensOfFrictionAngle`` of the live interactions after changing the material).
 
-    The engine copies material properties when it binds; this rebinds it and rewrites the
-    contacts' tan(phi) = tan(min(phi1, phi2)) in its saved state before restoring it.
+    Each contact takes tan(phi) = tan(min(phi1, phi2)) of its two bodies' materials, as Ip2 makes it,
+    under either law (CundallStrack's FrictPhys, Mindlin's MindlinPhys); its stiffnesses and shear
+    history stay. Done in memory by ``polyellipsoid.engine.refresh(refreshFriction=True)``.
+
+    :param frictionAngle: the new friction angle [rad], in [0, pi/2).
+    :param materials: FrictMat objects (e.g. from O.materials) to change.
+    :param label: the engine's label.
 
     >>> setFriction(math.radians(30), [O.materials['grains']])
     """
-    O = wrapper.Omega()
+    phi = float(frictionAngle)
+    if not 0 <= phi < math.pi / 2:
+        raise ValueError('setFriction: frictionAngle = %r must be in [0, pi/2) rad' % (frictionAngle,))
     for m in materials:
-        m.frictionAngle = frictionAngle
-
-    def rewrite(text, ids):
-        phi = [O.bodies[i].material.frictionAngle for i in ids]
-        lines = text.split('\n')
-        out, inPairs = [], False
-        for ln in lines:
-            if ln.startswith('pairs '):
-                inPairs = True
-                out.append(ln)
-                continue
-            if inPairs and ln and ln != 'end':
-                w = ln.split()
-                s1, s2 = int(w[0]), int(w[1])
-                # fields: b1 b2 cellDist(3) real hasNormal normal(3) kn ks tan ...
-                w[12] = repr(math.tan(min(phi[s1], phi[s2])))
-                ln = ' '.join(w)
-            elif ln == 'end':
-                inPairs = False
-            out.append(ln)
-        return '\n'.join(out)
-    _engine._rebindWithState(rewrite, label)
+        if not isinstance(m, wrapper.FrictMat):
+            raise ValueError('setFriction: material %r is not a FrictMat' % (m,))
+        m.frictionAngle = phi
+    _engine.refresh(label, refreshFriction=True)
 
 
 def invariants(s1, s3):

@@ -35,8 +35,9 @@ struct Scene {
         for (int k = 0; k < n; ++k) {
             shapes.push_back(test::randomShape(rng, 0.5, 1.0));
             BodyState st;
-            st.pos = Vector3r(1.35 * (k % side), 1.35 * ((k / side) % side), 0.9 + 1.35 * (k / (side * side))) +
-                     0.1 * Vector3r(u(rng), u(rng), u(rng));
+            st.pos =
+                Vector3r(1.35 * (k % side), 1.35 * ((k / side) % side), 0.9 + 1.35 * (k / (side * side))) +
+                0.1 * Vector3r(u(rng), u(rng), u(rng));
             st.ori = test::randomRotation(rng);
             st.vel = 0.5 * Vector3r(u(rng), u(rng), u(rng));
             st.angVel = Vector3r(u(rng), u(rng), u(rng));
@@ -52,7 +53,8 @@ struct Scene {
         m.frictionAngle = friction;
         const int mat = e.addMaterial(m);
         for (int id : ids) {
-            const int s = id == 0 ? e.addWall(0, 2, 1, mat) : e.addPolyEllipsoid(id, shapes[id - 1], mat, 1.0);
+            const int s =
+                id == 0 ? e.addWall(0, 2, 1, mat) : e.addPolyEllipsoid(id, shapes[id - 1], mat, 1.0);
             e.setState(s, state[id]);
         }
         return e;
@@ -68,7 +70,9 @@ struct Scene {
             st.angVel += dt * e.torque(s);
             st.pos += dt * st.vel;
             const Vector3r w = dt * st.angVel;
-            if (w.norm() > 0) st.ori = (Eigen::Quaterniond(Eigen::AngleAxisd(w.norm(), w.normalized())) * st.ori).normalized();
+            if (w.norm() > 0)
+                st.ori =
+                    (Eigen::Quaterniond(Eigen::AngleAxisd(w.norm(), w.normalized())) * st.ori).normalized();
         }
         for (int s = 0; s < e.bodies().size(); ++s)
             e.setState(s, state[e.bodies().yadeId[s]]);
