@@ -3,7 +3,7 @@ PY      := /usr/bin/python3
 BUILD   := build
 JOBS    ?= 2
 
-.PHONY: all deps build format test test-cpp test-python demo demo-walls demo-periodic demo-cyclic demo-pluviation paper bench bench-contact bench-engine stress clean
+.PHONY: all deps build format test test-cpp test-python demo demo-walls demo-periodic demo-cyclic demo-pluviation paper bench bench-contact bench-engine bench-sheet stress clean
 
 all: build
 
@@ -41,12 +41,17 @@ demo-pluviation: build
 paper: build
 	@$(PY) scripts/triaxialMembrane.py nParticles=1700 loading=cyclic outDir=$(BUILD)/demo/triaxialMembrane-1700-$(STAMP)
 
-bench: bench-contact bench-engine
+bench: bench-contact bench-engine bench-sheet
 
 bench-contact: build
 	@mkdir -p $(BUILD)/bench
 	@$(BUILD)/bench_contact $(BUILD)/bench/contact.csv
 	@$(PY) scripts/bench/plot_contact.py $(BUILD)/bench/contact.csv $(BUILD)/bench/contact.png
+
+# The engine-owned elastic membrane alone: us per step at the demo's and the paper's mesh sizes.
+bench-sheet: build
+	@mkdir -p $(BUILD)/bench
+	@$(BUILD)/bench_sheet $(BUILD)/bench/sheet.csv
 
 bench-engine: build
 	@$(PY) scripts/bench/bench_engine.py --out $(BUILD)/bench
