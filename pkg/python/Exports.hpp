@@ -6,4 +6,5 @@ void exportGeom();         // GeomBindings.cpp: PE-PE contact
 void exportBoundaryGeom(); // BoundaryGeomBindings.cpp: PE against wall, box, sphere, facet
 void exportLaw();          // LawBindings.cpp: Ip2 / Law2
 void exportEngine();       // EngineBindings.cpp: the engine core
+void exportDriver();       // DriverBindings.cpp: the stepping loop of polyellipsoid.run
 } // namespace pe::py

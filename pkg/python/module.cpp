@@ -12,4 +12,5 @@ BOOST_PYTHON_MODULE(_polyellipsoid) {
     pe::py::exportBoundaryGeom();
     pe::py::exportLaw();
     pe::py::exportEngine();
+    pe::py::exportDriver();
 }

@@ -35,3 +35,5 @@ from .engine import unbalancedForce, contacts, CONTACT_COLUMNS, norms, setMembra
 
 __all__ += ['Engine', 'save', 'counters', 'criticalTimeStep', 'getStress', 'fabricTensor', 'avgNumInteractions',
             'unbalancedForce', 'contacts', 'CONTACT_COLUMNS', 'norms', 'setMembranePressure', 'setThreads']
+from .driver import run  # noqa: E402,F401
+__all__ += ['run']
