@@ -308,29 +308,64 @@ def plotLoading(csvPath, pngPath, title, stages=('shear', 'cyclic')):
     return pngPath
 
 
-def dilatancyAngle(ea, ev, window=0.01):
-    """Largest dilatancy angle [deg] over any axial strain window of ``window`` [-]: for each record
-    i, the first later record j with ea[j] - ea[i] >= window gives sin(psi) = -dEv / (2 dEa - dEv)
-    (compression positive). nan if no window fits.
+def _fittedWindows(ea, ev, window):
+    """Every window of the records: for each record i, records i..j with j the first later record
+    where ea[j] - ea[i] >= window, if the window holds at least 3 records. Yields (i, j, slope) with
+    slope the least-squares dEv/dEa over the window's records."""
+    n = len(ea)
+    for i in range(n):
+        j = next((j for j in range(i, n) if ea[j] - ea[i] >= window), None)
+        if j is None:
+            return
+        if j - i < 2:
+            continue
+        xs, ys = ea[i:j + 1], ev[i:j + 1]
+        mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
+        sxx = sum((x - mx) * (x - mx) for x in xs)
+        sxy = sum((x - mx) * (y - my) for x, y in zip(xs, ys))
+        yield i, j, sxy / sxx
 
-    >>> round(dilatancyAngle([0, .01, .02], [0, -.01, -.01]), 3)
+
+def dilatancyAngle(ea, ev, window=0.02, at=None):
+    """Dilatancy angle [deg] from a least-squares fit of the volumetric strain ``ev`` [-] against the
+    axial strain ``ea`` [-] (compression positive) over an axial strain window of ``window`` [-]:
+    with s = dEv/dEa the fitted slope, sin(psi) = -s / (2 - s), positive when the sample dilates
+    (triaxial.frictionAngles). A window runs from a record i to the first later record j with
+    ea[j] - ea[i] >= window and needs at least 3 records.
+
+    - ``at=None``: the steepest dilation, the largest psi over all windows;
+    - ``at=x``: the window whose middle ((ea[i] + ea[j]) / 2) is nearest to the axial strain x [-],
+      e.g. the peak of q/p (what ``summary`` reports: the fit is one estimate, where the largest of
+      many picks the window whose noise dilates most).
+
+    A fit averages an oscillating volume out, which the slope between a window's two ends did not
+    (that reported 90 deg for spheres in a membrane). nan if no window fits.
+
+    >>> round(dilatancyAngle([0, .01, .02, .03], [0, -.01, -.02, -.03]), 3)
+    19.471
+    >>> round(dilatancyAngle([0, .01, .02, .03, .04], [0, 0, 0, -.01, -.02], at=0.03), 3)
     19.471
     """
-    psi = float('nan')
-    for i in range(len(ea)):
-        j = next((j for j in range(i, len(ea)) if ea[j] - ea[i] >= window), None)
-        if j is None:
-            break
-        v = triaxial.frictionAngles(0, ev[j] - ev[i], ea[j] - ea[i])[1]
-        if math.isnan(psi) or v > psi:
-            psi = v
-    return psi
+    ea, ev = [float(x) for x in ea], [float(x) for x in ev]
+    if len(ea) != len(ev):
+        raise ValueError('dilatancyAngle: %d axial and %d volumetric strains' % (len(ea), len(ev)))
+    if not window > 0:
+        raise ValueError('dilatancyAngle: window = %r must be > 0 [-]' % (window,))
+    best = None  # (key, slope): the smallest key wins
+    for i, j, slope in _fittedWindows(ea, ev, window):
+        key = slope if at is None else abs(0.5 * (ea[i] + ea[j]) - at)
+        if best is None or key < best[0]:
+            best = (key, slope)
+    if best is None:
+        return float('nan')
+    return triaxial.frictionAngles(0, best[1], 1.)[1]
 
 
 def summary(csvPath, head=(), tail=(), stage='shear', path=None):
     """The summary of a run: the ``head`` lines, then from the records of ``stage`` the peak q/p (its
-    axial strain and q), the peak friction angle, the largest dilatancy angle over a 1 % axial
-    strain window and the final values, then the ``tail`` lines. Written to ``path`` if given.
+    axial strain and q), the peak friction angle, the dilatancy angle at the peak (dilatancyAngle
+    over the 2 % axial strain window centred on the peak q/p) and the final values, then the
+    ``tail`` lines. Written to ``path`` if given.
     Returns the text (lines joined by newlines; no stage records: head and tail only).
 
     >>> text = summary('out/loading.csv', ['my run', 'run time 12 s'], path='out/summary.txt')
@@ -343,7 +378,8 @@ def summary(csvPath, head=(), tail=(), stage='shear', path=None):
         phiPeak = triaxial.frictionAngles(eta[k])[0]
         lines += ['peak q/p %.4f at axial strain %.4f (q %.1f Pa)' % (eta[k], ea[k], q[k]),
                   'peak friction angle %.2f deg' % phiPeak,
-                  'max dilatancy angle %.2f deg (1 %% axial strain window)' % dilatancyAngle(ea, ev),
+                  'dilatancy angle at peak q/p %.2f deg (least-squares slope of volumetric against axial strain, '
+                  '2 %% axial strain window centred on the peak)' % dilatancyAngle(ea, ev, 0.02, at=ea[k]),
                   'final axial strain %.4f, volumetric strain %.4f, q/p %.4f' % (ea[-1], ev[-1], eta[-1])]
     lines += list(tail)
     text = '\n'.join(lines)

@@ -84,17 +84,66 @@ def test_summary_on_a_synthetic_path(tmp_path):
     assert 'peak q/p 1.5000 at axial strain 0.0400 (q 150000.0 Pa)' in lines
     phi = math.degrees(math.asin(3 * 1.5 / (6 + 1.5)))
     assert 'peak friction angle %.2f deg' % phi in lines
-    # steady dilation dEv = -0.5 dEa: sin(psi) = 0.5 / 2.5
-    assert 'max dilatancy angle %.2f deg (1 %% axial strain window)' % math.degrees(math.asin(0.2)) in lines
+    # steady dilation dEv = -0.5 dEa around the peak (3 to 5 %): sin(psi) = 0.5 / 2.5
+    assert ('dilatancy angle at peak q/p %.2f deg (least-squares slope of volumetric against axial strain, '
+            '2 %% axial strain window centred on the peak)' % math.degrees(math.asin(0.2))) in lines
     assert 'final axial strain 0.1000, volumetric strain %.4f, q/p %.4f' % (0.002 - 0.04, 1.5 - 0.6) in lines
 
 
-def test_dilatancy_angle_window():
+def _oldMaxOverWindows(ea, ev, window=0.01):
+    """The estimator dilatancyAngle replaced: the largest angle from the two ends of every 1 %
+    window. Kept here only to show that the oscillating test below tells the two apart."""
+    psi = float('nan')
+    for i in range(len(ea)):
+        j = next((j for j in range(i, len(ea)) if ea[j] - ea[i] >= window), None)
+        if j is None:
+            break
+        v = triaxial.frictionAngles(0, ev[j] - ev[i], ea[j] - ea[i])[1]
+        if math.isnan(psi) or v > psi:
+            psi = v
+    return psi
+
+
+def test_dilatancy_angle_of_a_linear_dilation_is_exact():
+    ea = [0.001 * k for k in range(60)]
+    ev = [0.004 - 0.5 * x for x in ea]   # dEv = -0.5 dEa: sin(psi) = 0.5 / 2.5
+    exact = math.degrees(math.asin(0.2))
+    assert triaxrun.dilatancyAngle(ea, ev) == pytest.approx(exact, abs=1e-9)
+    assert triaxrun.dilatancyAngle(ea, ev, at=0.03) == pytest.approx(exact, abs=1e-9)
+    assert triaxrun.dilatancyAngle(ea, [0.] * 60) == pytest.approx(0., abs=1e-12)
+    # contraction is a negative angle: dEv = +0.5 dEa gives sin(psi) = -0.5 / 1.5
+    assert triaxrun.dilatancyAngle(ea, [0.5 * x for x in ea]) == pytest.approx(math.degrees(math.asin(-1 / 3.)), abs=1e-9)
+
+
+def test_dilatancy_angle_picks_the_steepest_window_or_the_one_at_the_given_strain():
+    # contraction to 2 %, then dilation dEv = -0.5 dEa to 5 %, then dEv = -0.2 dEa
+    ea = [0.001 * k for k in range(101)]
+    ev = [0.5 * x if x <= 0.02 else 0.01 - 0.5 * (min(x, 0.05) - 0.02) - 0.2 * max(0., x - 0.05) for x in ea]
+    assert triaxrun.dilatancyAngle(ea, ev) == pytest.approx(math.degrees(math.asin(0.2)), abs=1e-9)
+    assert triaxrun.dilatancyAngle(ea, ev, at=0.08) == pytest.approx(math.degrees(math.asin(0.2 / 2.2)), abs=1e-9)
+
+
+def test_dilatancy_angle_of_an_oscillating_volume_on_a_linear_trend():
+    # Records every 0.1 % of axial strain, the volume oscillating by +-0.2 % (a period every 3.3
+    # records) on the trend dEv = -0.5 dEa: a fit over 2 % recovers the trend's 11.54 deg
+    # within 0.5 deg at the peak and within 1 deg for the steepest window; the two ends of a 1 %
+    # window (the old estimator) are off by 5 deg and more.
+    ea = [0.001 * k for k in range(151)]
+    ev = [-0.5 * x + 0.002 * math.sin(2 * math.pi * k / 3.3 + 0.3) for k, x in enumerate(ea)]
+    trend = math.degrees(math.asin(0.2))
+    assert triaxrun.dilatancyAngle(ea, ev, at=0.06) == pytest.approx(trend, abs=0.5)
+    assert triaxrun.dilatancyAngle(ea, ev) == pytest.approx(trend, abs=1.0)
+    assert abs(_oldMaxOverWindows(ea, ev) - trend) > 5.0
+
+
+def test_dilatancy_angle_is_nan_when_no_window_fits():
     ea = [0.001 * k for k in range(30)]
-    assert triaxrun.dilatancyAngle(ea, [0.] * 30) == pytest.approx(0., abs=1e-12)
-    assert math.isnan(triaxrun.dilatancyAngle(ea[:5], [0.] * 5))   # no 1 % window fits
-    psi = triaxrun.dilatancyAngle(ea, [-x for x in ea])
-    assert psi == pytest.approx(triaxial.frictionAngles(0, -0.01, 0.01)[1], rel=1e-9)
+    assert math.isnan(triaxrun.dilatancyAngle(ea[:20], [0.] * 20))           # spans 1.9 % < 2 %
+    assert math.isnan(triaxrun.dilatancyAngle([0., 0.02], [0., -0.01]))        # 2 records: no fit
+    assert math.isnan(triaxrun.dilatancyAngle([], []))
+    assert not math.isnan(triaxrun.dilatancyAngle(ea[:21], [0.] * 21))        # exactly 2 %
+    with pytest.raises(ValueError, match='window'):
+        triaxrun.dilatancyAngle(ea, [0.] * 30, window=0)
 
 
 def test_plot_with_cyclic_stage(tmp_path):
