@@ -407,14 +407,18 @@ def finish():
     record()
 
 
-# O.step() from this thread, controller and recorder between steps (see scripts/triaxialWalls.py).
-while not S['done']:
-    O.step()
+def afterStep():
+    """The controller and the recorder after every step: True when the run is done."""
     controller()
     # ten times as often in the cycles, which last a few hundred steps each, so that their loops show
     every = max(1, int(P.recordEvery) // 10) if S['stage'] == 'cyclic' else int(P.recordEvery)
     if O.iter % every == 0 and not S['done']:
         record()
+    return S['done']
+
+
+# pe.run: O.step() from this thread (see scripts/triaxialWalls.py), afterStep between steps.
+pe.run(afterStep=afterStep)
 rec.close()
 S['stages'][S['stage']] = dict(endIter=O.iter, endTime=time.time() - t0)
 snapshot()

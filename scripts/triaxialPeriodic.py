@@ -178,13 +178,17 @@ def finish():
     recorder()
 
 
-# As in scripts/triaxialWalls.py: O.step() from this thread, the controller and recorder between
-# steps, when the engine's contacts and stress are those of the step just done.
-while not S['done']:
-    O.step()
+def afterStep():
+    """The controller and the recorder after every step: True when the run is done."""
     controller()
     if O.iter % int(P.recordEvery) == 0:
         recorder()
+    return S['done']
+
+
+# As in scripts/triaxialWalls.py: pe.run steps with O.step() from this thread, the controller and
+# recorder between steps, when the engine's contacts and stress are those of the step just done.
+pe.run(afterStep=afterStep)
 ctrl.stop()
 rec.close()
 

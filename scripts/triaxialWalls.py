@@ -228,15 +228,20 @@ def finish():
     recorder()
 
 
-# O.step() from this thread runs the PyRunners (the engine among them) without handing the GIL to
-# YADE's worker thread, which on a loaded machine costs milliseconds per step under O.run. The
-# controller and the recorder run here between steps, when the engine's state is complete.
-S['ref'] = boxSize()
-while not S['done']:
-    O.step()
+def afterStep():
+    """The controller and the recorder after every step: True when the run is done."""
     controller()
     if O.iter % int(P.recordEvery) == 0:
         recorder()
+    return S['done']
+
+
+# pe.run steps with O.step() from this thread, in compiled code: the PyRunners (the engine among
+# them) run without taking the GIL from a thread waiting in O.run, which costs tens of microseconds
+# per step (milliseconds on a loaded machine). The controller and the recorder run between steps,
+# when the engine's state is complete.
+S['ref'] = boxSize()
+pe.run(afterStep=afterStep)
 rec.close()
 
 # --- results ------------------------------------------------------------------------------------
