@@ -98,7 +98,8 @@ long runSteps(bp::object omega, bp::object afterStep, long every, bp::list flags
 } // namespace
 
 void exportDriver() {
-    bp::def("runSteps", runSteps, (bp::arg("omega"), bp::arg("afterStep"), bp::arg("every"), bp::arg("flags")),
+    bp::def("runSteps", runSteps,
+            (bp::arg("omega"), bp::arg("afterStep"), bp::arg("every"), bp::arg("flags")),
             "The loop of polyellipsoid.run (use that): O.step() from compiled code with the GIL held until,\n"
             "after a step, afterStep() (called every `every` steps, if not None) returns true, O.stopAtIter\n"
             "or O.stopAtTime is reached (then reset to -1, as YADE), or flags[0] is true. Returns the\n"
