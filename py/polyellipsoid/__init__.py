@@ -42,3 +42,5 @@ from .engine import refresh  # noqa: E402,F401
 
 __all__ += ['Engine', 'save', 'counters', 'criticalTimeStep', 'getStress', 'fabricTensor', 'avgNumInteractions',
             'unbalancedForce', 'contacts', 'CONTACT_COLUMNS', 'norms', 'setMembranePressure', 'setThreads', 'refresh']
+from .driver import run  # noqa: E402,F401
+__all__ += ['run']
