@@ -3,7 +3,7 @@ PY      := /usr/bin/python3
 BUILD   := build
 JOBS    ?= 2
 
-.PHONY: all deps build format test test-cpp test-python demo demo-walls demo-periodic demo-cyclic demo-pluviation paper bench bench-contact bench-engine bench-sheet stress clean
+.PHONY: all deps build format test test-cpp test-python demo demo-walls demo-periodic demo-cyclic demo-pluviation paper bench bench-contact bench-engine bench-sheet bench-main stress clean
 
 all: build
 
@@ -52,6 +52,10 @@ bench-contact: build
 bench-sheet: build
 	@mkdir -p $(BUILD)/bench
 	@$(BUILD)/bench_sheet $(BUILD)/bench/sheet.csv
+
+# The main job and its spheres twin, phase by phase (engine, exchange, each YADE engine, the script).
+bench-main: build
+	@$(PY) scripts/bench/bench_main.py --out $(BUILD)/bench
 
 bench-engine: build
 	@$(PY) scripts/bench/bench_engine.py --out $(BUILD)/bench
