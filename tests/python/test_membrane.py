@@ -115,9 +115,9 @@ def test_bad_input_is_refused_with_the_value():
 def test_pebbles_sliding_over_the_mesh_resume_exactly_from_a_checkpoint(tmp_path):
     """Pebbles thrown at the rigid membrane slide across its PFacets' edges (the facet contacts
     warm-started, the mesh rule handing contacts between neighbours): a run resumed from a
-    checkpoint takes the very bits of the straight run. (Two materials: until 2026-12-18 the engine
-    told a loaded scene's materials apart by id() of short-lived Python objects, and gave the
-    frictionless membrane the pebbles' friction.)"""
+    checkpoint takes the very bits of the straight run. (Two materials: an engine that told a loaded
+    scene's materials apart by id() of short-lived Python objects gave the frictionless membrane
+    the pebbles' friction.)"""
     m, sheet = _scene(nCirc=12)
     mat = wrapper.FrictMat(young=1e7, poisson=0.3, frictionAngle=0.5, density=2650, label='grain')
     O.materials.append(mat)
