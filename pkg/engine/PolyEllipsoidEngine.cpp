@@ -66,6 +66,7 @@ void PolyEllipsoidEngine::step(Real dt) {
     WorkerPool* pool = threads_.forStep(params_.threads);
     broad_.setPool(pool);
     const EngineBodies& bodies = registry_.bodies();
+    if (sheet_.attached()) sheet_.statesIn(registry_);
 
     // Where every body is: poses, tight boxes, facets' triangles.
     if (!poses_.update(bodies, pool)) throwNotFinite();
@@ -98,6 +99,7 @@ void PolyEllipsoidEngine::step(Real dt) {
     // Per body: its pairs' forces, a membrane's loads on its nodes; the slots to write back.
     sums_.sum(pairs, pairSum_, pairReal_, bodies, pool);
     membrane_.addLoads(pairs, pairSum_, bodies, registry_.hasFacets(), poses_.facets(), sums_);
+    if (sheet_.attached()) sheet_.step(sums_, dt);
     sums_.listLoaded();
     ++counters_.steps;
     const auto t4 = WallClock::now();

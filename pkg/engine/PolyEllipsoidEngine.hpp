@@ -25,6 +25,7 @@
 #include "engine/EngineBodies.hpp"
 #include "engine/EngineContact.hpp"
 #include "engine/EngineParams.hpp"
+#include "engine/EngineSheet.hpp"
 #include "engine/EngineThreads.hpp"
 #include "engine/ForceSums.hpp"
 #include "engine/MembraneLoads.hpp"
@@ -37,6 +38,7 @@
 
 #include <array>
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -95,6 +97,22 @@ class PolyEllipsoidEngine {
                              const Vector3r& axisDir) {
         membrane_.setPressure(pfacetSlots, pressure, axisPoint, axisDir, registry_.bodies());
     }
+
+    // The engine's own membrane (engine/EngineSheet.hpp): an ElasticSheet whose nodes and triangles
+    // take the slots after every body added so far (add no body after it), the triangles swept by
+    // radius [length] and meeting the particles with material's properties, their ids firstId + t,
+    // the nodes' firstId + numTriangles + i (firstId above every YADE id); clamps: (node, wall slot)
+    // pairs, each such node fixed and moved along the wall's axis as the wall moves. The sheet is
+    // shared: the caller sets its pressure, damping, fixed nodes and velocities, reads it, and may
+    // attach it to the next engine of a rebind. Each step integrates it once, after the contact
+    // forces. Throws std::invalid_argument naming a wrong value.
+    void attachSheet(std::shared_ptr<ElasticSheet> sheet, Real radius, int material, int firstId,
+                     const std::vector<std::array<int, 2>>& clamps) {
+        sheet_.attach(std::move(sheet), radius, material, firstId, clamps, registry_);
+    }
+    const EngineSheet& sheet() const { return sheet_; }
+    // Slots of YADE bodies are below this (the sheet's from here on): all slots without a sheet.
+    int yadeSlots() const { return sheet_.attached() ? sheet_.firstSlot() : registry_.bodies().size(); }
 
     // States: pos = YADE State.pos (a poly-ellipsoid's centroid), ori = State.ori (its principal
     // frame), vel, angVel.
@@ -184,6 +202,7 @@ class PolyEllipsoidEngine {
     MeshContacts mesh_;
     ForceSums sums_;
     MembraneLoads membrane_;
+    EngineSheet sheet_;
     EngineCounters counters_;
     bool setUp_ = false;   // the roles and the broad phase were set up for these bodies (setUp)
     long stepsBefore_ = 0; // steps of the run before this engine's (a restored state's), for stateToText

@@ -40,7 +40,8 @@ struct PyEngine {
         const EngineBodies& b = engine.bodies();
         if (stateSlotsFor != b.size()) {
             stateSlots.clear();
-            for (int s = 0; s < b.size(); ++s)
+            // The engine's sheet (slots from yadeSlots() on) has no YADE body: its states are its own.
+            for (int s = 0; s < engine.yadeSlots(); ++s)
                 if (!b.isPFacet(s)) stateSlots.push_back(s);
             stateSlotsFor = b.size();
         }
@@ -113,6 +114,16 @@ void setMembranePressure(PyEngine& e, const bp::object& slots, Real pressure, co
     e.engine.setMembranePressure(s, pressure, axisPoint, axisDir);
 }
 
+void attachSheet(PyEngine& e, const std::shared_ptr<ElasticSheet>& sheet, Real radius, int material,
+                 int firstId, const bp::object& clamps) {
+    std::vector<std::array<int, 2>> c;
+    const int n = int(bp::len(clamps));
+    for (int i = 0; i < n; ++i)
+        c.push_back({bp::extract<int>(clamps[i][0])(), bp::extract<int>(clamps[i][1])()});
+    e.engine.attachSheet(sheet, checkFinite(radius, "radius"), material, firstId, c);
+    e.stateSlotsFor = -1;
+}
+
 bp::list ids(const PyEngine& e) {
     bp::list l;
     for (int id : e.engine.bodies().yadeId)
@@ -161,7 +172,9 @@ void writeForces(PyEngine& e, const bp::object& forces) {
     };
     // A zero adds nothing: a membrane node under pressure alone has no torque, and the calls are the
     // cost here.
+    const int yadeSlots = eng.yadeSlots(); // the sheet's nodes take their loads in the engine
     for (int s : eng.loadedSlots()) {
+        if (s >= yadeSlots) break; // ascending
         const Vector3r& f = eng.force(s);
         const Vector3r& t = eng.torque(s);
         if (f != Vector3r::Zero()) call(addF, s, f);
@@ -400,6 +413,12 @@ void exportEngine() {
         .def("setMembranePressure", &setMembranePressure,
              (bp::arg("slots"), bp::arg("pressure"), bp::arg("axisPoint"), bp::arg("axisDirection")),
              "Pressure [Pa] on these PFacet slots along their inward normals (inward: towards the axis).")
+        .def(
+            "attachSheet", &attachSheet,
+            (bp::arg("sheet"), bp::arg("radius"), bp::arg("material"), bp::arg("firstId"), bp::arg("clamps")),
+            "The engine's own membrane (an ElasticSheet), after every body: its triangles swept by radius "
+            "[m], with this material slot, ids firstId + t (nodes firstId + numTriangles + i); clamps: "
+            "(node, wall slot) pairs, each node fixed and moved along the wall's axis with it.")
         .def("ids", &ids, "YADE ids of the bodies, in slot order.")
         .def("stateIds", &stateIds, "YADE ids of the bodies whose states step() takes, in that order.")
         .def("step", &step,

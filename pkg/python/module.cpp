@@ -11,6 +11,7 @@ BOOST_PYTHON_MODULE(_polyellipsoid) {
     pe::py::exportGeom();
     pe::py::exportBoundaryGeom();
     pe::py::exportLaw();
+    pe::py::exportSheet();
     pe::py::exportEngine();
     pe::py::exportDriver();
 }
