@@ -12,9 +12,12 @@ Stages:
                  platen (at cycleStrainRate) between cycleLow * sigma3 and cycleHigh * sigma3,
                  ``cycles`` times;
   shear          friction set, the top platen pressed down at strainRate to axialStrain.
-The membrane (YADE gridpfacet: GridNodes, GridConnections, PFacets, polyellipsoid.membrane) keeps
-its own elasticity through YADE's cohesive node links in YADE's InteractionLoop; its end rings are
-clamped to the platens. Platens are YADE Walls.
+The membrane (membrane='gridpfacet', the default: YADE gridpfacet: GridNodes, GridConnections,
+PFacets, polyellipsoid.membrane.cylindricalMembrane) keeps its own elasticity through YADE's cohesive
+node links in YADE's InteractionLoop; membrane='sheet' is the same mesh as the engine's own thin
+elastic sheet (membrane.elasticMembrane: constant-strain triangles, Poisson ratio 1/3, integrated in
+compiled code, no YADE bodies). Either way its end rings are clamped to the platens. Platens are
+YADE Walls.
 
 Run:  yade -n -x scripts/triaxialMembrane.py                          (defaults: 300 pebbles)
       /usr/bin/python3 scripts/triaxialMembrane.py loading="'cyclic'"
@@ -75,6 +78,7 @@ P = triaxrun.params(
     consolidationTol=0.01,   # consolidation ends when platens and membrane are within this of sigma3 [-]
     unbalancedTol=0.02,      # ... and the unbalanced force is below this [-]
     seed=1,
+    membrane='gridpfacet',   # 'gridpfacet' (YADE's GridNodes and PFacets) or 'sheet' (the engine's own)
     outDir='triaxialMembrane-out',
     overwrite=0,
     maxSteps=600000,
@@ -85,6 +89,9 @@ P = triaxrun.params(
 )
 if P.loading not in ('monotonic', 'cyclic'):
     sys.exit("%s: loading = %r must be 'monotonic' or 'cyclic'" % (SCRIPT, P.loading))
+if P.membrane not in ('gridpfacet', 'sheet'):
+    sys.exit("%s: membrane = %r must be 'gridpfacet' or 'sheet'" % (SCRIPT, P.membrane))
+SHEET = P.membrane == 'sheet'
 if not 0 <= P.cycleLow < P.cycleHigh:
     sys.exit('%s: need 0 <= cycleLow < cycleHigh (got %r, %r)' % (SCRIPT, P.cycleLow, P.cycleHigh))
 
@@ -117,14 +124,24 @@ d50 = sorted(sizes)[len(sizes) // 2]
 ig2, ip2, law2 = membrane.MEMBRANE_FUNCTORS()
 peEngine = pe.Engine(threads=int(P.threads))
 newton = wrapper.NewtonIntegrator(damping=P.damping)
-O.engines = [wrapper.ForceResetter(), wrapper.InteractionLoop(ig2, ip2, law2), peEngine, newton]
+if SHEET:  # no YADE interaction at all
+    O.engines = [wrapper.ForceResetter(), peEngine, newton]
+else:
+    O.engines = [wrapper.ForceResetter(), wrapper.InteractionLoop(ig2, ip2, law2), peEngine, newton]
 
 thickness = P.membraneThickness * P.dMin
 nCirc = max(12, int(round(2 * math.pi * R0 / (P.membraneSegment * d50))))
 nodeMass = P.density * math.pi / 6 * P.dMin ** 3  # a smallest pebble's: the nodes do not limit dt
-mem = membrane.cylindricalMembrane((0, 0, 0), R0, H0, nCirc, thickness, P.membraneStiffness, nodeMass, sheetMat)
-bottom = O.bodies.append(utils.wall(0., axis=2, sense=1, material=platenMat))
-top = O.bodies.append(utils.wall(H0, axis=2, sense=-1, material=platenMat))
+if SHEET:
+    bottom = O.bodies.append(utils.wall(0., axis=2, sense=1, material=platenMat))
+    top = O.bodies.append(utils.wall(H0, axis=2, sense=-1, material=platenMat))
+    mem = membrane.elasticMembrane((0, 0, 0), R0, H0, nCirc, thickness, P.membraneStiffness, nodeMass, sheetMat,
+                                   bottom, top, damping=P.damping)
+else:
+    mem = membrane.cylindricalMembrane((0, 0, 0), R0, H0, nCirc, thickness, P.membraneStiffness, nodeMass,
+                                       sheetMat)
+    bottom = O.bodies.append(utils.wall(0., axis=2, sense=1, material=platenMat))
+    top = O.bodies.append(utils.wall(H0, axis=2, sense=-1, material=platenMat))
 shapeOfGrain = []
 grainIds = O.bodies.append(pack.randomPacking(library, sizes, ((-R0, -R0, 0), (R0, R0, H0)), seed=P.seed,
                                               material=grains, cylinder=(0., 0., R0), shapeIds=shapeOfGrain))
@@ -133,6 +150,8 @@ ringNodes = set(mem.rings[0]) | set(mem.rings[-1])
 
 kContact = P.young * 0.5 * d50  # a pebble-membrane contact, about (Ip2_FrictMat: kn = young * r)
 O.dt = P.dtFactor * min(pe.criticalTimeStep(), math.sqrt(nodeMass / kContact))
+if SHEET:
+    O.dt = min(O.dt, P.dtFactor * mem.criticalTimeStep())
 
 
 # --- measurements -------------------------------------------------------------------------------
@@ -146,12 +165,19 @@ def platenStresses():
     A = math.pi * R * R
     # O.forces holds the force on each platen and ring node: the sample pushes the top one up, the
     # bottom one down
+    if SHEET:  # the sheet's clamped rings: their reactions, from the engine
+        fTop = O.forces.f(top)[2] + float(mem.ringForce(-1)[2])
+        fBottom = O.forces.f(bottom)[2] + float(mem.ringForce(0)[2])
+        return fTop / A, -fBottom / A
     fTop = O.forces.f(top)[2] + sum(O.forces.f(i)[2] for i in mem.rings[-1])
     fBottom = O.forces.f(bottom)[2] + sum(O.forces.f(i)[2] for i in mem.rings[0])
     return fTop / A, -fBottom / A
 
 
 def ringRadius():
+    if SHEET:
+        x = mem.positions()[mem.rings[0]]
+        return float(np.hypot(x[:, 0], x[:, 1]).mean()) - 0.5 * thickness
     r = [math.hypot(O.bodies[i].state.pos[0], O.bodies[i].state.pos[1]) for i in mem.rings[0]]
     return sum(r) / len(r) - 0.5 * thickness
 
@@ -211,6 +237,8 @@ def snapshot(tag=''):
 def setPlatenVelocity(v):
     """Top platen (and the membrane's top ring, clamped to it) moves at v along z [m/s]."""
     O.bodies[top].state.vel = Vector3(0, 0, v)
+    if SHEET:  # the engine moves the clamped ring with the platen
+        return
     if S.get('topVel') != v:
         for i in mem.rings[-1]:
             st = O.bodies[i].state
@@ -222,7 +250,10 @@ def shrink(rate):
     """Homothetic compaction: every membrane node and both platens move towards the centre of the
     sample at the linear strain rate ``rate`` [1/s] (velocities kept for the next updates)."""
     zc = 0.5 * (O.bodies[top].state.pos[2] + O.bodies[bottom].state.pos[2])
-    for i in mem.nodes:
+    if SHEET:
+        x = mem.positions()
+        mem.setVelocities(-rate * (x - np.array([0., 0., zc])))
+    for i in ([] if SHEET else mem.nodes):
         p = O.bodies[i].state.pos
         O.bodies[i].state.vel = Vector3(-rate * p[0], -rate * p[1], -rate * (p[2] - zc))
     for w in (top, bottom):
@@ -232,6 +263,12 @@ def shrink(rate):
 def releaseMembrane():
     """End of compaction: the shrunk links become the membrane's unstressed state, the nodes are
     free but for the clamped end rings, and the pressure acts."""
+    if SHEET:
+        mem.release()
+        O.bodies[bottom].state.vel = Vector3(0, 0, 0)
+        setPlatenVelocity(0.)
+        updatePressure()
+        return
     nodes = set(mem.nodes)
     for i in O.interactions:
         if i.id1 in nodes and i.id2 in nodes and i.isReal:
@@ -263,7 +300,10 @@ def updatePressure(sMem=None):
         S['pressureCorrection'] = max(-0.2 * P.sigma3, min(0.2 * P.sigma3, S['pressureCorrection']))
     R = mem.innerRadius()
     S['pressure'] = P.sigma3 + S['pressureCorrection']
-    pe.setMembranePressure(mem.pfacets, S['pressure'] * R / (R + 0.5 * thickness))
+    if SHEET:
+        mem.setPressure(S['pressure'] * R / (R + 0.5 * thickness))
+    else:
+        pe.setMembranePressure(mem.pfacets, S['pressure'] * R / (R + 0.5 * thickness))
 
 
 def measureAxialStiffness():
@@ -288,7 +328,9 @@ def servoTop(goal):
 
 
 # --- stages -------------------------------------------------------------------------------------
-for i in mem.nodes:
+if SHEET:
+    mem.hold()
+for i in ([] if SHEET else mem.nodes):
     O.bodies[i].state.blockedDOFs = 'xyzXYZ'
 S = {'stage': 'compaction', 'done': False, 'ok': 0, 'records': 0, 'maxEscaped': 0, 'cycle': 0,
      'ref': (H0, mem.volume()), 'stages': {}, 'pressureCorrection': 0., 'pressure': 0.}
@@ -429,8 +471,9 @@ triaxrun.plotLoading(rec.path, os.path.join(P.outDir, 'loading.png'),
 head = ['%s summary' % SCRIPT,
         'particles %d, sigma3 %g Pa, loading %s, strain rate %g 1/s, friction %g deg (compaction %g deg)'
         % (len(grainIds), P.sigma3, P.loading, P.strainRate, P.friction, P.compactionFriction),
-        'membrane: %d nodes, %d PFacets, thickness %.3g m, sheet stiffness %g N/m' % (
-            len(mem.nodes), len(mem.pfacets), thickness, P.membraneStiffness),
+        ('membrane: %d nodes, %d PFacets, thickness %.3g m, sheet stiffness %g N/m' % (
+            len(mem.nodes), len(mem.pfacets), thickness, P.membraneStiffness))
+        + ('' if not SHEET else ' (the engine\'s elastic sheet, Poisson ratio 1/3)'),
         'steps %d, dt %.4g s, run time %.1f s' % (O.iter, O.dt, time.time() - t0),
         'stages ' + ', '.join('%s to step %d (%.0f s)' % (k, v['endIter'], v['endTime']) for k, v in S['stages'].items())]
 if 'consolidated' in S:

@@ -116,6 +116,27 @@ void ElasticSheet::setFixed(int node, bool fixed) {
     fixed_[checkNode(node)] = fixed;
 }
 
+void ElasticSheet::resetReference() {
+    std::vector<Element> next = elements_;
+    for (std::size_t t = 0; t < next.size(); ++t) {
+        Element& e = next[t];
+        const Vector3r d1 = x_[e.n[1]] - x_[e.n[0]], d2 = x_[e.n[2]] - x_[e.n[0]];
+        const Vector3r normal = d1.cross(d2);
+        const Real area = 0.5 * normal.norm();
+        const Real longest = std::max({d1.squaredNorm(), d2.squaredNorm(), (d2 - d1).squaredNorm()});
+        if (!(area > minShape * longest))
+            throw std::invalid_argument("ElasticSheet: resetReference: triangle " + std::to_string(t) +
+                                        " is degenerate (area " + str(area) + " m^2)");
+        const Vector3r e1 = d1.normalized(), e2 = normal.normalized().cross(e1);
+        Eigen::Matrix2d dm;
+        dm << e1.dot(d1), e1.dot(d2), e2.dot(d1), e2.dot(d2);
+        e.dmInv = dm.inverse();
+        e.area0 = area;
+    }
+    elements_ = std::move(next);
+    X_ = x_;
+}
+
 void ElasticSheet::setPosition(int node, const Vector3r& x) {
     if (!x.allFinite())
         throw std::invalid_argument("ElasticSheet: position of node " + std::to_string(node) +

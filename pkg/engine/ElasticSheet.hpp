@@ -79,6 +79,9 @@ class ElasticSheet {
     void setFixed(int node, bool fixed);
     bool isFixed(int node) const { return fixed_[checkNode(node)] != 0; }
     void setPosition(int node, const Vector3r& x); // [m]
+    // The current positions become the reference (unstressed) ones, as a membrane made to the shape
+    // it was moved to; velocities are kept. Throws std::invalid_argument if a triangle degenerated.
+    void resetReference();
     void setVelocity(int node, const Vector3r& v); // [m/s]
 
     // Uniform pressure [Pa] on the front of the faces (the side their area vectors, by winding, point

@@ -324,7 +324,7 @@ Real unbalanced(const PyEngine& e, const bp::object& forces, const bp::object& i
                 bool useMaxForce) {
     const EngineBodies& b = e.engine.bodies();
     std::vector<int> slotOf;
-    for (int s = 0; s < b.size(); ++s) {
+    for (int s = 0; s < e.engine.yadeSlots(); ++s) { // a sheet's ids are no YADE body's
         const int id = b.yadeId[s];
         if (id >= int(slotOf.size())) slotOf.resize(id + 1, -1);
         slotOf[id] = s;

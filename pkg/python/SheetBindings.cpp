@@ -23,8 +23,11 @@ std::vector<Vector3r> toVectors(const bp::object& seq, const char* what) {
     out.reserve(n);
     for (int i = 0; i < n; ++i) {
         const bp::object p = seq[i];
-        if (bp::len(p) != 3) throw std::invalid_argument(std::string(what) + ": entry " + std::to_string(i) + " is not 3 numbers");
-        out.emplace_back(bp::extract<double>(p[0])(), bp::extract<double>(p[1])(), bp::extract<double>(p[2])());
+        if (bp::len(p) != 3)
+            throw std::invalid_argument(std::string(what) + ": entry " + std::to_string(i) +
+                                        " is not 3 numbers");
+        out.emplace_back(bp::extract<double>(p[0])(), bp::extract<double>(p[1])(),
+                         bp::extract<double>(p[2])());
     }
     return out;
 }
@@ -35,26 +38,28 @@ std::shared_ptr<ElasticSheet> makeSheet(const bp::object& nodes, const bp::objec
     const int nt = int(bp::len(triangles));
     for (int t = 0; t < nt; ++t) {
         const bp::object x = triangles[t];
-        if (bp::len(x) != 3) throw std::invalid_argument("ElasticSheet: triangle " + std::to_string(t) + " is not 3 node indices");
+        if (bp::len(x) != 3)
+            throw std::invalid_argument("ElasticSheet: triangle " + std::to_string(t) +
+                                        " is not 3 node indices");
         tris.push_back({bp::extract<int>(x[0])(), bp::extract<int>(x[1])(), bp::extract<int>(x[2])()});
     }
     std::vector<Real> m;
     const int nm = int(bp::len(masses));
     for (int i = 0; i < nm; ++i)
         m.push_back(bp::extract<double>(masses[i])());
-    return std::make_shared<ElasticSheet>(toVectors(nodes, "ElasticSheet: nodes"), std::move(tris), std::move(m),
-                                          sheetStiffness, poisson);
+    return std::make_shared<ElasticSheet>(toVectors(nodes, "ElasticSheet: nodes"), std::move(tris),
+                                          std::move(m), sheetStiffness, poisson);
 }
 
 // A new numpy array (numpy.empty) of n x width doubles, filled by fill(data).
-template <class Fill>
-bp::object newArray(int n, int width, Fill fill) {
+template <class Fill> bp::object newArray(int n, int width, Fill fill) {
     bp::object empty = bp::import("numpy").attr("empty");
     bp::object a = empty(bp::make_tuple(n, width), "float64");
     Py_buffer view;
     if (PyObject_GetBuffer(a.ptr(), &view, PyBUF_C_CONTIGUOUS | PyBUF_WRITABLE | PyBUF_FORMAT) != 0)
         bp::throw_error_already_set();
-    const bool fits = view.itemsize == Py_ssize_t(sizeof(double)) && view.len == Py_ssize_t(sizeof(double)) * n * width;
+    const bool fits =
+        view.itemsize == Py_ssize_t(sizeof(double)) && view.len == Py_ssize_t(sizeof(double)) * n * width;
     double* data = static_cast<double*>(view.buf);
     PyBuffer_Release(&view);
     if (!fits) throw std::logic_error("ElasticSheet: numpy gave an array of another layout");
@@ -70,10 +75,18 @@ bp::object vectorsArray(const std::vector<Vector3r>& v) {
     });
 }
 
-bp::object positions(const ElasticSheet& s) { return vectorsArray(s.positions()); }
-bp::object velocities(const ElasticSheet& s) { return vectorsArray(s.velocities()); }
-bp::object forces(const ElasticSheet& s) { return vectorsArray(s.forces()); }
-bp::object referencePositions(const ElasticSheet& s) { return vectorsArray(s.referencePositions()); }
+bp::object positions(const ElasticSheet& s) {
+    return vectorsArray(s.positions());
+}
+bp::object velocities(const ElasticSheet& s) {
+    return vectorsArray(s.velocities());
+}
+bp::object forces(const ElasticSheet& s) {
+    return vectorsArray(s.forces());
+}
+bp::object referencePositions(const ElasticSheet& s) {
+    return vectorsArray(s.referencePositions());
+}
 
 // Element stresses, row t the 9 entries of triangle t's Cauchy stress resultant (row-major) [N/m].
 bp::object elementStresses(const ElasticSheet& s) {
@@ -91,10 +104,13 @@ bp::object elementStresses(const ElasticSheet& s) {
 // in `nodes` (a list of indices) or all when nodes is None.
 void setVelocities(ElasticSheet& s, const bp::object& array, const bp::object& nodes) {
     Py_buffer view;
-    if (PyObject_GetBuffer(array.ptr(), &view, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) != 0) bp::throw_error_already_set();
-    const bool ok = view.itemsize == Py_ssize_t(sizeof(double)) && view.format && std::string(view.format) == "d";
+    if (PyObject_GetBuffer(array.ptr(), &view, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) != 0)
+        bp::throw_error_already_set();
+    const bool ok =
+        view.itemsize == Py_ssize_t(sizeof(double)) && view.format && std::string(view.format) == "d";
     const Py_ssize_t n = view.len / Py_ssize_t(sizeof(double));
-    std::vector<double> v(static_cast<const double*>(view.buf), static_cast<const double*>(view.buf) + (ok ? n : 0));
+    std::vector<double> v(static_cast<const double*>(view.buf),
+                          static_cast<const double*>(view.buf) + (ok ? n : 0));
     PyBuffer_Release(&view);
     if (!ok) throw std::invalid_argument("ElasticSheet.setVelocities: velocities must be float64");
     if (n != 3 * Py_ssize_t(s.numNodes()))
@@ -165,8 +181,10 @@ void exportSheet() {
         .def("positions", &positions, "Current node positions (numNodes x 3) [m].")
         .def("referencePositions", &referencePositions, "Reference (unstressed) node positions [m].")
         .def("velocities", &velocities, "Node velocities at the last half step (numNodes x 3) [m/s].")
-        .def("forces", &forces, "Total force on each node at the last step [N]; on a clamped node, on its support.")
-        .def("elementStresses", &elementStresses, "Cauchy stress resultant per triangle, 9 entries a row [N/m].")
+        .def("forces", &forces,
+             "Total force on each node at the last step [N]; on a clamped node, on its support.")
+        .def("elementStresses", &elementStresses,
+             "Cauchy stress resultant per triangle, 9 entries a row [N/m].")
         .def("cylinderStress", &cylinderStress, (bp::arg("axisPoint"), bp::arg("axisDirection")),
              "(hoop, axial) mean stress resultants [N/m] about the axis.")
         .def("setVelocities", &setVelocities, (bp::arg("velocities"), bp::arg("nodes") = bp::object()),
@@ -174,6 +192,8 @@ void exportSheet() {
         .def("setFixed", &setFixedNodes, (bp::arg("nodes"), bp::arg("fixed")),
              "Clamp (fixed=True) or free these nodes.")
         .def("isFixed", &ElasticSheet::isFixed, bp::arg("node"))
+        .def("resetReference", &ElasticSheet::resetReference,
+             "The current shape becomes the unstressed one (velocities kept).")
         .def("setPressure", &ElasticSheet::setPressure, bp::arg("pressure"),
              "Pressure [Pa] on the front of the faces (their winding's side).")
         .def("pressure", &ElasticSheet::pressure)
@@ -186,7 +206,8 @@ void exportSheet() {
         .def("kineticEnergy", &ElasticSheet::kineticEnergy, "[J]");
     bp::def("cylinderSheet", &cylinder,
             (bp::arg("nodeRadius"), bp::arg("height"), bp::arg("nCirc"), bp::arg("base")),
-            "(nodes, triangles, nCirc, nRings) of membrane.cylindricalMembrane's layout (engine/SheetMeshes.hpp).");
+            "(nodes, triangles, nCirc, nRings) of membrane.cylindricalMembrane's layout "
+            "(engine/SheetMeshes.hpp).");
 }
 
 } // namespace pe::py

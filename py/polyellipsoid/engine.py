@@ -42,6 +42,7 @@ from . import registry
 
 _TAG = 'polyellipsoid.engine'
 _engines = {}  # label -> _Handle, in this process
+_sheets = {}  # label -> membrane.SheetMembrane, the engine's own membrane (membrane.elasticMembrane)
 
 # Changes of O.bodies that len(O.bodies) does not show, counted by the watched methods below
 # (_watchBodyContainer): a step compares this number with the one its bind saw, which costs O(1).
@@ -278,6 +279,9 @@ class _Handle:
             sh = b.shape
             slotOf[b.id] = core.addPFacet(b.id, slotOf[sh.node1.id], slotOf[sh.node2.id], slotOf[sh.node3.id],
                                           sh.radius, _material(core, mats, b.material, 'pfacet %d' % b.id))
+        sheet = _sheets.get(self.label)
+        if sheet is not None and sheet._inScene(O):  # after every body: its slots are the last
+            sheet._attach(core, lambda m, what: _material(core, mats, m, what))
         self.slotOf = slotOf
         self.core = core
         self._applyMembrane()
@@ -439,6 +443,9 @@ def save(path):
     for label, h in _engines.items():
         if h.core is None or _stale(h):
             continue
+        if label in _sheets and _sheets[label]._inScene(O):
+            raise ValueError('save: engine %r has a sheet membrane (membrane.elasticMembrane), whose state '
+                             'checkpoints do not hold yet; use membrane=gridpfacet to save' % label)
         O.tags[_TAG + '.' + label + '.state'] = 'iter %d\n' % O.iter + h.core.stateToText()
         # The shapes of the bodies the engine holds (the scene's map may name bodies erased since).
         registry.tagShapes(O, h.shapes)

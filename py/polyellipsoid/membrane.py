@@ -7,6 +7,10 @@ the one below, so the triangles are nearly equilateral), GridConnections along e
 the PFacets through the poly-ellipsoid engine, which hands their forces to the nodes and applies the
 confining pressure (polyellipsoid.setMembranePressure) in compiled code. The axis is vertical (z).
 
+``elasticMembrane`` makes the same mesh as the engine's own thin elastic sheet instead
+(constant-strain triangles in compiled code, no YADE bodies at all, no InteractionLoop needed);
+it offers the same read-outs (``SheetMembrane``).
+
 The nodes' mutual links need YADE's InteractionLoop with GridNode functors in O.engines before
 the membrane is made (gridConnection makes the links at once), e.g.::
 
@@ -22,7 +26,8 @@ import math
 
 from ._yade import wrapper, Vector3
 
-__all__ = ['Membrane', 'cylindricalMembrane', 'nodeMaterial', 'MEMBRANE_FUNCTORS']
+__all__ = ['Membrane', 'cylindricalMembrane', 'nodeMaterial', 'MEMBRANE_FUNCTORS', 'SheetMembrane',
+           'elasticMembrane', 'SHEET_FIRST_ID']
 
 
 def MEMBRANE_FUNCTORS():
@@ -282,3 +287,242 @@ def cylindricalMembrane(base, radius, height, nCirc, thickness, sheetStiffness, 
     for i in connections:
         O.bodies[i].mask = 0
     return Membrane(rings, connections, pfacets, triangles, thickness, (base[0], base[1]))
+
+
+# The ids a sheet membrane's triangles carry in pe.contacts() (id1): SHEET_FIRST_ID + t, above the
+# YADE ids of a scene (attaching refuses a scene with an id at or above it); its nodes are
+# SHEET_FIRST_ID + numTriangles + i inside the engine. Not higher: the engine's id -> slot tables
+# (a rebind's, the unbalanced force's) are flat, as dense as YADE's ids.
+SHEET_FIRST_ID = 1 << 20
+
+
+class SheetMembrane(Membrane):
+    """The engine's own membrane: a thin elastic sheet of constant-strain triangles (sheet stiffness
+    Et, Poisson ratio nu) integrated by the engine in compiled code, with no YADE body for any part
+    of it. Its end rings are clamped to two platen walls (they move along the axis with them). The
+    read-outs of Membrane (innerRadius, lateralArea, volume, height, contactStress, outside,
+    writeVtk) work alike; here ``nodes`` and ``rings`` hold node indices of the sheet (not O.bodies
+    ids), ``pfacets`` the triangles' ids in pe.contacts() (SHEET_FIRST_ID + t), ``triangles`` node
+    index triples, ``sheet`` the compiled ElasticSheet. Made by ``elasticMembrane``.
+
+    >>> m = elasticMembrane((0, 0, 0), 0.01, 0.04, 24, 2e-4, 100., 1e-5, sheetMat, bottom, top)
+    >>> m.setPressure(100e3)
+    """
+
+    def __init__(self, sheet, nCirc, nRings, thickness, centre, material, walls, label):
+        n = sheet.numNodes()
+        rings = [list(range(j * nCirc, (j + 1) * nCirc)) for j in range(nRings)]
+        Membrane.__init__(self, rings, [], [SHEET_FIRST_ID + t for t in range(sheet.numTriangles())],
+                          [tuple(t) for t in sheet.triangles()], thickness, centre)
+        assert len(self.nodes) == n
+        self.sheet = sheet
+        self.material = material
+        self.walls = walls  # (bottom, top) O.bodies ids
+        self.label = label
+
+    def _inScene(self, O):
+        """Whether this membrane belongs to the scene O holds (O.reset or a load drops it)."""
+        key = 'polyellipsoid.sheet.' + self.label
+        return O.tags.has_key(key) and O.tags[key] == self.token
+
+    def _attach(self, core, material):
+        """Hands the sheet to a freshly bound engine core (engine.py's bind); material(m, what)
+        gives the core's material slot."""
+        ids = list(core.ids())
+        clamps = []
+        for ring, wall in ((self.rings[0], self.walls[0]), (self.rings[-1], self.walls[1])):
+            if wall not in ids:
+                raise ValueError('sheet membrane: wall %r is not a body of the engine' % (wall,))
+            clamps.extend((i, ids.index(wall)) for i in ring)
+        core.attachSheet(self.sheet, 0.5 * self.thickness, material(self.material, 'sheet membrane'),
+                         SHEET_FIRST_ID, clamps)
+
+    def positions(self):
+        """Node positions now (numNodes x 3 numpy array) [m].
+
+        >>> z = m.positions()[:, 2]
+        """
+        return self.sheet.positions()
+
+    def nodeRadii(self):
+        """Distance of each node from the axis [m], in ``nodes`` order.
+
+        >>> rMax = max(m.nodeRadii())
+        """
+        x = self.positions()
+        return [math.hypot(p[0] - self.centre[0], p[1] - self.centre[1]) for p in x.tolist()]
+
+    def _triangleAreas(self):
+        x = self.positions().tolist()
+        for t in self.triangles:
+            p = [Vector3(*x[i]) for i in t]
+            cx, cy = self._radial((p[0] + p[1] + p[2]) / 3.)
+            yield 0.5 * (p[1] - p[0]).cross(p[2] - p[0]), cx, cy
+
+    def height(self):
+        """Distance between the mean heights of the top and bottom rings [m].
+
+        >>> H = m.height()
+        """
+        z = self.positions()[:, 2]
+        return float(z[self.rings[-1]].mean() - z[self.rings[0]].mean())
+
+    def ringForce(self, j):
+        """The sheet's force on the support of ring j (0 bottom, -1 top) at the last step [N]: the
+        sum of its clamped nodes' reactions, a 3-vector (numpy).
+
+        >>> fz = m.ringForce(-1)[2]
+        """
+        return self.sheet.forces()[self.rings[j]].sum(axis=0)
+
+    def setPressure(self, pressure):
+        """The cell pressure [Pa] on the sheet's current faces, positive pushing inward.
+
+        >>> m.setPressure(100e3)
+        """
+        import numbers
+        if not (isinstance(pressure, numbers.Real) and math.isfinite(pressure)):
+            raise ValueError('SheetMembrane.setPressure: pressure = %r must be a finite number [Pa]' % (pressure,))
+        self.sheet.setPressure(float(pressure))  # wound outward: the front is outside
+
+    def setVelocities(self, velocities, nodes=None):
+        """Velocities [m/s] (numNodes x 3) of the listed nodes (None: all); a free node's is its
+        initial velocity, a clamped node's the one it moves at (along the axis its wall's).
+
+        >>> m.setVelocities(np.zeros((len(m.nodes), 3)))
+        """
+        import numpy as np
+        v = np.ascontiguousarray(velocities, dtype=float)
+        if v.shape != (len(self.nodes), 3):
+            raise ValueError('SheetMembrane.setVelocities: velocities of shape %r, need (%d, 3)'
+                             % (v.shape, len(self.nodes)))
+        self.sheet.setVelocities(v, nodes)
+
+    def hold(self):
+        """Every node clamped: the sheet moves only as its nodes' velocities say (compaction).
+
+        >>> m.hold()
+        """
+        self.sheet.setFixed(self.nodes, True)
+
+    def release(self):
+        """The nodes free, but the end rings (still clamped to the platens); velocities zero; the
+        current shape becomes the sheet's unstressed one (as the gridpfacet membrane's links take
+        their shrunk lengths as rest lengths at the end of a compaction).
+
+        >>> m.release()
+        """
+        import numpy as np
+        self.sheet.resetReference()
+        ends = set(self.rings[0]) | set(self.rings[-1])
+        self.sheet.setFixed([i for i in self.nodes if i not in ends], False)
+        self.sheet.setVelocities(np.zeros((len(self.nodes), 3)), None)
+
+    def criticalTimeStep(self):
+        """The sheet's stable time step with its free nodes now [s] (inf when all are clamped).
+
+        >>> O.dt = 0.5 * min(pe.criticalTimeStep(), m.criticalTimeStep())
+        """
+        return self.sheet.criticalTimeStep()
+
+    def writeVtk(self, path):
+        """Write the sheet's triangles (node centres) as legacy VTK, with cell data 'pfacet' (the
+        triangle's id in pe.contacts()), 'radius' (centroid's distance from the axis) [m], 'hoop'
+        and 'axial' (the element's Cauchy stress resultant along the hoop and axial directions)
+        [N/m]. Returns path.
+
+        >>> m.writeVtk('out/membrane.vtk')
+        """
+        from . import vtk
+        import numpy as np
+        x = self.positions()
+        s = self.sheet.elementStresses().reshape(-1, 3, 3)
+        radius, hoop, axial = [], [], []
+        for k, t in enumerate(self.triangles):
+            c = x[list(t)].mean(axis=0)
+            rx, ry = c[0] - self.centre[0], c[1] - self.centre[1]
+            r = math.hypot(rx, ry)
+            radius.append(r)
+            e = np.array([-ry, rx, 0.]) / r if r > 0 else np.zeros(3)
+            hoop.append(float(e @ s[k] @ e))
+            axial.append(float(s[k][2, 2]))
+        return vtk._writePolyData(path, [tuple(p) for p in x.tolist()], self.triangles,
+                                  {'pfacet': list(self.pfacets), 'radius': radius, 'hoop': hoop, 'axial': axial},
+                                  title='poly-ellipsoid sheet membrane')
+
+    def outside(self, particleIds, zBottom, zTop):
+        """(radially, axially): how many of the particles have their centroid beyond the sheet's
+        largest node radius, or below zBottom / above zTop [m] (the platens).
+
+        >>> escaped, passed = m.outside(grainIds, 0., H)
+        """
+        O = wrapper.Omega()
+        rMax = max(self.nodeRadii())
+        radially = axially = 0
+        for i in particleIds:
+            p = O.bodies[i].state.pos
+            x, y = self._radial(p)
+            if math.hypot(x, y) > rMax:
+                radially += 1
+            if not zBottom <= p[2] <= zTop:
+                axially += 1
+        return radially, axially
+
+
+def elasticMembrane(base, radius, height, nCirc, thickness, sheetStiffness, nodeMass, facetMaterial, bottomWall,
+                    topWall, poisson=1. / 3, damping=None, label='polyEllipsoidEngine'):
+    """Make the engine's own membrane: cylindricalMembrane's mesh as a thin elastic sheet of
+    constant-strain triangles that the poly-ellipsoid engine ``label`` integrates in compiled code,
+    with no YADE bodies (it joins the engine at its next bind). Its end rings are clamped to the
+    platen walls bottomWall and topWall (O.bodies ids), moving along the axis with them.
+
+    :param base, radius, height, nCirc, thickness, sheetStiffness, nodeMass, facetMaterial: as
+        cylindricalMembrane ([m], [m], [m], [-], [m], Et [N/m], [kg], a FrictMat); the triangles are
+        swept by half the thickness, as PFacets.
+    :param bottomWall, topWall: O.bodies ids of the Walls the bottom and top rings are clamped to.
+    :param poisson: the sheet's Poisson ratio [-]; 1/3 is what cylindricalMembrane's equilateral
+        net of central links gives (Et = 2 k / sqrt(3)).
+    :param damping: NewtonIntegrator's damping for the nodes [-]; None: that of the first
+        NewtonIntegrator in O.engines (0 without one).
+    :returns: a SheetMembrane.
+
+    >>> m = elasticMembrane((0, 0, 0), 0.012, 0.05, 24, 3e-4, 400., 1e-4, memMat, bottom, top)
+    """
+    from . import engine
+    from ._polyellipsoid import ElasticSheet, cylinderSheet
+    O = wrapper.Omega()
+    for name, v in (('radius', radius), ('height', height), ('thickness', thickness),
+                    ('sheetStiffness', sheetStiffness), ('nodeMass', nodeMass)):
+        if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+            raise ValueError('elasticMembrane: %s = %r must be > 0' % (name, v))
+    if int(nCirc) != nCirc or nCirc < 6:
+        raise ValueError('elasticMembrane: nCirc = %r must be an integer >= 6' % (nCirc,))
+    if not isinstance(facetMaterial, wrapper.FrictMat):
+        raise ValueError('elasticMembrane: facetMaterial must be a FrictMat, not %s' % type(facetMaterial).__name__)
+    if not (isinstance(poisson, (int, float)) and -1 < poisson < 0.5):
+        raise ValueError('elasticMembrane: poisson = %r must be in (-1, 0.5)' % (poisson,))
+    for name, w in (('bottomWall', bottomWall), ('topWall', topWall)):
+        if not (isinstance(w, int) and 0 <= w < len(O.bodies) and O.bodies[w] is not None
+                and isinstance(O.bodies[w].shape, wrapper.Wall)):
+            raise ValueError('elasticMembrane: %s = %r is not the id of a Wall in O.bodies' % (name, w))
+    if damping is None:
+        damping = next((e.damping for e in O.engines if isinstance(e, wrapper.NewtonIntegrator)), 0.)
+    if not (isinstance(damping, (int, float)) and 0 <= damping < 1):
+        raise ValueError('elasticMembrane: damping = %r must be in [0, 1)' % (damping,))
+    if label in engine._sheets and engine._sheets[label]._inScene(O):
+        raise ValueError('elasticMembrane: engine %r has a sheet membrane already' % (label,))
+    base = Vector3(*base)
+    nodes, tris, nc, nRings = cylinderSheet(radius + 0.5 * thickness, height, int(nCirc), base)
+    sheet = ElasticSheet(nodes, tris, [float(nodeMass)] * len(nodes), float(sheetStiffness), float(poisson))
+    if sheet.windingSense(base, Vector3(0, 0, 1)) != 1:
+        raise ValueError('elasticMembrane: the mesh does not wind outward')  # cylinderSheet's contract
+    sheet.setDamping(float(damping))
+    if facetMaterial.id < 0:
+        O.materials.append(facetMaterial)
+    m = SheetMembrane(sheet, nc, nRings, thickness, (base[0], base[1]), facetMaterial, (bottomWall, topWall), label)
+    import random
+    m.token = '%016x' % random.getrandbits(64)
+    O.tags['polyellipsoid.sheet.' + label] = m.token
+    engine._sheets[label] = m
+    engine._noteBodyChange([])  # the engine binds again, with the sheet
+    return m

@@ -95,7 +95,7 @@ def writeContacts(path, label='polyEllipsoidEngine', boundaries=False):
 
     def particle(i):
         if i not in kind:
-            kind[i] = i in pe or _isParticle(bodies[i])
+            kind[i] = i in pe or (i < len(bodies) and _isParticle(bodies[i]))  # a sheet's ids are above
         return kind[i]
     pts, lines = [], []
     data = {'normalForce': [], 'shearForce': [], 'id1': [], 'id2': [], 'boundary': []}
