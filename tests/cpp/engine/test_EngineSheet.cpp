@@ -151,7 +151,7 @@ TEST(EngineSheet, ClampedRingFollowsItsWallAndBadInputIsRefused) {
     const int mat = e.addMaterial(material());
     const int peb = e.addPolyEllipsoid(0, PolyEllipsoid(1e-3, 1e-3, 1e-3, 1e-3, 1e-3, 1e-3), mat, 1e-3);
     const int top = e.addWall(5, 2, -1, mat);
-    EXPECT_THROW(e.attachSheet(sheet, 1e-5, mat, 5, {}), std::invalid_argument);          // not above id 5
+    EXPECT_THROW(e.attachSheet(sheet, 1e-5, mat, 5, {}), std::invalid_argument); // not above id 5
     EXPECT_THROW(e.attachSheet(sheet, 1e-5, mat, kFirstId, {{0, peb}}), std::invalid_argument); // not a wall
     EXPECT_THROW(e.attachSheet(sheet, 1e-5, mat, kFirstId, {{-1, top}}), std::invalid_argument);
     EXPECT_EQ(e.bodies().size(), 2); // a refused sheet adds nothing
