@@ -7,6 +7,7 @@
 #include "bound/Bo1_PolyEllipsoid_Aabb.hpp"
 #include "engine/EngineBodies.hpp"
 #include "engine/EngineThreads.hpp"
+#include "engine/MemoryUse.hpp"
 #include "geom/ScGeom.hpp"
 #include "shape/Boundaries.hpp"
 
@@ -29,6 +30,11 @@ class BodyPoses {
     const std::vector<Pose>& poses() const { return pose_; }
     const std::vector<Aabb>& boxes() const { return boxes_; }
     const std::vector<Facet>& facets() const { return facet_; }
+
+    // Bytes of the poses, boxes and triangles.
+    void addMemoryUse(MemoryUse& out) const {
+        out.emplace_back("poses and boxes", bytesOf(pose_) + bytesOf(boxes_) + bytesOf(facet_));
+    }
 
   private:
     void place(const EngineBodies& bodies, int s, long& bad);

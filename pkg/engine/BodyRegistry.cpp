@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -29,19 +31,59 @@ int BodyRegistry::addMaterial(const FrictMat& m) {
 int BodyRegistry::addPolyEllipsoid(int id, const PolyEllipsoid& shape, int material, Real mass) {
     checkMaterialIndex(material, bodies_);
     // Bodies of equal semi-axes share one library entry.
-    int idx = -1;
-    for (int i = int(bodies_.shapes.size()) - 1; i >= 0 && i >= int(bodies_.shapes.size()) - 64; --i)
-        if (bodies_.shapes[i].shape.semiAxes() == shape.semiAxes()) idx = i;
-    if (idx < 0) {
-        bodies_.shapes.emplace_back(shape);
-        idx = int(bodies_.shapes.size()) - 1;
-    }
+    const auto found = shapeIndex_.try_emplace(shape.semiAxes(), int(bodies_.shapes.size()));
+    const int idx = found.first->second;
+    if (found.second) bodies_.shapes.emplace_back(shape);
     const int s = bodies_.add(id, BodyKind::PolyEllipsoid, material);
     bodies_.shape[s] = idx;
     bodies_.mass[s] = mass;
     const ShapeEntry& e = bodies_.shapes[idx];
     bodies_.radius[s] = e.isSphere ? shape.maxSemiAxis() : std::cbrt(e.mass.volume * 3 / (4 * M_PI));
     return s;
+}
+
+std::size_t BodyRegistry::SemiAxesHash::operator()(const std::array<Real, 6>& a) const {
+    // FNV-1a over the bits: equal semi-axes (all > 0, so no -0 and no NaN) hash alike.
+    std::uint64_t h = 1469598103934665603ull;
+    for (Real x : a) {
+        std::uint64_t bits;
+        std::memcpy(&bits, &x, sizeof bits);
+        h = (h ^ bits) * 1099511628211ull;
+    }
+    return std::size_t(h ^ (h >> 32));
+}
+
+void BodyRegistry::reserve(int n) {
+    if (n < 0) throw std::invalid_argument("reserve: n = " + std::to_string(n) + " must be >= 0");
+    EngineBodies& b = bodies_;
+    const std::size_t m = std::size_t(n);
+    b.yadeId.reserve(m);
+    b.kind.reserve(m);
+    b.material.reserve(m);
+    b.shape.reserve(m);
+    b.radius.reserve(m);
+    b.extents.reserve(m);
+    b.wallAxis.reserve(m);
+    b.wallSense.reserve(m);
+    b.facetVertices.reserve(m);
+    b.facetNodes.reserve(m);
+    b.mass.reserve(m);
+    b.state.reserve(m);
+}
+
+void BodyRegistry::addMemoryUse(MemoryUse& out) const {
+    const EngineBodies& b = bodies_;
+    out.emplace_back("bodies: per slot",
+                     bytesOf(b.yadeId) + bytesOf(b.kind) + bytesOf(b.material) + bytesOf(b.shape) +
+                         bytesOf(b.radius) + bytesOf(b.extents) + bytesOf(b.wallAxis) + bytesOf(b.wallSense) +
+                         bytesOf(b.facetVertices) + bytesOf(b.facetNodes) + bytesOf(b.mass));
+    out.emplace_back("bodies: states", bytesOf(b.state));
+    // An unordered_map node holds its key, value and next pointer; the buckets one pointer each.
+    out.emplace_back("bodies: shape library",
+                     bytesOf(b.shapes) + bytesOf(b.materials) +
+                         shapeIndex_.size() * (sizeof(std::array<Real, 6>) + 2 * sizeof(void*)) +
+                         shapeIndex_.bucket_count() * sizeof(void*));
+    out.emplace_back("bodies: roles", bytesOf(inBroad_) + bytesOf(particles_) + bytesOf(walls_));
 }
 
 int BodyRegistry::addSphere(int id, Real radius, int material, Real mass) {

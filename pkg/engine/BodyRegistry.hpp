@@ -5,10 +5,13 @@
 // mutual pairs are YADE's business), membrane nodes (no geometry of their own).
 #include "base/Types.hpp"
 #include "engine/EngineBodies.hpp"
+#include "engine/MemoryUse.hpp"
 #include "law/FrictMat.hpp"
 #include "shape/PolyEllipsoid.hpp"
 
 #include <array>
+#include <cstddef>
+#include <unordered_map>
 #include <vector>
 
 namespace pe {
@@ -30,6 +33,9 @@ class BodyRegistry {
     int addNode(int id, Real mass);
     int addPFacet(int id, const std::array<int, 3>& nodeSlots, Real radius, int material);
 
+    // Room for n bodies in all, so that a large body set's arrays are allocated once, at their size.
+    void reserve(int n);
+
     void setState(int slot, const BodyState& s) { bodies_.state[slot] = s; }
     const EngineBodies& bodies() const { return bodies_; }
     // Smallest least semi-axis (or sphere radius) of the particles [length]; +inf without any.
@@ -44,7 +50,16 @@ class BodyRegistry {
     const std::vector<int>& walls() const { return walls_; }
     bool hasFacets() const { return hasFacets_; }
 
+    // Bytes of the per-slot body arrays, the shape library and the roles.
+    void addMemoryUse(MemoryUse& out) const;
+
   private:
+    // Semi-axes -> index into bodies_.shapes: bodies of equal semi-axes share one entry, found in O(1)
+    // whatever the number of distinct shapes.
+    struct SemiAxesHash {
+        std::size_t operator()(const std::array<Real, 6>& a) const;
+    };
+    std::unordered_map<std::array<Real, 6>, int, SemiAxesHash> shapeIndex_;
     EngineBodies bodies_;
     std::vector<char> inBroad_;
     std::vector<int> particles_, walls_;

@@ -53,6 +53,7 @@
 // calling it. Given a WorkerPool (setPool), the containment test, the search of the grid's buckets and
 // the per-body sorts run in chunks on its threads; the list is the same on any number of threads.
 #include "bound/Bo1_PolyEllipsoid_Aabb.hpp"
+#include "engine/MemoryUse.hpp"
 #include "engine/PeriodicCell.hpp"
 
 #include <Eigen/Core>
@@ -118,6 +119,19 @@ class BroadPhase {
     void invalidate() { valid_ = false; }
     const Stats& stats() const { return stats_; }
     const Params& params() const { return params_; }
+
+    // Bytes of the stored boxes, the grid and the candidate list.
+    void addMemoryUse(MemoryUse& out) const {
+        std::size_t found = found_.capacity() * sizeof(FoundList);
+        for (const FoundList& f : found_)
+            found += bytesOf(f.pairs);
+        out.emplace_back("broad phase: stored boxes",
+                         bytesOf(activeAtBuild_) + bytesOf(stored_) + bytesOf(period_) + bytesOf(lo_) +
+                             bytesOf(hi_) + bytesOf(fracLo_) + bytesOf(fracHi_) + bytesOf(isLarge_) +
+                             bytesOf(activeList_) + bytesOf(largeList_));
+        out.emplace_back("broad phase: grid", bytesOf(bucketStart_) + bytesOf(entries_));
+        out.emplace_back("broad phase: candidates", found + bytesOf(byId1_) + bytesOf(pairs_));
+    }
 
   private:
     struct Entry {

@@ -8,6 +8,7 @@
 #include "base/Types.hpp"
 #include "engine/EngineBodies.hpp"
 #include "engine/EngineContact.hpp"
+#include "engine/MemoryUse.hpp"
 #include "engine/WorkerPool.hpp"
 #include "law/ContactForces.hpp"
 
@@ -38,6 +39,14 @@ class ForceSums {
     const std::vector<Vector3r>& forces() const { return force_; }
     const std::vector<Vector3r>& torques() const { return torque_; }
     const std::vector<int>& loaded() const { return loaded_; }
+
+    // Bytes of the per-body sums and of the incidence (pairs by body).
+    void addMemoryUse(MemoryUse& out) const {
+        out.emplace_back("force sums: per body",
+                         bytesOf(force_) + bytesOf(torque_) + bytesOf(hit_) + bytesOf(loaded_));
+        out.emplace_back("force sums: incidence",
+                         bytesOf(incStart_) + bytesOf(incEntry_) + bytesOf(blockAt_));
+    }
 
   private:
     void buildIncidence(const std::vector<EngineContact>& pairs, const EngineBodies& bodies,

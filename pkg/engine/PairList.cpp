@@ -1,7 +1,5 @@
 #include "engine/PairList.hpp"
 
-#include "engine/EngineThreads.hpp"
-
 #include <algorithm>
 #include <limits>
 #include <utility>
@@ -26,8 +24,7 @@ void PairList::findWallPairs(Real margin, const BodyRegistry& registry, const st
 }
 
 bool PairList::update(const std::vector<CandidatePair>& candidates, bool rebuilt, Real margin,
-                      const BodyRegistry& registry, const std::vector<Aabb>& boxes, bool withLawState,
-                      WorkerPool* pool) {
+                      const BodyRegistry& registry, const std::vector<Aabb>& boxes, bool withLawState) {
     findWallPairs(margin, registry, boxes);
     // Between broad-phase rebuilds the candidates are the same list; if the particles near walls are
     // too, the pair records are already right and merging them again would only copy them.
@@ -37,12 +34,12 @@ bool PairList::update(const std::vector<CandidatePair>& candidates, bool rebuilt
     if (!rebuilt && valid_ && wallKeys_ == lastWallKeys_) return false;
     std::swap(wallKeys_, lastWallKeys_);
     valid_ = true;
-    merge(candidates, registry.bodies(), withLawState, pool);
+    merge(candidates, registry.bodies(), withLawState);
     return true;
 }
 
 void PairList::merge(const std::vector<CandidatePair>& candidates, const EngineBodies& bodies,
-                     bool withLawState, WorkerPool* pool) {
+                     bool withLawState) {
     const auto& kind = bodies.kind;
     // Merge broad-phase candidates (sorted by (id1, id2), i.e. by key) with the wall pairs: only the
     // identities here, on one thread (20 bytes a pair); the records (400 bytes) are filled below.
@@ -63,45 +60,62 @@ void PairList::merge(const std::vector<CandidatePair>& candidates, const EngineB
     }
     pushWallsBefore(std::numeric_limits<long long>::max());
     // Each record takes over its pair's history from the last step (both lists sorted by key), in
-    // chunks on the engine's threads: each chunk finds where it starts in the old list. A record is
-    // written once, whole: the old one copied, or a new one. (Resizing keeps the records already
-    // there; only a longer list constructs some.)
+    // place: one list of records, not two (they are most of the engine's memory in a dense packing,
+    // ~400 bytes a pair). First the old records whose pair goes on are packed to the front, in key
+    // order; then, from the back, each goes to its new place (never before where it is, since the
+    // new list holds them in the same order, among others) and the new pairs get fresh records. A
+    // record is the old one copied, or a new one, as it would be from a second list.
     const int m = int(nextIds_.size());
-    next_.resize(m);
-    if (withLawState) nextLawState_.resize(m);
-    forChunks(pool, m, 512, [&](int lo, int hi, int) {
-        if (lo == hi) return;
-        const auto byKey = [](const EngineContact& a, long long k) { return a.key() < k; };
-        std::size_t io =
-            std::lower_bound(pairs_.begin(), pairs_.end(), nextIds_[lo].key(), byKey) - pairs_.begin();
-        for (int i = lo; i < hi; ++i) {
-            const PairIdentity& id = nextIds_[i];
-            EngineContact& c = next_[i];
-            const long long k = id.key();
-            while (io < pairs_.size() && pairs_[io].key() < k)
-                ++io;
-            const bool old = io < pairs_.size() && pairs_[io].key() == k;
-            if (old) {
-                // What a pair carries: whether it touched, its normal (warm start), geometry and
-                // stiffnesses with the shear history; the rest is this step's.
-                c = pairs_[io];
-                c.created = false;
-                c.feature = FacetFeature();
-            } else {
-                c = EngineContact();
+    const bool laws = withLawState && lawState_.size() == pairs_.size();
+    std::size_t kept = 0;
+    {
+        std::size_t j = 0;
+        for (std::size_t io = 0; io < pairs_.size(); ++io) {
+            const long long k = pairs_[io].key();
+            while (j < nextIds_.size() && nextIds_[j].key() < k)
+                ++j;
+            if (j == nextIds_.size()) break;
+            if (nextIds_[j].key() != k) continue;
+            if (kept != io) {
+                pairs_[kept] = pairs_[io];
+                if (laws) lawState_[kept] = lawState_[io];
             }
-            if (withLawState) nextLawState_[i] = old ? lawState_[io] : ContactLawState();
-            c.b1 = id.b1;
-            c.b2 = id.b2;
-            c.cellDist = id.cellDist;
-            const BodyKind k1 = kind[c.b1], k2 = kind[c.b2];
-            const bool s1 = k1 != BodyKind::PolyEllipsoid || bodies.shapes[bodies.shape[c.b1]].isSphere;
-            const bool s2 = k2 != BodyKind::PolyEllipsoid || bodies.shapes[bodies.shape[c.b2]].isSphere;
-            c.sphereLike = s1 && s2;
+            ++kept;
         }
-    });
-    std::swap(pairs_, next_);
-    if (withLawState) std::swap(lawState_, nextLawState_);
+    }
+    pairs_.resize(std::max<std::size_t>(m, kept));
+    if (withLawState) lawState_.resize(pairs_.size());
+    std::size_t src = kept; // the kept records not placed yet are [0, src)
+    for (int i = m - 1; i >= 0; --i) {
+        const PairIdentity& id = nextIds_[i];
+        EngineContact& c = pairs_[i];
+        const bool old = src > 0 && pairs_[src - 1].key() == id.key();
+        if (old) {
+            // What a pair carries: whether it touched, its normal (warm start), geometry and
+            // stiffnesses with the shear history; the rest is this step's.
+            --src;
+            if (src != std::size_t(i)) {
+                c = pairs_[src];
+                if (withLawState) lawState_[i] = laws ? lawState_[src] : ContactLawState();
+            } else if (withLawState && !laws) {
+                lawState_[i] = ContactLawState();
+            }
+            c.created = false;
+            c.feature = FacetFeature();
+        } else {
+            c = EngineContact();
+            if (withLawState) lawState_[i] = ContactLawState();
+        }
+        c.b1 = id.b1;
+        c.b2 = id.b2;
+        c.cellDist = id.cellDist;
+        const BodyKind k1 = kind[c.b1], k2 = kind[c.b2];
+        const bool s1 = k1 != BodyKind::PolyEllipsoid || bodies.shapes[bodies.shape[c.b1]].isSphere;
+        const bool s2 = k2 != BodyKind::PolyEllipsoid || bodies.shapes[bodies.shape[c.b2]].isSphere;
+        c.sphereLike = s1 && s2;
+    }
+    pairs_.resize(m);
+    if (withLawState) lawState_.resize(m);
 }
 
 void PairList::restore(std::vector<EngineContact>&& pairs, std::vector<ContactLawState>&& lawStates) {

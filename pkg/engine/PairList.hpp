@@ -10,7 +10,7 @@
 #include "engine/BodyRegistry.hpp"
 #include "engine/BroadPhase.hpp"
 #include "engine/EngineContact.hpp"
-#include "engine/WorkerPool.hpp"
+#include "engine/MemoryUse.hpp"
 
 #include <Eigen/Core>
 #include <vector>
@@ -24,8 +24,7 @@ class PairList {
     // interacting side). True if the records were made anew; false if last step's are this step's
     // already (same candidates, same wall pairs), which leaves them untouched.
     bool update(const std::vector<CandidatePair>& candidates, bool rebuilt, Real margin,
-                const BodyRegistry& bodies, const std::vector<Aabb>& boxes, bool withLawState,
-                WorkerPool* pool);
+                const BodyRegistry& bodies, const std::vector<Aabb>& boxes, bool withLawState);
 
     std::vector<EngineContact>& pairs() { return pairs_; }
     const std::vector<EngineContact>& pairs() const { return pairs_; }
@@ -38,6 +37,14 @@ class PairList {
     // The next update makes the records anew even if the candidates did not change.
     void invalidate() { valid_ = false; }
 
+    // Bytes of the pair records (this step's and the merge's second buffer), law states, identities.
+    void addMemoryUse(MemoryUse& out) const {
+        out.emplace_back("pairs: records", bytesOf(pairs_));
+        out.emplace_back("pairs: law states", bytesOf(lawState_));
+        out.emplace_back("pairs: identities (merge)",
+                         bytesOf(wallIds_) + bytesOf(nextIds_) + bytesOf(wallKeys_) + bytesOf(lastWallKeys_));
+    }
+
   private:
     // A pair's identity in functor order (EngineContact's first fields): what the merge places.
     struct PairIdentity {
@@ -46,11 +53,10 @@ class PairList {
         long long key() const { return pairKey(b1, b2); }
     };
     void findWallPairs(Real margin, const BodyRegistry& bodies, const std::vector<Aabb>& boxes);
-    void merge(const std::vector<CandidatePair>& candidates, const EngineBodies& bodies, bool withLawState,
-               WorkerPool* pool);
+    void merge(const std::vector<CandidatePair>& candidates, const EngineBodies& bodies, bool withLawState);
 
-    std::vector<EngineContact> pairs_, next_;
-    std::vector<ContactLawState> lawState_, nextLawState_;
+    std::vector<EngineContact> pairs_;
+    std::vector<ContactLawState> lawState_;
     std::vector<PairIdentity> wallIds_, nextIds_;
     std::vector<long long> wallKeys_, lastWallKeys_;
     bool valid_ = false; // pairs_ matches the broad phase's current list and the wall pairs

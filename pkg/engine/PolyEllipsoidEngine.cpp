@@ -49,6 +49,17 @@ void PolyEllipsoidEngine::pairsChanged() {
     membrane_.invalidate();
 }
 
+MemoryUse PolyEllipsoidEngine::memoryUse() const {
+    MemoryUse out;
+    registry_.addMemoryUse(out);
+    poses_.addMemoryUse(out);
+    broad_.addMemoryUse(out);
+    pairList_.addMemoryUse(out);
+    out.emplace_back("pairs: forces", bytesOf(pairSum_) + bytesOf(pairReal_));
+    sums_.addMemoryUse(out);
+    return out;
+}
+
 void PolyEllipsoidEngine::throwNotFinite() const {
     const EngineBodies& b = registry_.bodies();
     for (int s = 0; s < b.size(); ++s)
@@ -75,7 +86,7 @@ void PolyEllipsoidEngine::step(Real dt) {
     const std::vector<CandidatePair>& candidates = broad_.update(poses_.boxes(), registry_.inBroad());
     if (broad_.rebuiltLastStep()) ++counters_.broadRebuilds;
     if (pairList_.update(candidates, broad_.rebuiltLastStep(), broad_.params().verletDist, registry_,
-                         poses_.boxes(), params_.hasLawState(), pool))
+                         poses_.boxes(), params_.hasLawState()))
         pairsChanged();
     std::vector<EngineContact>& pairs = pairList_.pairs();
     const int m = int(pairs.size());

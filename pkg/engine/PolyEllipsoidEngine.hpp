@@ -28,6 +28,7 @@
 #include "engine/EngineThreads.hpp"
 #include "engine/ForceSums.hpp"
 #include "engine/MembraneLoads.hpp"
+#include "engine/MemoryUse.hpp"
 #include "engine/MeshContacts.hpp"
 #include "engine/PairList.hpp"
 #include "engine/PeriodicCell.hpp"
@@ -62,6 +63,9 @@ class PolyEllipsoidEngine {
   public:
     explicit PolyEllipsoidEngine(const EngineParams& p = EngineParams());
 
+    // Room for n bodies in all before they are added (set-up of a large scene: each per-slot array
+    // allocated once); std::invalid_argument if n < 0.
+    void reserve(int n) { registry_.reserve(n); }
     // Set-up, before the first step. Each returns the body's slot. ids are YADE ids, kept for output.
     // checked (std::invalid_argument naming the value)
     int addMaterial(const FrictMat& m) { return registry_.addMaterial(m); }
@@ -135,6 +139,10 @@ class PolyEllipsoidEngine {
     Pose poseOf(int slot) const { return pe::poseOf(registry_.bodies(), slot); }
     // Smallest least semi-axis (or sphere radius) of the particles [length]: sets the Verlet margin.
     Real smallestSize() const { return registry_.smallestSize(); }
+
+    // What the engine's containers hold [bytes], by structure (capacity, not size: what the
+    // process keeps), for the benchmarks' memory per particle.
+    MemoryUse memoryUse() const;
 
     // The contact state a resumed run needs (shear history, normals, stiffnesses) as text with every
     // number exact (hexadecimal floating point). fromText throws std::invalid_argument on a corrupt or

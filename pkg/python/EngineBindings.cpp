@@ -85,6 +85,66 @@ int addMaterial(PyEngine& e, Real young, Real poisson, Real frictionAngle) {
 int addPE(PyEngine& e, int id, const PyPolyEllipsoid& s, int mat, Real mass) {
     return e.engine.addPolyEllipsoid(id, s.shape, mat, mass);
 }
+// Many poly-ellipsoids in one call, in this order (slots follow it): ids, shapeIndex (into shapes),
+// materials and masses are sequences of equal length (lists, tuples or numpy arrays).
+void addPEs(PyEngine& e, const bp::object& ids, const bp::object& shapes, const bp::object& shapeIndex,
+            const bp::object& materials, const bp::object& masses) {
+    std::vector<const PyPolyEllipsoid*> lib;
+    const int nShapes = int(bp::len(shapes));
+    lib.reserve(nShapes);
+    for (int k = 0; k < nShapes; ++k) {
+        bp::extract<const PyPolyEllipsoid&> s(shapes[k]);
+        if (!s.check())
+            throw std::invalid_argument("addPolyEllipsoids: shapes[" + std::to_string(k) +
+                                        "] is not a PolyEllipsoid");
+        lib.push_back(&s());
+    }
+    // Each column as a Python sequence of its own (a list or tuple as it is, other sequences copied).
+    const auto column = [](const bp::object& o, const char* name) {
+        PyObject* f = PySequence_Fast(o.ptr(), name);
+        if (!f) bp::throw_error_already_set();
+        return bp::handle<>(f);
+    };
+    const bp::handle<> id = column(ids, "addPolyEllipsoids: ids must be a sequence"),
+                       si = column(shapeIndex, "addPolyEllipsoids: shapeIndex must be a sequence"),
+                       ma = column(materials, "addPolyEllipsoids: materials must be a sequence"),
+                       ms = column(masses, "addPolyEllipsoids: masses must be a sequence");
+    const Py_ssize_t n = PySequence_Fast_GET_SIZE(id.get());
+    if (PySequence_Fast_GET_SIZE(si.get()) != n || PySequence_Fast_GET_SIZE(ma.get()) != n ||
+        PySequence_Fast_GET_SIZE(ms.get()) != n)
+        throw std::invalid_argument("addPolyEllipsoids: ids, shapeIndex, materials and masses must have one "
+                                    "entry per body (" +
+                                    std::to_string(n) + " ids)");
+    const auto integer = [](const bp::handle<>& col, Py_ssize_t i) {
+        const long v = PyLong_AsLong(PySequence_Fast_GET_ITEM(col.get(), i));
+        if (v == -1 && PyErr_Occurred()) bp::throw_error_already_set();
+        return v;
+    };
+    for (Py_ssize_t i = 0; i < n; ++i) {
+        const long yid = integer(id, i), k = integer(si, i), mat = integer(ma, i);
+        const double mass = PyFloat_AsDouble(PySequence_Fast_GET_ITEM(ms.get(), i));
+        if (mass == -1 && PyErr_Occurred()) bp::throw_error_already_set();
+        if (k < 0 || k >= nShapes)
+            throw std::invalid_argument("addPolyEllipsoids: body " + std::to_string(yid) + ": shapeIndex " +
+                                        std::to_string(k) + " is not among the " + std::to_string(nShapes) +
+                                        " shapes");
+        e.engine.addPolyEllipsoid(int(yid), lib[k]->shape, int(mat), mass);
+    }
+}
+void reserve(PyEngine& e, int n) {
+    e.engine.reserve(n);
+}
+// {structure: bytes} of the engine's containers (PolyEllipsoidEngine::memoryUse), and this
+// binding's own per-slot objects.
+bp::dict memoryUse(const PyEngine& e) {
+    bp::dict d;
+    for (const auto& [name, bytes] : e.engine.memoryUse())
+        d[name] = (d.has_key(name) ? bp::extract<long>(d[name])() : 0L) + long(bytes);
+    // A Python int of an id beyond the small-int cache: its object, and the pointer to it.
+    d["bindings: id objects and read slots"] =
+        long(e.idObjects.capacity() * sizeof(bp::object) + e.idObjects.size() * 32 + bytesOf(e.stateSlots));
+    return d;
+}
 int addSphere(PyEngine& e, int id, Real r, int mat, Real mass) {
     return e.engine.addSphere(id, r, mat, mass);
 }
@@ -384,6 +444,14 @@ void exportEngine() {
         .def("addMaterial", &addMaterial, (bp::arg("young"), bp::arg("poisson"), bp::arg("frictionAngle")))
         .def("addPolyEllipsoid", &addPE,
              (bp::arg("id"), bp::arg("shape"), bp::arg("material"), bp::arg("mass")))
+        .def("addPolyEllipsoids", &addPEs,
+             (bp::arg("ids"), bp::arg("shapes"), bp::arg("shapeIndex"), bp::arg("materials"),
+              bp::arg("masses")),
+             "Many poly-ellipsoids at once, slots in this order: body i is ids[i], shapes[shapeIndex[i]], "
+             "material index materials[i], mass masses[i] [kg].")
+        .def("reserve", &reserve, bp::arg("n"), "Room for n bodies in all, before they are added.")
+        .def("memoryUse", &memoryUse,
+             "{structure: bytes} held by the engine's containers (capacity times element size).")
         .def("addSphere", &addSphere,
              (bp::arg("id"), bp::arg("radius"), bp::arg("material"), bp::arg("mass")))
         .def("addBox", &addBox, (bp::arg("id"), bp::arg("extents"), bp::arg("material")))

@@ -116,9 +116,9 @@ def shapeOf(b):
         if not 0 <= b < len(bodies) or bodies[b] is None:
             return None
         b = bodies[b]
-    for made, shape in reversed(registry.madeBodies()):
-        if made is b:
-            return shape
+    shape = registry.madeShape(b)
+    if shape is not None:
+        return shape
     i = b.id
     if 0 <= i < len(bodies) and bodies[i] is not None:
         axes = registry.taggedAxes(O).get(i)

@@ -182,9 +182,9 @@ def Engine(label='polyEllipsoidEngine', verletFraction=0.1, tolerance=1e-12, nor
 _pendingParams = {}
 
 
-def _material(core, mats, m, what):
+def _material(core, mats, m, bodyId, what='body'):
     if not isinstance(m, wrapper.FrictMat):
-        raise ValueError('%s: material %s is not a FrictMat' % (what, type(m).__name__))
+        raise ValueError('%s %d: material %s is not a FrictMat' % (what, bodyId, type(m).__name__))
     # By value, not by id(m): a body loaded from a file hands out a new Python object for its
     # material on every access, freed at once, so an id() is reused by the next body's material,
     # whatever that is (a checkpoint of pebbles and a frictionless membrane resumed with the
@@ -248,42 +248,67 @@ class _Handle:
                    and (only is None or b.id in only)]
         membraneNodes = {n.id for b in pfacets for n in (b.shape.node1, b.shape.node2, b.shape.node3)}
         slotOf = {}
-        for b in O.bodies:
-            if b is None or (only is not None and b.id not in only):
+        bodies = O.bodies
+        core.reserve(len(bodies))
+        # Poly-ellipsoids enter in runs, one compiled call per run (addPolyEllipsoids), so that a large
+        # scene pays no Python call per body; a run ends where another kind of body comes, which keeps
+        # the slots in O.bodies' order.
+        run = ([], [], [], [])  # ids, shape index, material index, mass
+        lib, libIndex = [], {}  # the run's distinct PolyEllipsoid objects, by identity
+
+        def flush():
+            if run[0]:
+                core.addPolyEllipsoids(run[0], lib, run[1], run[2], run[3])
+                for col in run:
+                    del col[:]
+        for b in bodies:
+            if b is None:
                 continue
-            what = 'body %d' % b.id
-            s = known.get(b.id)
+            i = b.id
+            if only is not None and i not in only:
+                continue
+            s = known.get(i)
             sh = b.shape
-            if b.id in membraneNodes:
-                slotOf[b.id] = core.addNode(b.id, b.state.mass)
+            if i in membraneNodes:
+                flush()
+                slotOf[i] = core.addNode(i, b.state.mass)
             elif isinstance(sh, wrapper.GridConnection):
                 # A Sphere subclass in YADE, but a cylinder: not supported on its own; as an edge
                 # of PFacets it is part of their swept surface already.
                 continue
             elif s is not None:
-                core.addPolyEllipsoid(b.id, s, _material(core, mats, b.material, what), b.state.mass)
-                shapes[b.id] = s
-            elif isinstance(sh, wrapper.Sphere):
-                if b.isClump or b.isClumpMember or not isinstance(b.material, wrapper.FrictMat):
-                    continue
-                core.addSphere(b.id, sh.radius, _material(core, mats, b.material, what), b.state.mass)
-            elif isinstance(sh, wrapper.Box):
-                core.addBox(b.id, sh.extents, _material(core, mats, b.material, what))
-            elif isinstance(sh, wrapper.Facet):
-                v = sh.vertices
-                core.addFacet(b.id, v[0], v[1], v[2], 0., _material(core, mats, b.material, what))
-            elif isinstance(sh, wrapper.Wall):
-                core.addWall(b.id, sh.axis, sh.sense, _material(core, mats, b.material, what))
+                k = libIndex.get(id(s))
+                if k is None:
+                    k = libIndex[id(s)] = len(lib)
+                    lib.append(s)
+                run[0].append(i)
+                run[1].append(k)
+                run[2].append(_material(core, mats, b.material, i))
+                run[3].append(b.state.mass)
+                shapes[i] = s
+            else:
+                flush()
+                if isinstance(sh, wrapper.Sphere):
+                    if b.isClump or b.isClumpMember or not isinstance(b.material, wrapper.FrictMat):
+                        continue
+                    core.addSphere(i, sh.radius, _material(core, mats, b.material, i), b.state.mass)
+                elif isinstance(sh, wrapper.Box):
+                    core.addBox(i, sh.extents, _material(core, mats, b.material, i))
+                elif isinstance(sh, wrapper.Facet):
+                    v = sh.vertices
+                    core.addFacet(i, v[0], v[1], v[2], 0., _material(core, mats, b.material, i))
+                elif isinstance(sh, wrapper.Wall):
+                    core.addWall(i, sh.axis, sh.sense, _material(core, mats, b.material, i))
+        flush()
         for b in pfacets:
             sh = b.shape
             slotOf[b.id] = core.addPFacet(b.id, slotOf[sh.node1.id], slotOf[sh.node2.id], slotOf[sh.node3.id],
-                                          sh.radius, _material(core, mats, b.material, 'pfacet %d' % b.id))
+                                          sh.radius, _material(core, mats, b.material, b.id, 'pfacet'))
         self.slotOf = slotOf
         self.core = core
         self._applyMembrane()
         self.ids = core.ids()
         self.stateIds = core.stateIds()
-        bodies = O.bodies
         self.nBodies = len(bodies) if only is None else -1
         self.generation, self.erasedMark, self.redirected = _generation, len(_erased), bodies.useRedirection
         # The scene's map, where a loaded scene finds its shapes: written only when it changed.

@@ -6,7 +6,10 @@ YADE's Body cannot carry foreign data, so the package knows a body's shape two w
   the script holds it): a Body taken back from O.bodies is the very Python object that was appended,
   so identity tells a remembered body from a stale id of an earlier scene;
 - by id, from the scene itself: a map id -> semi-axes in O.tags (``SHAPES_TAG``), which the engine
-  writes whenever it binds to a changed body set. It travels with the scene (O.save, O.load,
+  writes whenever it binds to a changed body set. Compact, for scenes of a million bodies: the
+  distinct semi-axes once, the ids as runs of consecutive ids, and per id the index of its semi-axes
+  (JSON ``{"axes": [[a+, a-, b+, b-, c+, c-], ...], "runs": [[firstId, count], ...], "shape": [k, ...]}``,
+  ~3 bytes a body); the first form, ``{"id": [six semi-axes], ...}``, is still read. It travels with the scene (O.save, O.load,
   ``polyellipsoid.save``), so a loaded scene's bodies, which are new Python objects on every access,
   are found by id. Methods of O.bodies that put a new body at an old id (insertAtId, clear, replace)
   take that id out of the map (``engine`` watches them).
@@ -15,17 +18,26 @@ import json
 import weakref
 
 SHAPES_TAG = 'polyellipsoid.shapes'
-_made = []  # (weakref to yade Body, PolyEllipsoid) in creation order
+# id(Body) -> (weakref to the yade Body, PolyEllipsoid), in creation order. A body's entry leaves
+# when the body dies (the weakref's callback), before its address can serve another object, so a
+# look-up by identity is O(1) and the map holds live bodies only.
+_made = {}
 
 
 def remember(b, shape):
-    _made.append((weakref.ref(b), shape))
+    key = id(b)
+    _made[key] = (weakref.ref(b, lambda r, key=key: _made.pop(key, None)), shape)
+
+
+def madeShape(b):
+    """The PolyEllipsoid a live body made by polyellipsoid.body() was made with, else None."""
+    got = _made.get(id(b))
+    return got[1] if got is not None and got[0]() is b else None
 
 
 def madeBodies():
     """[(Body, PolyEllipsoid)] for every live body made by polyellipsoid.body(), oldest first."""
-    live = [(r(), s) for r, s in _made]
-    _made[:] = [(r, s) for r, s in _made if r() is not None]
+    live = [(r(), s) for r, s in list(_made.values())]
     return [(b, s) for b, s in live if b is not None]
 
 
@@ -45,15 +57,39 @@ def taggedAxes(O, key=SHAPES_TAG):
     if not O.tags.has_key(key):
         return {}
     try:
-        return {int(i): tuple(float(x) for x in a) for i, a in json.loads(O.tags[key]).items()}
-    except (ValueError, TypeError, AttributeError):
+        m = json.loads(O.tags[key])
+        if 'axes' not in m:  # the first form, {"id": [six semi-axes]}
+            return {int(i): tuple(float(x) for x in a) for i, a in m.items()}
+        axes = [tuple(float(x) for x in a) for a in m['axes']]
+        if any(len(a) != 6 for a in axes):
+            raise ValueError('semi-axes of another length than 6')
+        ids = [i for first, count in m['runs'] for i in range(int(first), int(first) + int(count))]
+        if len(ids) != len(m['shape']):
+            raise ValueError('%d ids, %d shape indices' % (len(ids), len(m['shape'])))
+        return {i: axes[k] for i, k in zip(ids, m['shape'])}
+    except (ValueError, TypeError, AttributeError, KeyError, IndexError):
         raise ValueError('the poly-ellipsoid shapes in O.tags[%r] are corrupt' % key)
+
+
+def _writeAxes(O, axesById):
+    """Writes {id: semi-axes tuple} as the scene's map in its compact form (see the module's text)."""
+    axes, index, runs, shape = [], {}, [], []
+    for i, a in sorted(axesById.items()):
+        k = index.get(a)
+        if k is None:
+            k = index[a] = len(axes)
+            axes.append(list(a))
+        if runs and runs[-1][0] + runs[-1][1] == i:
+            runs[-1][1] += 1
+        else:
+            runs.append([i, 1])
+        shape.append(k)
+    O.tags[SHAPES_TAG] = json.dumps(dict(axes=axes, runs=runs, shape=shape), separators=(',', ':'))
 
 
 def tagShapes(O, shapes):
     """Writes {id: PolyEllipsoid} as the scene's map in O.tags (replacing it)."""
-    O.tags[SHAPES_TAG] = json.dumps({str(i): list(s.semiAxes) for i, s in sorted(shapes.items())},
-                                    separators=(',', ':'))
+    _writeAxes(O, {i: tuple(s.semiAxes) for i, s in shapes.items()})
 
 
 def untag(O, ids=None):
@@ -67,4 +103,4 @@ def untag(O, ids=None):
     if any(i in axes for i in ids):
         for i in ids:
             axes.pop(i, None)
-        O.tags[SHAPES_TAG] = json.dumps({str(i): list(a) for i, a in sorted(axes.items())}, separators=(',', ':'))
+        _writeAxes(O, axes)
