@@ -3,7 +3,7 @@ PY      := /usr/bin/python3
 BUILD   := build
 JOBS    ?= 2
 
-.PHONY: all deps build format test test-cpp test-python demo demo-walls demo-periodic demo-cyclic demo-pluviation paper bench bench-contact bench-engine bench-sheet bench-main stress clean
+.PHONY: all deps build format test test-cpp test-python demo demo-walls demo-periodic demo-cyclic demo-pluviation paper bench bench-contact bench-engine bench-sheet bench-main bench-scale stress clean
 
 all: build
 
@@ -56,6 +56,12 @@ bench-sheet: build
 # The main job and its spheres twin, phase by phase (engine, exchange, each YADE engine, the script).
 bench-main: build
 	@$(PY) scripts/bench/bench_main.py --out $(BUILD)/bench
+
+# 1e4, 1e5 and 1e6 pebbles beside YADE spheres: set-up, us per particle-step, memory per particle.
+# About 15 minutes for 1e4 and 1e5 (make bench-scale SIZES=1e4,1e5); hours with 1e6, peak ~8 GB.
+SIZES ?= 1e4,1e5,1e6
+bench-scale: build
+	@$(PY) scripts/bench/bench_scale.py --sizes $(SIZES) --out $(BUILD)/bench
 
 bench-engine: build
 	@$(PY) scripts/bench/bench_engine.py --out $(BUILD)/bench
