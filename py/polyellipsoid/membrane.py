@@ -450,24 +450,6 @@ class SheetMembrane(Membrane):
                                   {'pfacet': list(self.pfacets), 'radius': radius, 'hoop': hoop, 'axial': axial},
                                   title='poly-ellipsoid sheet membrane')
 
-    def outside(self, particleIds, zBottom, zTop):
-        """(radially, axially): how many of the particles have their centroid beyond the sheet's
-        largest node radius, or below zBottom / above zTop [m] (the platens).
-
-        >>> escaped, passed = m.outside(grainIds, 0., H)
-        """
-        O = wrapper.Omega()
-        rMax = max(self.nodeRadii())
-        radially = axially = 0
-        for i in particleIds:
-            p = O.bodies[i].state.pos
-            x, y = self._radial(p)
-            if math.hypot(x, y) > rMax:
-                radially += 1
-            if not zBottom <= p[2] <= zTop:
-                axially += 1
-        return radially, axially
-
 
 def elasticMembrane(base, radius, height, nCirc, thickness, sheetStiffness, nodeMass, facetMaterial, bottomWall,
                     topWall, poisson=1. / 3, damping=None, label='polyEllipsoidEngine'):
