@@ -7,6 +7,7 @@
 // rebuild on 2 threads (a WorkerPool) against 1 in wall time, alternating, as the speed-up of the
 // fastest repetitions.
 // Usage: bench_broadphase [csv path, default bench_broadphase.csv]
+#include "AllocationCounter.hpp"
 #include "engine/BroadPhase.hpp"
 #include "engine/WorkerPool.hpp"
 
@@ -20,22 +21,6 @@
 #include <new>
 #include <random>
 #include <vector>
-
-namespace {
-std::atomic<long> allocations{0};
-}
-// This executable only: count every allocation.
-void* operator new(std::size_t n) {
-    ++allocations;
-    if (void* p = std::malloc(n ? n : 1)) return p;
-    throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-    std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-    std::free(p);
-}
 
 using namespace pe;
 

@@ -9,6 +9,7 @@
 // NewtonIntegrator over its 374 nodes). Also counts heap allocations inside the timed loop (must be
 // 0). Single thread; the fastest of several repetitions.
 // Usage: bench_sheet [csv path, default bench_sheet.csv]
+#include "AllocationCounter.hpp"
 #include "engine/ElasticSheet.hpp"
 #include "engine/SheetMeshes.hpp"
 
@@ -20,22 +21,6 @@
 #include <cstdlib>
 #include <new>
 #include <vector>
-
-namespace {
-std::atomic<long> allocations{0};
-}
-// This executable only: count every allocation.
-void* operator new(std::size_t n) {
-    ++allocations;
-    if (void* p = std::malloc(n ? n : 1)) return p;
-    throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-    std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-    std::free(p);
-}
 
 using namespace pe;
 
