@@ -4,6 +4,7 @@
 #include "geom/Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom.hpp"
 #include "law/Ip2_FrictMat_FrictMat_MindlinPhys.hpp"
 #include "law/Law2_ScGeom_MindlinPhys_Mindlin.hpp"
+#include "support/Materials.hpp"
 #include "support/PebbleLattice.hpp"
 
 #include <cmath>
@@ -12,13 +13,6 @@
 using namespace pe;
 
 namespace {
-FrictMat material() {
-    FrictMat m;
-    m.young = 1e7;
-    m.poisson = 0.3;
-    m.frictionAngle = 0.5;
-    return m;
-}
 
 // E* of two equal materials, as Ip2_FrictMat_FrictMat_MindlinPhys forms it.
 Real effectiveYoung(const FrictMat& m) {
@@ -43,7 +37,7 @@ void placeAligned(PolyEllipsoidEngine& e, int slot, const Vector3r& centre) {
 } // namespace
 
 TEST(EngineLaws, MindlinSpherePairIsHertzAndTheLaw2Itself) {
-    const FrictMat m = material();
+    const FrictMat m = test::pebbleMaterial();
     const Real r = 0.01;
     for (Real depth : {1e-5, 4e-5}) {
         PolyEllipsoidEngine e(mindlin());
@@ -80,7 +74,7 @@ TEST(EngineLaws, MindlinSpherePairIsHertzAndTheLaw2Itself) {
 TEST(EngineLaws, MindlinTakesTheCurvatureRadiiAtTheContact) {
     // Ellipsoids (a, a, b, b, c, c) touch at their c poles, where the principal radii are a^2/c and
     // b^2/c: Hertz radius a b / c each; a wall is flat. Off the sphere, nothing is YADE's sphere number.
-    const FrictMat m = material();
+    const FrictMat m = test::pebbleMaterial();
     const Real A = 0.02, B = 0.015, C = 0.01, depth = 2e-5;
     const PolyEllipsoid egg(A, A, B, B, C, C);
     const Real R = A * B / C;
@@ -118,7 +112,7 @@ TEST(EngineLaws, MindlinTakesTheCurvatureRadiiAtTheContact) {
 namespace {
 PolyEllipsoidEngine pebbles(const EngineParams& p, int n = 120) {
     PolyEllipsoidEngine e(p);
-    test::addPebbleLattice(e, e.addMaterial(material()), n, 6, 5);
+    test::addPebbleLattice(e, e.addMaterial(test::pebbleMaterial()), n, 6, 5);
     return e;
 }
 } // namespace

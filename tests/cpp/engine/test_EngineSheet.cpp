@@ -2,6 +2,7 @@
 // facet contact rules, with no YADE body for any part of it.
 #include "engine/PolyEllipsoidEngine.hpp"
 #include "engine/SheetMeshes.hpp"
+#include "support/Materials.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,14 +14,6 @@ using namespace pe;
 
 namespace {
 constexpr int kFirstId = 1000000;
-
-FrictMat material() {
-    FrictMat m;
-    m.young = 1e7;
-    m.poisson = 0.3;
-    m.frictionAngle = 0.5;
-    return m;
-}
 
 // A flat square patch in z = 0, (n + 1)^2 nodes of spacing h, centred on the origin, wound +z; the
 // border nodes fixed. Node (i, j) is i + (n + 1) j; the centre node is shared by six triangles.
@@ -49,7 +42,7 @@ TEST(EngineSheet, OneContactAtASharedVertexAndNodeForcesKeepResultantAndMoment) 
     auto sheet = patch(4, h);
     const int centre = 2 + 5 * 2;
     PolyEllipsoidEngine e;
-    const int mat = e.addMaterial(material());
+    const int mat = e.addMaterial(test::pebbleMaterial());
     const int p = e.addPolyEllipsoid(0, PolyEllipsoid(r, r, r, r, r, r), mat, 1e-3);
     e.attachSheet(sheet, radius, mat, kFirstId, {});
     BodyState st;
@@ -100,7 +93,7 @@ TEST(EngineSheet, PebbleInAPressurisedCylinderComesToRest) {
     sheet->setPressure(p);
     sheet->setDamping(0.3);
     PolyEllipsoidEngine e;
-    const int mat = e.addMaterial(material());
+    const int mat = e.addMaterial(test::pebbleMaterial());
     const int peb = e.addPolyEllipsoid(0, PolyEllipsoid(r, r, r, r, r, r), mat, 1e-3);
     const int bottom = e.addWall(1, 2, 1, mat), top = e.addWall(2, 2, -1, mat);
     std::vector<std::array<int, 2>> clamps;
@@ -116,7 +109,8 @@ TEST(EngineSheet, PebbleInAPressurisedCylinderComesToRest) {
     e.setState(bottom, sb);
     e.setState(top, stop);
     // The contact (kn = young r) with a node's mass limits the step, not the soft sheet.
-    const Real dt = 0.3 * std::min(sheet->criticalTimeStep(), std::sqrt(1e-5 / (material().young * r)));
+    const Real dt =
+        0.3 * std::min(sheet->criticalTimeStep(), std::sqrt(1e-5 / (test::pebbleMaterial().young * r)));
     Vector3r last = Vector3r::Zero();
     for (int k = 0; k < 40000; ++k) {
         e.step(dt);
@@ -148,7 +142,7 @@ TEST(EngineSheet, ClampedRingFollowsItsWallAndBadInputIsRefused) {
     auto sheet = std::make_shared<ElasticSheet>(m.nodes, m.triangles, std::vector<Real>(m.nodes.size(), 1e-5),
                                                 100.0, 1.0 / 3);
     PolyEllipsoidEngine e;
-    const int mat = e.addMaterial(material());
+    const int mat = e.addMaterial(test::pebbleMaterial());
     const int peb = e.addPolyEllipsoid(0, PolyEllipsoid(1e-3, 1e-3, 1e-3, 1e-3, 1e-3, 1e-3), mat, 1e-3);
     const int top = e.addWall(5, 2, -1, mat);
     EXPECT_THROW(e.attachSheet(sheet, 1e-5, mat, 5, {}), std::invalid_argument); // not above id 5

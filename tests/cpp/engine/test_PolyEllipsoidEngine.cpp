@@ -1,5 +1,6 @@
 #include "engine/PolyEllipsoidEngine.hpp"
 #include "engine/Readouts.hpp"
+#include "support/Materials.hpp"
 #include "support/PebbleLattice.hpp"
 
 #include <gtest/gtest.h>
@@ -17,11 +18,7 @@ PolyEllipsoidEngine makeScene(int threads, int n = 400) {
     EngineParams p;
     p.threads = threads;
     PolyEllipsoidEngine e(p);
-    FrictMat m;
-    m.young = 1e7;
-    m.poisson = 0.3;
-    m.frictionAngle = 0.5;
-    test::addPebbleLattice(e, e.addMaterial(m), n, 8, 3);
+    test::addPebbleLattice(e, e.addMaterial(test::pebbleMaterial()), n, 8, 3);
     return e;
 }
 } // namespace
