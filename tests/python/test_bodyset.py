@@ -10,6 +10,8 @@ from polyellipsoid import triaxial
 from yade import wrapper as W, utils
 from yade.minieigenHP import Vector3, Quaternion
 
+from sliding_pair import slidingPair  # noqa: E402
+
 O = W.Omega()
 SHAPE = (0.01, 0.007, 0.006, 0.005, 0.005, 0.0035)
 
@@ -204,17 +206,7 @@ def test_refresh_of_an_unknown_engine_is_refused():
 
 @pytest.mark.parametrize('law', ['CundallStrack', 'Mindlin'])
 def test_set_friction_takes_effect_under_both_laws(law):
-    O.reset()
-    m = W.FrictMat(young=1e8, poisson=.3, frictionAngle=0., density=2650)
-    O.materials.append(m)
-    s = pe.PolyEllipsoid((1e-3, .8e-3, .9e-3, 1e-3, .7e-3, .9e-3))
-    a = O.bodies.append(pe.body(s, m, pos=Vector3(0, 0, 0)))
-    b = O.bodies.append(pe.body(s, m, pos=Vector3(0, 0, 1.55e-3)))
-    for i in (a, b):
-        O.bodies[i].state.blockedDOFs = 'xyzXYZ'
-    O.bodies[b].state.vel = Vector3(5, 0, 0)   # sliding
-    O.engines = [W.ForceResetter(), pe.Engine(law=law), W.NewtonIntegrator()]
-    O.dt = 1e-7
+    m = slidingPair(law)
     O.run(20, True)
     before = pe.contacts()
     assert pe.norms(before['shearForce'])[0] == 0 and pe.norms(before['normalForce'])[0] > 0.1

@@ -134,19 +134,9 @@ def test_set_friction_keeps_contacts_and_caps_shear(tmp_path):
     import polyellipsoid as pe
     from polyellipsoid import triaxial
     from yade import wrapper
-    from yade.minieigenHP import Vector3
+    from sliding_pair import slidingPair
     O = wrapper.Omega()
-    O.reset()
-    m = wrapper.FrictMat(young=1e8, poisson=.3, frictionAngle=0., density=2650)
-    O.materials.append(m)
-    s = pe.PolyEllipsoid((1e-3, .8e-3, .9e-3, 1e-3, .7e-3, .9e-3))
-    a = O.bodies.append(pe.body(s, m, pos=Vector3(0, 0, 0)))
-    b = O.bodies.append(pe.body(s, m, pos=Vector3(0, 0, 1.55e-3)))
-    for i in (a, b):
-        O.bodies[i].state.blockedDOFs = 'xyzXYZ'
-    O.bodies[b].state.vel = Vector3(5, 0, 0)   # sliding
-    O.engines = [wrapper.ForceResetter(), pe.Engine(), wrapper.NewtonIntegrator()]
-    O.dt = 1e-7
+    m = slidingPair()
     for _ in range(20):
         O.step()
     before = pe.contacts()
