@@ -47,6 +47,8 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <memory>
+#include <string>
 #include <vector>
 
 namespace pe {
@@ -133,6 +135,14 @@ class ElasticSheet {
     // the undamped linearised leapfrog; sqrt(m / k_eff) alone is half of it). Infinity if every node
     // is clamped.
     Real criticalTimeStep() const;
+
+    // The whole sheet as text (engine/StateText.hpp: every double in hexadecimal, so a checkpoint
+    // resumes on the same bits): triangles, masses, Et, nu, pressure, damping, and per node its
+    // reference and current position, velocity, last force and clamp (ElasticSheetText.cpp).
+    std::string stateToText() const;
+    // The sheet a stateToText() text describes. Throws std::invalid_argument naming the record of a
+    // corrupt text, or the value the constructor refuses.
+    static std::shared_ptr<ElasticSheet> fromText(const std::string& text);
 
   private:
     struct Element {

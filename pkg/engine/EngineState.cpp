@@ -1,10 +1,7 @@
-// Text form of the engine's contact state, for checkpoints: every double in hexadecimal floating
-// point, so a resumed run starts from the very bits the interrupted one had.
+// Text form of the engine's contact state, for checkpoints (engine/StateText.hpp).
 #include "engine/PolyEllipsoidEngine.hpp"
+#include "engine/StateText.hpp"
 
-#include <cstdio>
-#include <cstdlib>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -17,54 +14,7 @@ const char* const MAGIC = "polyellipsoid-engine-state";
 // 1: CundallStrack only; 2: a "law" record, and per pair the state of the optional laws.
 const int VERSION = 2;
 
-void put(std::ostream& o, Real x) {
-    char buf[40];
-    std::snprintf(buf, sizeof buf, " %a", x);
-    o << buf;
-}
-void put(std::ostream& o, const Vector3r& v) {
-    for (int i = 0; i < 3; ++i)
-        put(o, v[i]);
-}
-
-struct Reader {
-    std::istringstream in;
-    int line = 0;
-    explicit Reader(const std::string& s) : in(s) {}
-    [[noreturn]] void fail(const std::string& what) const {
-        throw std::invalid_argument("engine state is corrupt: " + what + " (record " + std::to_string(line) +
-                                    ")");
-    }
-    std::string word() {
-        std::string w;
-        if (!(in >> w)) fail("unexpected end");
-        return w;
-    }
-    long integer() {
-        const std::string w = word();
-        char* end = nullptr;
-        const long v = std::strtol(w.c_str(), &end, 10);
-        if (end == w.c_str() || *end) fail("'" + w + "' is not an integer");
-        return v;
-    }
-    Real real() {
-        const std::string w = word();
-        char* end = nullptr;
-        const Real v = std::strtod(w.c_str(), &end);
-        if (end == w.c_str() || *end) fail("'" + w + "' is not a number");
-        return v;
-    }
-    Vector3r vec() {
-        Vector3r v;
-        for (int i = 0; i < 3; ++i)
-            v[i] = real();
-        return v;
-    }
-    void expect(const std::string& w) {
-        const std::string got = word();
-        if (got != w) fail("expected '" + w + "', found '" + got + "'");
-    }
-};
+using statetext::put;
 } // namespace
 
 std::string PolyEllipsoidEngine::stateToText() const {
@@ -117,7 +67,7 @@ std::string PolyEllipsoidEngine::stateToText() const {
 }
 
 void PolyEllipsoidEngine::stateFromText(const std::string& text) {
-    Reader r(text);
+    statetext::Reader r(text, "engine state");
     if (r.word() != MAGIC) r.fail("not an engine state (no '" + std::string(MAGIC) + "' header)");
     const long version = r.integer();
     if (version != 1 && version != VERSION)

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace pe {
 
@@ -31,6 +32,85 @@ bool Ig2_Facet_PolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& face
                                         const PolyEllipsoid& shape, const Pose& pose, ScGeom& geom,
                                         FacetFeature* feature, bool stopWhenSeparated,
                                         const Vector3r* warmNormal) {
+    if (shape.maxSemiAxis() == shape.minSemiAxis()) {
+        const Vector3r* V = facet.v;
+        const Vector3r N = (V[1] - V[0]).cross(V[2] - V[0]);
+        // (a centre exactly on the plane has no side: the general solver decides it)
+        if (N.dot(pose.centre - V[0]) != 0)
+            return goSphere(facet, facetBodyPos, shape.maxSemiAxis(), pose, geom, feature);
+    }
+    return goGeneral(facet, facetBodyPos, shape, pose, geom, feature, stopWhenSeparated, warmNormal);
+}
+
+bool Ig2_Facet_PolyEllipsoid_ScGeom::goSphere(const Facet& facet, const Vector3r& facetBodyPos, Real rho,
+                                              const Pose& pose, ScGeom& geom, FacetFeature* feature) {
+    const Vector3r* V = facet.v;
+    const Vector3r& c = pose.centre;
+    const Vector3r N = (V[1] - V[0]).cross(V[2] - V[0]).normalized();
+    const Real lift = N.dot(c - V[0]);
+    if (lift == 0)
+        throw std::invalid_argument("Ig2_Facet_PolyEllipsoid_ScGeom::goSphere: the centre lies on the "
+                                    "facet's plane");
+    // The face rule of goGeneral: the sphere's deepest point along the face normal on its side is
+    // over the closed triangle, within 1e-12 of its size.
+    const Vector3r zFace = c - rho * (lift > 0 ? N : Vector3r(-N));
+    const Real tolOver = 1e-12 * std::max({(V[1] - V[0]).norm(), (V[2] - V[1]).norm(), (V[0] - V[2]).norm()});
+    bool overFace = true;
+    for (int k = 0; k < 3 && overFace; ++k) {
+        const Vector3r &a = V[k], &b = V[(k + 1) % 3], &o = V[(k + 2) % 3];
+        Vector3r t = (b - a).cross(N).normalized();
+        if (t.dot(o - a) > 0) t = -t;
+        overFace = t.dot(zFace - a) <= tolOver;
+    }
+    FacetFeature feat;
+    Vector3r n;
+    Real dist;
+    if (overFace) {
+        n = lift > 0 ? N : Vector3r(-N);
+        dist = std::abs(lift);
+    } else {
+        // The nearest point of the triangle's boundary: an edge's inner point or a vertex.
+        dist = INFINITY;
+        Vector3r q = V[0];
+        for (int k = 0; k < 3; ++k) {
+            const Vector3r &a = V[k], &b = V[(k + 1) % 3];
+            const Vector3r ab = b - a;
+            const Real u = ab.dot(c - a) / ab.squaredNorm();
+            FacetFeature f{FacetFeature::Edge, k};
+            Vector3r p;
+            if (u <= 0) {
+                p = a;
+                f = {FacetFeature::Vertex, k};
+            } else if (u >= 1) {
+                p = b;
+                f = {FacetFeature::Vertex, (k + 1) % 3};
+            } else {
+                p = a + u * ab;
+            }
+            const Real d = (c - p).norm();
+            if (d < dist) {
+                dist = d;
+                q = p;
+                feat = f;
+            }
+        }
+        n = (c - q) / dist;
+    }
+    geom.normal = n;
+    geom.penetrationDepth = rho + facet.radius - dist;
+    geom.contactPoint = c - rho * n + 0.5 * geom.penetrationDepth * n;
+    geom.branch1 = geom.contactPoint - facetBodyPos;
+    geom.branch2 = geom.contactPoint - pose.centroid;
+    geom.converged = true;
+    geom.iterations = 0;
+    if (feature) *feature = feat;
+    return geom.penetrationDepth >= 0;
+}
+
+bool Ig2_Facet_PolyEllipsoid_ScGeom::goGeneral(const Facet& facet, const Vector3r& facetBodyPos,
+                                               const PolyEllipsoid& shape, const Pose& pose, ScGeom& geom,
+                                               FacetFeature* feature, bool stopWhenSeparated,
+                                               const Vector3r* warmNormal) {
     const Vector3r* V = facet.v;
     const Real r = facet.radius;
     const Vector3r& c = pose.centre;

@@ -43,9 +43,20 @@ struct Ig2_Facet_PolyEllipsoid_ScGeom {
     // g along it < 0), at the cost of one support function; otherwise the solve runs as without it,
     // so a contact is the same bits either way. (Most of a membrane's pairs sit beside an edge or a
     // vertex of their facet, apart: without it each costs an edge or vertex search every step.)
+    // A sphere (all six semi-axes equal) takes goSphere, the general particle goGeneral.
     static bool go(const Facet& facet, const Vector3r& facetBodyPos, const PolyEllipsoid& shape,
                    const Pose& pose, ScGeom& geom, FacetFeature* feature = nullptr,
                    bool stopWhenSeparated = false, const Vector3r* warmNormal = nullptr);
+    static bool goGeneral(const Facet& facet, const Vector3r& facetBodyPos, const PolyEllipsoid& shape,
+                          const Pose& pose, ScGeom& geom, FacetFeature* feature, bool stopWhenSeparated,
+                          const Vector3r* warmNormal);
+    // The sphere's closed form: the triangle's point nearest the centre (face, edge or vertex, with
+    // the general solver's face rule and tolerance, so that both report the same feature), depth
+    // rho + r - distance, normal from that point to the centre. The exact signed distance whether or
+    // not the pair touches; no iterations. Refuses (std::invalid_argument) a centre on the triangle's
+    // plane inside it, where the normal's side is undefined: go() gives that case to goGeneral.
+    static bool goSphere(const Facet& facet, const Vector3r& facetBodyPos, Real rho, const Pose& pose,
+                         ScGeom& geom, FacetFeature* feature);
 };
 
 } // namespace pe

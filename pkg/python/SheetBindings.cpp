@@ -203,7 +203,13 @@ void exportSheet() {
         .def("damping", &ElasticSheet::damping)
         .def("criticalTimeStep", &ElasticSheet::criticalTimeStep, "Stable time step of the free nodes [s].")
         .def("elasticEnergy", &ElasticSheet::elasticEnergy, "[J]")
-        .def("kineticEnergy", &ElasticSheet::kineticEnergy, "[J]");
+        .def("kineticEnergy", &ElasticSheet::kineticEnergy, "[J]")
+        .def(
+            "stateToText", &ElasticSheet::stateToText,
+            "The whole sheet as text (hexadecimal doubles), for checkpoints: ElasticSheet.fromText reads it.")
+        .def("fromText", &ElasticSheet::fromText, bp::arg("text"),
+             "The sheet a stateToText() text describes; ValueError naming the record of a corrupt one.")
+        .staticmethod("fromText");
     bp::def("cylinderSheet", &cylinder,
             (bp::arg("nodeRadius"), bp::arg("height"), bp::arg("nCirc"), bp::arg("base")),
             "(nodes, triangles, nCirc, nRings) of membrane.cylindricalMembrane's layout "

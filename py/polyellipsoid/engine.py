@@ -385,6 +385,13 @@ class _Handle:
         self.seconds += time.perf_counter() - t0
 
 
+def _positionsOf(ids):
+    """Positions [m] of the O.bodies ids (an n x 3 numpy array) in one bulk read, not n body look-ups."""
+    import numpy as np
+    states = wrapper.Subdomain().getStateValuesFromIds(list(ids))
+    return np.array(states, dtype=float).reshape(-1, 13)[:, :3]
+
+
 def _stale(h):
     if h.core is None:
         return False
@@ -423,6 +430,11 @@ def _restore(label):
     else:
         raise ValueError('engine %r: no parameters found; make it with polyellipsoid.Engine()' % label)
     h = _Handle(label, params)
+    sheetKey = _TAG + '.' + label + '.sheet'
+    if not fresh and O.tags.has_key(sheetKey):
+        # before the bind: the sheet takes the last slots, as it did when the state was saved
+        from . import membrane
+        membrane._restoreSheet(label, O.tags[sheetKey])
     if not fresh and O.iter > 0:
         if not O.tags.has_key(tagState):
             raise ValueError('engine %r: the scene is at step %d but holds no engine state; save '
@@ -461,7 +473,9 @@ def _stateIds(text):
 def save(path):
     """Save the scene with the state of every poly-ellipsoid engine in it (O.tags), then O.save(path).
 
-    A run loaded from it with O.load continues as if it had never stopped.
+    A run loaded from it with O.load continues as if it had never stopped; an engine's sheet
+    membrane (membrane.elasticMembrane) is saved with it and comes back at the engine's first step
+    after the load, or at once with membrane.sheetOf().
 
     >>> save('/tmp/checkpoint.yade.gz')
     """
@@ -469,9 +483,11 @@ def save(path):
     for label, h in _engines.items():
         if h.core is None or _stale(h):
             continue
+        sheetKey = _TAG + '.' + label + '.sheet'
         if label in _sheets and _sheets[label]._inScene(O):
-            raise ValueError('save: engine %r has a sheet membrane (membrane.elasticMembrane), whose state '
-                             'checkpoints do not hold yet; use membrane=gridpfacet to save' % label)
+            O.tags[sheetKey] = _sheets[label]._stateText()
+        elif O.tags.has_key(sheetKey):
+            del O.tags[sheetKey]
         O.tags[_TAG + '.' + label + '.state'] = 'iter %d\n' % O.iter + h.core.stateToText()
         # The shapes of the bodies the engine holds (the scene's map may name bodies erased since).
         registry.tagShapes(O, h.shapes)

@@ -27,7 +27,7 @@ import math
 from ._yade import wrapper, Vector3
 
 __all__ = ['Membrane', 'cylindricalMembrane', 'nodeMaterial', 'MEMBRANE_FUNCTORS', 'SheetMembrane',
-           'elasticMembrane', 'SHEET_FIRST_ID']
+           'elasticMembrane', 'sheetOf', 'SHEET_FIRST_ID']
 
 
 def MEMBRANE_FUNCTORS():
@@ -315,6 +315,8 @@ class SheetMembrane(Membrane):
         Membrane.__init__(self, rings, [], [SHEET_FIRST_ID + t for t in range(sheet.numTriangles())],
                           [tuple(t) for t in sheet.triangles()], thickness, centre)
         assert len(self.nodes) == n
+        import numpy as np
+        self._triangleArray = np.array(self.triangles, dtype=np.int64).reshape(-1, 3)
         self.sheet = sheet
         self.material = material
         self.walls = walls  # (bottom, top) O.bodies ids
@@ -349,15 +351,82 @@ class SheetMembrane(Membrane):
 
         >>> rMax = max(m.nodeRadii())
         """
-        x = self.positions()
-        return [math.hypot(p[0] - self.centre[0], p[1] - self.centre[1]) for p in x.tolist()]
+        return self._radii(self.positions()).tolist()
 
-    def _triangleAreas(self):
-        x = self.positions().tolist()
-        for t in self.triangles:
-            p = [Vector3(*x[i]) for i in t]
-            cx, cy = self._radial((p[0] + p[1] + p[2]) / 3.)
-            yield 0.5 * (p[1] - p[0]).cross(p[2] - p[0]), cx, cy
+    def _radii(self, x):
+        import numpy as np
+        return np.hypot(x[:, 0] - self.centre[0], x[:, 1] - self.centre[1])
+
+    def innerRadius(self):
+        """Mean radius of the membrane's inner surface (nodes' mean radius less half the thickness) [m].
+
+        >>> R = m.innerRadius()
+        """
+        return float(self._radii(self.positions()).mean()) - 0.5 * self.thickness
+
+    def _areas(self):
+        """(lateral area, volume) of the inner surface [m^2, m^3], as Membrane.lateralArea and
+        Membrane.volume, from one copy of the node positions, in numpy."""
+        import numpy as np
+        x = self.positions()
+        t = self._triangleArray
+        p0, p1, p2 = x[t[:, 0]], x[t[:, 1]], x[t[:, 2]]
+        a = 0.5 * np.cross(p1 - p0, p2 - p0)
+        c = (p0 + p1 + p2) / 3.
+        cx, cy = c[:, 0] - self.centre[0], c[:, 1] - self.centre[1]
+        r = np.hypot(cx, cy)
+        radial = a[:, 0] * cx + a[:, 1] * cy
+        on = r > 0
+        rn = float(self._radii(x).mean())  # the node radius
+        inner = abs(float(np.sum(radial[on] / r[on]))) * (rn - 0.5 * self.thickness) / rn
+        return inner, abs(float(np.sum(0.5 * radial))) - 0.5 * self.thickness * inner
+
+    def lateralArea(self):
+        """Area of the inner surface projected on the cylinder [m^2] (Membrane.lateralArea).
+
+        >>> A = m.lateralArea()
+        """
+        return self._areas()[0]
+
+    def volume(self):
+        """Volume inside the inner surface between the end rings [m^3] (Membrane.volume).
+
+        >>> V = m.volume()
+        """
+        return self._areas()[1]
+
+    def contactStress(self, contacts):
+        """Mean radial stress the particles exert on the membrane [Pa], compression positive
+        (Membrane.contactStress): ``contacts`` is polyellipsoid.contacts(), the sheet's triangles
+        are id1 from SHEET_FIRST_ID on.
+
+        >>> s = m.contactStress(pe.contacts())
+        """
+        import numpy as np
+        id1 = contacts['id1']
+        on = (id1 >= SHEET_FIRST_ID) & (id1 < SHEET_FIRST_ID + len(self.triangles))
+        f, x = contacts['force'][on], contacts['contactPoint'][on]
+        rx, ry = x[:, 0] - self.centre[0], x[:, 1] - self.centre[1]
+        r = np.hypot(rx, ry)
+        ok = r > 0
+        # the force on the particle points inward
+        total = -float(np.sum((f[ok, 0] * rx[ok] + f[ok, 1] * ry[ok]) / r[ok]))
+        return total / self.lateralArea()
+
+    def outside(self, particleIds, zBottom, zTop):
+        """(radially, axially): Membrane.outside, the particles' centroids from one bulk read.
+
+        >>> escaped, passed = m.outside(grainIds, 0., H)
+        """
+        import numpy as np
+        from . import engine
+        ids = list(particleIds)
+        if not ids:
+            return 0, 0
+        p = engine._positionsOf(ids)
+        rMax = float(self._radii(self.positions()).max())
+        r = np.hypot(p[:, 0] - self.centre[0], p[:, 1] - self.centre[1])
+        return int(np.sum(r > rMax)), int(np.sum((p[:, 2] < zBottom) | (p[:, 2] > zTop)))
 
     def height(self):
         """Distance between the mean heights of the top and bottom rings [m].
@@ -418,6 +487,14 @@ class SheetMembrane(Membrane):
         self.sheet.setFixed([i for i in self.nodes if i not in ends], False)
         self.sheet.setVelocities(np.zeros((len(self.nodes), 3)), None)
 
+    def _stateText(self):
+        """The membrane for a checkpoint (engine.save): one JSON line of what SheetMembrane holds,
+        then the sheet's own text (ElasticSheet.stateToText)."""
+        import json
+        head = dict(nCirc=len(self.rings[0]), nRings=len(self.rings), thickness=self.thickness,
+                    centre=list(self.centre), material=self.material.id, walls=list(self.walls), token=self.token)
+        return json.dumps(head) + '\n' + self.sheet.stateToText()
+
     def criticalTimeStep(self):
         """The sheet's stable time step with its free nodes now [s] (inf when all are clamped).
 
@@ -449,6 +526,52 @@ class SheetMembrane(Membrane):
         return vtk._writePolyData(path, [tuple(p) for p in x.tolist()], self.triangles,
                                   {'pfacet': list(self.pfacets), 'radius': radius, 'hoop': hoop, 'axial': axial},
                                   title='poly-ellipsoid sheet membrane')
+
+
+def sheetOf(label='polyEllipsoidEngine'):
+    """The sheet membrane (a SheetMembrane) of the poly-ellipsoid engine ``label`` in the current
+    scene, or None if it has none. After O.load of a checkpoint saved with polyellipsoid.save, this
+    is how a script finds the membrane again: the one it holds from before the load is updated in
+    place when the engine restores the scene (at its first step, or at this call).
+
+    >>> O.load('checkpoint.yade.gz'); mem = membrane.sheetOf()
+    """
+    from . import engine
+    O = wrapper.Omega()
+    if O.tags.has_key(engine._TAG + '.' + label + '.params') or label in engine._engines:
+        engine.handle(label)  # a loaded scene is restored here, its sheet with it
+    m = engine._sheets.get(label)
+    return m if m is not None and m._inScene(O) else None
+
+
+def _restoreSheet(label, text):
+    """The SheetMembrane of a checkpoint's text (SheetMembrane._stateText): the script's object
+    for this engine, if there is one, takes the saved state in place; ValueError if the text is corrupt."""
+    import json
+    from . import engine
+    from ._polyellipsoid import ElasticSheet
+    O = wrapper.Omega()
+    headText, _, body = text.partition('\n')
+    try:
+        head = json.loads(headText)
+        nCirc, nRings, thickness = int(head['nCirc']), int(head['nRings']), float(head['thickness'])
+        centre, matId, walls, token = tuple(head['centre']), int(head['material']), tuple(head['walls']), head['token']
+    except (ValueError, KeyError, TypeError):
+        raise ValueError('engine %r: the sheet membrane in O.tags is corrupt (its header)' % label)
+    if not 0 <= matId < len(O.materials):
+        raise ValueError('engine %r: the sheet membrane names material %r, which the scene lacks' % (label, matId))
+    sheet = ElasticSheet.fromText(body)
+    if nCirc * nRings != sheet.numNodes():
+        raise ValueError('engine %r: the sheet membrane in O.tags is corrupt (%d x %d rings for %d nodes)'
+                         % (label, nCirc, nRings, sheet.numNodes()))
+    m = engine._sheets.get(label)
+    if m is None:
+        m = SheetMembrane.__new__(SheetMembrane)
+    SheetMembrane.__init__(m, sheet, nCirc, nRings, thickness, centre, O.materials[matId], walls, label)
+    m.token = token
+    O.tags['polyellipsoid.sheet.' + label] = token
+    engine._sheets[label] = m
+    return m
 
 
 def elasticMembrane(base, radius, height, nCirc, thickness, sheetStiffness, nodeMass, facetMaterial, bottomWall,

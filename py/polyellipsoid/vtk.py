@@ -44,24 +44,37 @@ def writeSurfaces(path, resolution=6, shapeIds=None):
     >>> writeSurfaces('/tmp/particles.vtk')
     '/tmp/particles.vtk'
     """
+    import numpy as np
     bodies = wrapper.Omega().bodies
-    pts, polys, ids, vel, sid = [], [], [], [], []
     from .engine import sceneShapes
-    for bid, shape in sorted(sceneShapes().items()):
+    items = sorted(sceneShapes().items())
+    pts, polys, ids, vel, sid = [], [], [], [], []
+    base = 0
+    for bid, shape in items:
         b = bodies[bid]
         pos, ori = shapePose(b, shape)
         verts, tris = shape.mesh(resolution)
-        base = len(pts)
-        pts.extend(pos + ori * v for v in verts)
-        polys.extend((base + a, base + b, base + c) for a, b, c in tris)
-        ids.extend([bid] * len(tris))
-        vel.extend([b.state.vel] * len(tris))
+        # the rotation applied as a matrix to all vertices at once: one numpy product per particle
+        R = ori.toRotationMatrix()
+        R = np.array([[R[i, j] for j in range(3)] for i in range(3)])
+        V = np.array([(v[0], v[1], v[2]) for v in verts])
+        pts.append(V @ R.T + np.array([pos[0], pos[1], pos[2]]))
+        polys.append(np.array(tris, dtype=np.int64) + base)
+        base += len(verts)
+        # a particle's cell data is one value repeated over its triangles: formatted once
+        n = len(tris)
+        v = b.state.vel
+        ids.append(('%d\n' % bid) * n)
+        vel.append(('%.17g %.17g %.17g\n' % (v[0], v[1], v[2])) * n)
         if shapeIds is not None:
-            sid.extend([int(shapeIds.get(bid, -1))] * len(tris))
-    cellData = {'id': ids, 'velocity': vel}
+            sid.append(('%d\n' % int(shapeIds.get(bid, -1))) * n)
+
+    def stack(blocks, shape, dtype):
+        return np.concatenate(blocks) if blocks else np.zeros(shape, dtype=dtype)
+    cellData = {'id': _Formatted('int', ''.join(ids)), 'velocity': _Formatted('vector', ''.join(vel))}
     if shapeIds is not None:
-        cellData['shapeId'] = sid
-    return _writePolyData(path, pts, polys, cellData)
+        cellData['shapeId'] = _Formatted('int', ''.join(sid))
+    return _writePolyData(path, stack(pts, (0, 3), float), stack(polys, (0, 3), np.int64), cellData)
 
 
 def _isParticle(b):
@@ -118,7 +131,36 @@ def writeContacts(path, label='polyEllipsoidEngine', boundaries=False):
     return _writePolyData(path, pts, lines, data, title='poly-ellipsoid contact network', kind='LINES')
 
 
+class _Formatted:
+    """Cell data already formatted: kind 'int', 'double' or 'vector', text one value a line."""
+
+    def __init__(self, kind, text):
+        self.kind, self.text = kind, text
+
+
+def _isArray(values):
+    return hasattr(values, 'dtype') and hasattr(values, 'ndim')
+
+
+def _rows(fmt, array):
+    # one %-format over the whole array: the per-row loop stays in C
+    flat = array.ravel().tolist()
+    return (fmt * len(array)) % tuple(flat) if len(array) else ''
+
+
 def _cellArray(name, values):
+    if isinstance(values, _Formatted):
+        head = {'int': ['SCALARS %s int 1' % name, 'LOOKUP_TABLE default'],
+                'double': ['SCALARS %s double 1' % name, 'LOOKUP_TABLE default'],
+                'vector': ['VECTORS %s double' % name]}[values.kind]
+        return head + [values.text]
+    if _isArray(values):
+        import numpy as np
+        if values.ndim == 2:
+            return ['VECTORS %s double' % name, _rows('%.17g %.17g %.17g\n', values)]
+        if np.issubdtype(values.dtype, np.integer):
+            return ['SCALARS %s int 1' % name, 'LOOKUP_TABLE default', _rows('%d\n', values)]
+        return ['SCALARS %s double 1' % name, 'LOOKUP_TABLE default', _rows('%.17g\n', values)]
     if values and not isinstance(values[0], (int, float)):
         out = ['VECTORS %s double' % name]
         out.extend('%.17g %.17g %.17g' % (v[0], v[1], v[2]) for v in values)
@@ -133,13 +175,29 @@ def _cellArray(name, values):
 
 
 def _writePolyData(path, pts, cells, cellData, title='poly-ellipsoid surfaces', kind='POLYGONS'):
-    out = ['# vtk DataFile Version 3.0', title, 'ASCII', 'DATASET POLYDATA',
-           'POINTS %d double' % len(pts)]
-    out.extend('%.17g %.17g %.17g' % (p[0], p[1], p[2]) for p in pts)
-    out.append('%s %d %d' % (kind, len(cells), sum(len(t) + 1 for t in cells)))
-    out.extend(' '.join(str(x) for x in (len(t),) + tuple(t)) for t in cells)
+    """pts: a sequence of 3-vectors or an (n, 3) numpy array; cells: index tuples or an (m, k)
+    integer array; cellData: name -> a list, or a numpy array (1-d: scalars, (m, 3): vectors)."""
+    out = ['# vtk DataFile Version 3.0', title, 'ASCII', 'DATASET POLYDATA', 'POINTS %d double' % len(pts)]
+    if _isArray(pts):
+        out.append(_rows('%.17g %.17g %.17g\n', pts))
+    else:
+        out.extend('%.17g %.17g %.17g' % (p[0], p[1], p[2]) for p in pts)
+    if _isArray(cells):
+        k = cells.shape[1] if cells.ndim == 2 else 0
+        out.append('%s %d %d' % (kind, len(cells), (k + 1) * len(cells)))
+        out.append(_rows(' '.join(['%d'] * (k + 1)) + '\n', _withCounts(cells)))
+    else:
+        out.append('%s %d %d' % (kind, len(cells), sum(len(t) + 1 for t in cells)))
+        out.extend(' '.join(str(x) for x in (len(t),) + tuple(t)) for t in cells)
     out.append('CELL_DATA %d' % len(cells))
     for name, values in cellData.items():
         out.extend(_cellArray(name, values))
-    _atomicWrite(path, '\n'.join(out) + '\n')
+    # blocks made by _rows end in a newline already: no empty line between them and the next
+    text = '\n'.join(x[:-1] if x.endswith('\n') else x for x in out) + '\n'
+    _atomicWrite(path, text)
     return path
+
+
+def _withCounts(cells):
+    import numpy as np
+    return np.hstack([np.full((len(cells), 1), cells.shape[1], dtype=cells.dtype), cells])

@@ -1,7 +1,7 @@
 """scripts/triaxialMembrane.py membrane='sheet' (the engine's own elastic sheet, no YADE bodies for
 it) end to end on a small sample: consolidation to sigma3 on the platens and the membrane within the
 script's tolerance, no particle leaves the membrane or passes a platen, the membrane VTK is written
-with the sheet's element stresses; a sheet scene refuses pe.save."""
+with the sheet's element stresses."""
 import csv
 import os
 import subprocess

@@ -146,6 +146,65 @@ TEST(Ig2_Facet_PolyEllipsoid_ScGeom, SphereIsYadeFacetSphere) {
     EXPECT_LT(faces, contacts - 50);
 }
 
+TEST(Ig2_Facet_PolyEllipsoid_ScGeom, SphereClosedFormIsTheGeneralSolversAnswer) {
+    // goSphere (which go() takes for a sphere) against goGeneral on the same sphere: the same feature
+    // for the mesh rule, depth, normal and contact point when they touch, the same signed distance
+    // apart (goGeneral's bounding-sphere exit is exact for a sphere), PFacets and plain facets.
+    std::mt19937_64 rng(43);
+    std::uniform_real_distribution<double> u(-1, 1);
+    int touching = 0, apart = 0, byType[3] = {0, 0, 0};
+    for (int k = 0; k < 6000; ++k) {
+        Facet f = randomFacet(rng);
+        f.radius = k % 2 ? 0.0 : 0.1 * std::abs(u(rng));
+        const Real r = 0.05 + 0.5 * std::abs(u(rng));
+        const PolyEllipsoid s(r, r, r, r, r, r);
+        const Vector3r c = (f.v[0] + f.v[1] + f.v[2]) / 3 + 1.2 * Vector3r(u(rng), u(rng), u(rng));
+        const Pose p = pose(c, test::randomRotation(rng));
+        ScGeom gs, gg;
+        FacetFeature fs, fg;
+        const Vector3r bodyPos(0.3, 0.2, 0.1);
+        const bool ts = Ig2_Facet_PolyEllipsoid_ScGeom::goSphere(f, bodyPos, r, p, gs, &fs);
+        const bool tg = Ig2_Facet_PolyEllipsoid_ScGeom::goGeneral(f, bodyPos, s, p, gg, &fg, false, nullptr);
+        ASSERT_TRUE(gg.converged);
+        EXPECT_EQ(ts, tg) << k;
+        EXPECT_NEAR(gs.penetrationDepth, gg.penetrationDepth, 1e-12 * r) << k;
+        if (!ts) {
+            ++apart;
+            continue;
+        }
+        EXPECT_EQ(int(fs.type), int(fg.type)) << k;
+        EXPECT_EQ(fs.index, fg.index) << k;
+        EXPECT_LT((gs.normal - gg.normal).norm(), 1e-8) << k;
+        EXPECT_LT((gs.contactPoint - gg.contactPoint).norm(), 1e-9 * r) << k;
+        EXPECT_EQ(gs.iterations, 0);
+        ++touching;
+        ++byType[int(fs.type)];
+    }
+    EXPECT_GT(touching, 500);
+    EXPECT_GT(apart, 200);
+    for (int t = 0; t < 3; ++t)
+        EXPECT_GT(byType[t], 30) << "feature type " << t;
+}
+
+TEST(Ig2_Facet_PolyEllipsoid_ScGeom, SphereCentreOnThePlaneIsRefusedByTheClosedForm) {
+    Facet f;
+    f.v[0] = Vector3r(0, 0, 0);
+    f.v[1] = Vector3r(1, 0, 0);
+    f.v[2] = Vector3r(0, 1, 0);
+    f.radius = 0;
+    ScGeom g;
+    EXPECT_THROW(Ig2_Facet_PolyEllipsoid_ScGeom::goSphere(
+                     f, Vector3r::Zero(), 0.1, pose(Vector3r(0.2, 0.2, 0), Eigen::Quaterniond::Identity()), g,
+                     nullptr),
+                 std::invalid_argument);
+    // go() hands that case to the general solver, which gives one of the two face normals
+    const PolyEllipsoid s(0.1, 0.1, 0.1, 0.1, 0.1, 0.1);
+    EXPECT_TRUE(Ig2_Facet_PolyEllipsoid_ScGeom::go(
+        f, Vector3r::Zero(), s, pose(Vector3r(0.2, 0.2, 0), Eigen::Quaterniond::Identity()), g));
+    EXPECT_NEAR(std::abs(g.normal[2]), 1, 1e-15);
+    EXPECT_NEAR(g.penetrationDepth, 0.1, 1e-15);
+}
+
 TEST(Ig2_Facet_PolyEllipsoid_ScGeom, RandomContactsAreGlobalMinima) {
     std::mt19937_64 rng(42);
     const auto dirs = fibonacciSphere(6000);
