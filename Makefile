@@ -3,7 +3,7 @@ PY      := /usr/bin/python3
 BUILD   := build
 JOBS    ?= 2
 
-.PHONY: all deps build format test test-cpp test-python demo demo-walls demo-periodic demo-cyclic demo-pluviation paper bench bench-contact bench-engine bench-sheet bench-main bench-scale stress clean
+.PHONY: all deps build format test test-cpp test-python demo demo-walls demo-periodic demo-cyclic demo-pluviation paper bench bench-contact bench-engine bench-sheet bench-main bench-paper bench-scale stress clean
 
 all: build
 
@@ -53,9 +53,13 @@ bench-sheet: build
 	@mkdir -p $(BUILD)/bench
 	@$(BUILD)/bench_sheet $(BUILD)/bench/sheet.csv
 
-# The main job and its spheres twin, phase by phase (engine, exchange, each YADE engine, the script).
+# The main job, its spheres twin and the same in YADE's gridpfacet membrane, phase by phase (engine,
+# exchange, each YADE engine, the script), with the targets' ratios; about 4 minutes.
 bench-main: build
 	@$(PY) scripts/bench/bench_main.py --out $(BUILD)/bench
+# `make paper`'s run (1,700 pebbles, cyclic) in the sheet and in gridpfacet; about 15 minutes.
+bench-paper: build
+	@$(PY) scripts/bench/bench_main.py --paper --out $(BUILD)/bench-paper
 
 # 1e4, 1e5 and 1e6 pebbles beside YADE spheres: set-up, us per particle-step, memory per particle.
 # About 15 minutes for 1e4 and 1e5 (make bench-scale SIZES=1e4,1e5); hours with 1e6, peak ~8 GB.

@@ -12,12 +12,14 @@ Stages:
                  platen (at cycleStrainRate) between cycleLow * sigma3 and cycleHigh * sigma3,
                  ``cycles`` times;
   shear          friction set, the top platen pressed down at strainRate to axialStrain.
-The membrane (membrane='gridpfacet', the default: YADE gridpfacet: GridNodes, GridConnections,
-PFacets, polyellipsoid.membrane.cylindricalMembrane) keeps its own elasticity through YADE's cohesive
-node links in YADE's InteractionLoop; membrane='sheet' is the same mesh as the engine's own thin
-elastic sheet (membrane.elasticMembrane: constant-strain triangles, Poisson ratio 1/3, integrated in
-compiled code, no YADE bodies). Either way its end rings are clamped to the platens. Platens are
-YADE Walls.
+The membrane (membrane='sheet', the default) is the engine's own thin elastic sheet
+(membrane.elasticMembrane: constant-strain triangles, Poisson ratio 1/3, integrated in compiled code,
+no YADE bodies); membrane='gridpfacet' is the same mesh as YADE's gridpfacet (GridNodes,
+GridConnections, PFacets, polyellipsoid.membrane.cylindricalMembrane), which keeps its elasticity
+through YADE's cohesive node links in YADE's InteractionLoop (about 2.5 times the wall time at the
+default size: every node and PFacet is a YADE body, read, written and integrated every step). The
+two give the same test within the spread of the sample (docs/benchmarks.md, six seeds each).
+Either way its end rings are clamped to the platens. Platens are YADE Walls.
 
 Run:  yade -n -x scripts/triaxialMembrane.py                          (defaults: 300 pebbles)
       /usr/bin/python3 scripts/triaxialMembrane.py loading="'cyclic'"
@@ -78,7 +80,7 @@ P = triaxrun.params(
     consolidationTol=0.01,   # consolidation ends when platens and membrane are within this of sigma3 [-]
     unbalancedTol=0.02,      # ... and the unbalanced force is below this [-]
     seed=1,
-    membrane='gridpfacet',   # 'gridpfacet' (YADE's GridNodes and PFacets) or 'sheet' (the engine's own)
+    membrane='sheet',        # 'sheet' (the engine's own elastic sheet) or 'gridpfacet' (YADE's GridNodes, PFacets)
     outDir='triaxialMembrane-out',
     overwrite=0,
     maxSteps=600000,
@@ -161,14 +163,17 @@ def platenStresses():
     plus the axial pull or push of the membrane, whose end rings are held at the platens' heights
     (the reactions of their blocked z: the membrane's end rows carry a share of the axial load
     between the platens, more in small samples)."""
+    if SHEET:  # the sheet's clamped rings: their reactions, from the engine (one read of each array)
+        x, f = mem.positions(), mem.sheet.forces()
+        R = float(np.hypot(x[mem.rings[0], 0], x[mem.rings[0], 1]).mean()) - 0.5 * thickness
+        A = math.pi * R * R
+        fTop = O.forces.f(top)[2] + float(f[mem.rings[-1]].sum(axis=0)[2])
+        fBottom = O.forces.f(bottom)[2] + float(f[mem.rings[0]].sum(axis=0)[2])
+        return fTop / A, -fBottom / A
     R = ringRadius()
     A = math.pi * R * R
     # O.forces holds the force on each platen and ring node: the sample pushes the top one up, the
     # bottom one down
-    if SHEET:  # the sheet's clamped rings: their reactions, from the engine
-        fTop = O.forces.f(top)[2] + float(mem.ringForce(-1)[2])
-        fBottom = O.forces.f(bottom)[2] + float(mem.ringForce(0)[2])
-        return fTop / A, -fBottom / A
     fTop = O.forces.f(top)[2] + sum(O.forces.f(i)[2] for i in mem.rings[-1])
     fBottom = O.forces.f(bottom)[2] + sum(O.forces.f(i)[2] for i in mem.rings[0])
     return fTop / A, -fBottom / A
@@ -471,9 +476,9 @@ triaxrun.plotLoading(rec.path, os.path.join(P.outDir, 'loading.png'),
 head = ['%s summary' % SCRIPT,
         'particles %d, sigma3 %g Pa, loading %s, strain rate %g 1/s, friction %g deg (compaction %g deg)'
         % (len(grainIds), P.sigma3, P.loading, P.strainRate, P.friction, P.compactionFriction),
-        ('membrane: %d nodes, %d PFacets, thickness %.3g m, sheet stiffness %g N/m' % (
-            len(mem.nodes), len(mem.pfacets), thickness, P.membraneStiffness))
-        + ('' if not SHEET else ' (the engine\'s elastic sheet, Poisson ratio 1/3)'),
+        ('membrane: %d nodes, %d %s, thickness %.3g m, sheet stiffness %g N/m' % (
+            len(mem.nodes), len(mem.pfacets), 'triangles' if SHEET else 'PFacets', thickness, P.membraneStiffness))
+        + (' (YADE gridpfacet)' if not SHEET else ' (the engine\'s elastic sheet, Poisson ratio 1/3)'),
         'steps %d, dt %.4g s, run time %.1f s' % (O.iter, O.dt, time.time() - t0),
         'stages ' + ', '.join('%s to step %d (%.0f s)' % (k, v['endIter'], v['endTime']) for k, v in S['stages'].items())]
 if 'consolidated' in S:
@@ -488,6 +493,10 @@ if 'consolidated' in S:
                     c['loveWeberRadial'], 100 * (c['loveWeberRadial'] / c['sigmaMembrane'] - 1)))
 head.append('cell pressure at the end %.1f Pa (sigma3 %g Pa plus the membrane correction %.1f Pa that keeps the '
             'membrane\'s stress on the sample at sigma3)' % (S['pressure'], P.sigma3, S['pressureCorrection']))
+if SHEET:
+    hoop, axial = mem.sheet.cylinderStress(Vector3(mem.centre[0], mem.centre[1], 0), Vector3(0, 0, 1))
+    head.append('membrane stress resultants at the end (the sheet\'s own, area-weighted means): hoop %.4g N/m, '
+                'axial %.4g N/m' % (hoop, axial))
 if P.loading == 'cyclic':
     head.append('cycles completed %d of %d (q between %g and %g kPa)' % (
         S['cycle'], int(P.cycles), P.cycleLow * P.sigma3 / 1e3, P.cycleHigh * P.sigma3 / 1e3))

@@ -1,6 +1,10 @@
-"""The main job's cost by phase: scripts/triaxialMembrane.py (defaults: 300 pebbles; and spheres=1, the
-same sample of volume-equivalent spheres) run as it is, each in its own process, with O.timingEnabled
-and the engine's counters.
+"""The main job's cost by phase: scripts/triaxialMembrane.py (defaults: 300 pebbles in the engine's
+elastic sheet; spheres=1, the same sample of volume-equivalent spheres; and membrane=gridpfacet, the
+pebbles in YADE's own membrane, the script's former default, as the reference) run as it is, each in
+its own process, with O.timingEnabled and the engine's counters. The last lines give the targets:
+the pebbles' cost per step in the run over the spheres' (>= 1.5), and the pebbles' wall time over
+gridpfacet's (<= 0.35). ``--paper``: the same for `make paper`'s run (1,700 pebbles, cyclic; the
+default membrane and gridpfacet only).
 
 Phases (seconds of wall time, and microseconds per step):
 - the engine's PyRunner, split into its compiled work by phase (pe.counters(): posesSeconds,
@@ -8,8 +12,8 @@ Phases (seconds of wall time, and microseconds per step):
   YADE (bridgeSeconds: bulk read of the states, forces and torques written back), and the
   PyRunner's own cost (its execTime minus the engine's stepSeconds: YADE's pyRunString compiling
   and running the command, the engine's bookkeeping in Python);
-- every other YADE engine of O.engines (execTime): ForceResetter, the InteractionLoop of the
-  membrane's node links, NewtonIntegrator;
+- every other YADE engine of O.engines (execTime): ForceResetter, NewtonIntegrator (and with
+  gridpfacet the InteractionLoop of the membrane's node links);
 - the script between steps (the time spent in the afterStep it hands to pe.run: controller and
   recording), the driver (pe.run's loop minus engines and afterStep: YADE's step outside its
   engines and the loop itself), and the script outside the run (sample, membrane, results);
@@ -24,10 +28,10 @@ README's nine-pebble scene and on the membrane scene at three points of the defa
 steps: compaction; after 10,000: consolidation; after the shear of the quick run: shear), without the
 script's controller (the platens and membrane go on as the script left them).
 
-Run: /usr/bin/python3 scripts/bench/bench_main.py [--quick] [--drivers] [--out build/bench]
-     [-- name=value ...  (passed to triaxialMembrane.py, e.g. nParticles=1700)]
-Writes build/bench/main.csv and main.png (and drivers.csv with --drivers), the two runs' output in
-build/bench/main-pebbles and main-spheres; prints the tables.
+Run: /usr/bin/python3 scripts/bench/bench_main.py [--quick] [--paper] [--no-reference] [--drivers]
+     [--out build/bench] [-- name=value ...  (passed to triaxialMembrane.py)]
+Writes build/bench/main.csv and main.png (and drivers.csv with --drivers), the runs' output in
+build/bench/main-pebbles, main-spheres and main-gridpfacet; prints the tables.
 """
 import argparse
 import csv
@@ -47,6 +51,8 @@ QUICK = ['nParticles=60', 'axialStrain=0.01']
 # not converge within 139,000 steps (unbalanced force or platen error out of tolerance), and the
 # script's own maxSteps (600,000) is 25 minutes.
 MAX_STEPS = ['maxSteps=60000']
+# `make paper`'s run: the paper's size and load, to the script's own maxSteps.
+PAPER = ['nParticles=1700', 'loading=cyclic']
 COMPILED = ('posesSeconds', 'broadPhaseSeconds', 'pairsSeconds', 'sumsSeconds')
 CSV_COLUMNS = ['run', 'phase', 'seconds', 'usPerStep']
 
@@ -158,7 +164,7 @@ def table(runs):
     for m in runs[1:]:
         labels += [label for label, _, _ in phases(m) if label not in labels]
     head = '%-46s' % 'phase' + ''.join('%12s %10s' % (m['name'] + ' [s]', 'us/step') for m in runs)
-    if len(runs) == 2:
+    if len(runs) >= 2:
         head += ' %9s' % 'ratio'
     lines = [head, '%-46s' % 'steps' + ''.join('%12d %10s' % (m['steps'], '') for m in runs)]
     for label in labels:
@@ -173,9 +179,28 @@ def table(runs):
             else:
                 vals.append(None)
                 text += '%12s %10s' % ('-', '-')
-        if len(runs) == 2 and None not in vals and vals[1] > 0:
+        if len(runs) >= 2 and None not in vals[:2] and vals[1] > 0:
             text += ' %9.2f' % (vals[0] / vals[1])
         lines.append(text)
+    return '\n'.join(lines)
+
+
+def targets(runs):
+    """The issue's targets as lines: a run's stepping cost per step (its pe.run loop: engines, the script
+    between steps, the driver; set-up and results left out) of the pebbles over the spheres' (at least
+    1.5: the particles should be what costs), and the whole wall time of the default membrane over
+    gridpfacet's (at most 0.35)."""
+    by = {m['name']: m for m in runs}
+    lines = []
+    perStep = {k: m['loop'] / max(1, m['steps']) for k, m in by.items()}
+    if 'spheres' in by:
+        lines.append('per step in the run: pebbles %.0f us, spheres %.0f us: %.2fx (target >= 1.5)' % (
+            1e6 * perStep['pebbles'], 1e6 * perStep['spheres'], perStep['pebbles'] / perStep['spheres']))
+    if 'gridpfacet' in by:
+        lines.append('wall time: pebbles in the sheet %.1f s, in gridpfacet %.1f s: %.2f (target <= 0.35); '
+                     'per step %.2f' % (by['pebbles']['wall'], by['gridpfacet']['wall'],
+                                        by['pebbles']['wall'] / by['gridpfacet']['wall'],
+                                        perStep['pebbles'] / perStep['gridpfacet']))
     return '\n'.join(lines)
 
 
@@ -349,19 +374,29 @@ def main():
     ap.add_argument('--quick', action='store_true', help='a shorter run: %s' % ' '.join(QUICK))
     ap.add_argument('--drivers', action='store_true', help='also time the ways of stepping')
     ap.add_argument('--no-main', action='store_true', help='skip the two runs of the script (with --drivers)')
+    ap.add_argument('--no-reference', action='store_true',
+                    help="skip the run with membrane='gridpfacet' (YADE's own membrane, the script's former default)")
+    ap.add_argument('--paper', action='store_true',
+                    help="the paper's size instead (%s): the default membrane against gridpfacet, no spheres"
+                    % ' '.join(PAPER))
     ap.add_argument('--out', default=os.path.join('build', 'bench'))
     ap.add_argument('scriptArgs', nargs='*', help='name=value for triaxialMembrane.py (after --)')
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
-    base = MAX_STEPS + (QUICK if a.quick else []) + a.scriptArgs
+    base = (PAPER if a.paper else MAX_STEPS + (QUICK if a.quick else [])) + a.scriptArgs
     with tempfile.TemporaryDirectory(prefix='bench_main_') as where:
         if not a.no_main:
-            runs = [measure('pebbles', base, where, a.out), measure('spheres', base + ['spheres=1'], where, a.out)]
+            runs = [measure('pebbles', base, where, a.out)]
+            if not a.paper:
+                runs.append(measure('spheres', base + ['spheres=1'], where, a.out))
+            if a.paper or not a.no_reference:
+                runs.append(measure('gridpfacet', base + ['membrane=gridpfacet'], where, a.out))
             print()
             print(table(runs))
             for m in runs:
                 print('%s: measured parts (engines, afterStep, outside the run) %.1f s of %.1f s wall (%.1f %%)' % (
                     m['name'], accounted(m), m['wall'], 100 * accounted(m) / m['wall']))
+            print(targets(runs))
             path = os.path.join(a.out, 'main.csv')
             writeCsv(runs, path)
             try:

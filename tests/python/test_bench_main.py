@@ -18,13 +18,16 @@ def test_quick_mode_table_adds_up(tmp_path):
     with open(tmp_path / 'main.csv') as f:
         rows = list(csv.DictReader(f))
     assert list(rows[0]) == ['run', 'phase', 'seconds', 'usPerStep']
-    assert {r['run'] for r in rows} == {'pebbles', 'spheres'}
-    for run in ('pebbles', 'spheres'):
+    assert {r['run'] for r in rows} == {'pebbles', 'spheres', 'gridpfacet'}
+    assert 'target >= 1.5' in out and 'target <= 0.35' in out
+    for run in ('pebbles', 'spheres', 'gridpfacet'):
         got = {r['phase']: float(r['seconds']) for r in rows if r['run'] == run}
         assert got['steps'] > 1000
         engines = [k for k in got if k.startswith('YADE ') or k.startswith('engine PyRunner')]
-        assert {'YADE ForceResetter', 'YADE InteractionLoop', 'YADE NewtonIntegrator'} <= set(engines)
-        assert len(engines) == 4
+        # the sheet needs no YADE interaction; gridpfacet's node links are YADE's InteractionLoop
+        loops = {'YADE InteractionLoop'} if run == 'gridpfacet' else set()
+        assert set(k for k in engines if k.startswith('YADE ')) == {'YADE ForceResetter', 'YADE NewtonIntegrator'} | loops
+        assert len(engines) == 3 + len(loops)
         # Engines (YADE's clocks) + the script's two parts (timed around afterStep and around the
         # run) against the wall time of the whole script: what none of them covers is the driver
         # line, which must stay small.

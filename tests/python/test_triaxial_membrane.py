@@ -1,6 +1,7 @@
-"""scripts/triaxialMembrane.py end to end on a small sample: compaction, consolidation to sigma3 on
-the platens (mean) and the membrane, a short monotonic shear; no particle leaves the membrane or
-passes a platen; the CSV parses with its columns; the VTK files are there; a used outDir is refused."""
+"""scripts/triaxialMembrane.py end to end on a small sample (its default membrane, the engine's elastic
+sheet): compaction, consolidation to sigma3 on the platens (mean) and the membrane, a short monotonic
+shear; no particle leaves the membrane or passes a platen; the CSV parses with its columns; the VTK
+files are there, the membrane's with the sheet's element stresses; a used outDir is refused."""
 import csv
 import os
 import subprocess
@@ -61,6 +62,8 @@ def test_stages_run_and_csv_parses(small_run):
             assert (out / name).read_text().startswith('# vtk DataFile Version 3.0\n'), name
     summary = (out / 'summary.txt').read_text()
     assert 'particles outside the membrane or past a platen: at most 0 at any record' in summary
+    assert "the engine's elastic sheet" in summary
+    assert 'SCALARS hoop double' in (out / 'membrane.vtk').read_text()
 
 
 def test_consolidated_to_sigma3_on_platens_and_membrane(small_run):
