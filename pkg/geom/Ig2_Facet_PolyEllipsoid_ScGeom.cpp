@@ -114,18 +114,11 @@ bool Ig2_Facet_PolyEllipsoid_ScGeom::goGeneral(const Facet& facet, const Vector3
     const Vector3r* V = facet.v;
     const Real r = facet.radius;
     const Vector3r& c = pose.centre;
-    {
-        const Real dist = (c - closestPointOnTriangle(c, V[0], V[1], V[2])).norm();
-        const Real reach = shape.maxSemiAxis() + r;
-        if (dist > reach) {
-            geom.penetrationDepth = reach - dist;
-            geom.iterations = 0;
-            geom.converged = true;
-            return false;
-        }
-    }
     const Matrix3r R = pose.ori.toRotationMatrix();
     const Matrix3r Rt = R.transpose();
+    // The warm normal first: most of a membrane's pairs are apart, and their last normal proves it
+    // with one support function (the bounding sphere's test below costs a closest point). Either
+    // exit leaves the normal at the warm one, and a separated pair's depth is only a bound.
     if (warmNormal && stopWhenSeparated) {
         // g(n) = max_k n.v_k + r + h(-R^T n) - n.c
         const Vector3r& n = *warmNormal;
@@ -137,6 +130,16 @@ bool Ig2_Facet_PolyEllipsoid_ScGeom::goGeneral(const Facet& facet, const Vector3
             geom.iterations = 0;
             geom.converged = true;
             if (feature) *feature = FacetFeature();
+            return false;
+        }
+    }
+    {
+        const Real dist2 = (c - closestPointOnTriangle(c, V[0], V[1], V[2])).squaredNorm();
+        const Real reach = shape.maxSemiAxis() + r;
+        if (dist2 > reach * reach) {
+            geom.penetrationDepth = reach - std::sqrt(dist2);
+            geom.iterations = 0;
+            geom.converged = true;
             return false;
         }
     }
