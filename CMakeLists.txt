@@ -48,6 +48,9 @@ file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS tests/cpp/*.cpp)
 add_executable(pe_tests ${TEST_SOURCES})
 target_include_directories(pe_tests PRIVATE tests/cpp)
 target_link_libraries(pe_tests PRIVATE pe_core pe_verification GTest::gtest GTest::gtest_main)
+# CGAL (header-only) proves the angular particle convex in the tests; pe_core never depends on it.
+find_package(CGAL REQUIRED)
+target_link_libraries(pe_tests PRIVATE CGAL::CGAL)
 include(GoogleTest)
 # A hung test (a lost worker wake-up, say) fails after 5 minutes instead of stalling CI.
 gtest_discover_tests(pe_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -2,6 +2,7 @@
 // One function per part of the core, each registering its Python classes and functions.
 namespace pe::py {
 void exportShape();        // ShapeBindings.cpp
+void exportAngularShape(); // AngularShapeBindings.cpp
 void exportGeom();         // GeomBindings.cpp: PE-PE contact
 void exportBoundaryGeom(); // BoundaryGeomBindings.cpp: PE against wall, box, sphere, facet
 void exportLaw();          // LawBindings.cpp: Ip2 / Law2

@@ -8,6 +8,7 @@
 BOOST_PYTHON_MODULE(_polyellipsoid) {
     boost::python::docstring_options doc(true, true, false);
     pe::py::exportShape();
+    pe::py::exportAngularShape();
     pe::py::exportGeom();
     pe::py::exportBoundaryGeom();
     pe::py::exportLaw();

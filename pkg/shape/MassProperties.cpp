@@ -50,6 +50,10 @@ MassProperties massProperties(const PolyEllipsoid& shape) {
         first += o.first;
         S += o.second;
     });
+    return massPropertiesFromMoments(V, first, S);
+}
+
+MassProperties massPropertiesFromMoments(Real V, const Vector3r& first, const Matrix3r& S) {
     MassProperties m;
     m.volume = V;
     m.centroid = first / V;

@@ -22,6 +22,10 @@ struct MassProperties {
 
 MassProperties massProperties(const PolyEllipsoid& shape);
 
+// The same from the volume V [length^3], first moments (integral of x dV) [length^4] and second
+// moments S (integral of x x^T dV) [length^5] about the shape-frame origin, for any body.
+MassProperties massPropertiesFromMoments(Real V, const Vector3r& first, const Matrix3r& S);
+
 // Second moments S = integral of x x^T dV over the particle about its geometric centre, shape frame
 // [length^5]; exposed for tests and for anyone building other inertia conventions from it.
 Matrix3r secondMomentsAboutCentre(const PolyEllipsoid& shape);
