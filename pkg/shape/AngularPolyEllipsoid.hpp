@@ -20,10 +20,12 @@
 //    Phi(K) is convex, and its boundary is the image of the mesh, face by face.
 // 4. Strictness survives too. An edge (p, q) with opposite vertices r, s is convex when
 //    det(q - p, r - p, s - p) < 0. Inside an octant the map multiplies it by det D_s > 0. Across
-//    z = 0 (p, q in the plane, r above, s = mirror(r) below, a and b common to both faces) it becomes
-//    -a b (c+ + c-) r_z ((q - p) x (r - p))_z: one sign for all c+, c- > 0, the sphere's.
+//    z = 0 (directions p, q in the plane, r above, s = mirror(r) below, a and b common to both
+//    faces) the mapped determinant is -a b (c+ + c-) r_z ((q - p) x (r - p))_z: one sign for all
+//    c+, c- > 0, the sphere's.
 // So no combination of finite positive semi-axes is refused; a radial projection (x_i = the surface
-// point in direction u_i) has no such structure and does lose convexity on flat shapes (tested).
+// point in direction u_i) has no such structure and loses convexity on elongated or flat shapes
+// (tested on a needle).
 //
 // The particle holds only its semi-axes and level; vertices are computed on demand from the shared
 // mesh. Geometry is in the shape frame, origin at the geometric centre (as PolyEllipsoid).
