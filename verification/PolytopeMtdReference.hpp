@@ -26,10 +26,10 @@
 namespace pe::reference {
 
 struct PolytopeMtdRef {
-    Real depth = 0;               // > 0 penetration, < 0 minus the distance
+    Real depth = 0;                // > 0 penetration, < 0 minus the distance
     std::vector<Vector3r> normals; // the candidate normals, body 1 to body 2
-    bool normalComparable = true; // false: separated through a hull edge or vertex at a distance so
-                                  // small that the direction to it is not resolved in double
+    bool normalComparable = true;  // false: separated through a hull edge or vertex at a distance so
+                                   // small that the direction to it is not resolved in double
     int facets = 0;
 };
 
@@ -42,23 +42,17 @@ inline V3l closestOnTriangle(const V3l& a, const V3l& b, const V3l& c, bool& int
     interior = false;
     const V3l ab = b - a, ac = c - a;
     const Ld d1 = -ab.dot(a), d2 = -ac.dot(a);
-    if (d1 <= 0 && d2 <= 0)
-        return a;
+    if (d1 <= 0 && d2 <= 0) return a;
     const Ld d3 = -ab.dot(b), d4 = -ac.dot(b);
-    if (d3 >= 0 && d4 <= d3)
-        return b;
+    if (d3 >= 0 && d4 <= d3) return b;
     const Ld vc = d1 * d4 - d3 * d2;
-    if (vc <= 0 && d1 >= 0 && d3 <= 0)
-        return a + ab * (d1 / (d1 - d3));
+    if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + ab * (d1 / (d1 - d3));
     const Ld d5 = -ab.dot(c), d6 = -ac.dot(c);
-    if (d6 >= 0 && d5 <= d6)
-        return c;
+    if (d6 >= 0 && d5 <= d6) return c;
     const Ld vb = d5 * d2 - d1 * d6;
-    if (vb <= 0 && d2 >= 0 && d6 <= 0)
-        return a + ac * (d2 / (d2 - d6));
+    if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + ac * (d2 / (d2 - d6));
     const Ld va = d3 * d6 - d5 * d4;
-    if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0)
-        return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+    if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
     interior = true;
     const Ld s = va + vb + vc;
     return a + ab * (vb / s) + ac * (vc / s);
@@ -70,13 +64,13 @@ inline void exactPlane(const Vector3r& p, const Vector3r& q, const Vector3r& r, 
     using Q = CGAL::Exact_rational;
     const Q e1[3] = {Q(q.x()) - Q(p.x()), Q(q.y()) - Q(p.y()), Q(q.z()) - Q(p.z())};
     const Q e2[3] = {Q(r.x()) - Q(p.x()), Q(r.y()) - Q(p.y()), Q(r.z()) - Q(p.z())};
-    const Q m[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    const Q m[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                    e1[0] * e2[1] - e1[1] * e2[0]};
     const Q dq = m[0] * Q(p.x()) + m[1] * Q(p.y()) + m[2] * Q(p.z());
     // Scale by the largest component before rounding, so that the rounded ratios keep 53 bits.
     Q big = CGAL::abs(m[0]);
     for (int k = 1; k < 3; ++k)
-        if (CGAL::abs(m[k]) > big)
-            big = CGAL::abs(m[k]);
+        if (CGAL::abs(m[k]) > big) big = CGAL::abs(m[k]);
     V3l ml(CGAL::to_double(m[0] / big), CGAL::to_double(m[1] / big), CGAL::to_double(m[2] / big));
     const Ld len = ml.norm();
     n = ml / len;
@@ -123,8 +117,7 @@ inline PolytopeMtdRef polytopeMtdReference(const std::vector<Vector3r>& A, const
         }
         const V3l p0 = F.p[0].cast<Ld>();
         V3l m = (F.p[1].cast<Ld>() - p0).cross(F.p[2].cast<Ld>() - p0);
-        if (m.dot(p0 - centroid) < 0)
-            m = -m;
+        if (m.dot(p0 - centroid) < 0) m = -m;
         F.n = m.normalized();
         F.d = F.n.dot(p0);
         facets.push_back(F);
@@ -138,8 +131,7 @@ inline PolytopeMtdRef polytopeMtdReference(const std::vector<Vector3r>& A, const
     const Ld screen = 1e-9L * size + Ld(tieMargin);
     std::vector<std::pair<Ld, V3l>> exact; // (d, n) of those facets
     for (const auto& F : facets) {
-        if (F.d > minD + screen)
-            continue;
+        if (F.d > minD + screen) continue;
         V3l n;
         Ld d;
         detail::exactPlane(F.p[0], F.p[1], F.p[2], F.n, n, d);
@@ -151,8 +143,7 @@ inline PolytopeMtdRef polytopeMtdReference(const std::vector<Vector3r>& A, const
     if (exactMin >= 0) {
         r.depth = Real(exactMin);
         for (const auto& e : exact)
-            if (e.first <= exactMin + Ld(tieMargin))
-                r.normals.push_back(e.second.cast<Real>());
+            if (e.first <= exactMin + Ld(tieMargin)) r.normals.push_back(e.second.cast<Real>());
         return r;
     }
     // Outside: the nearest facet triangle.
@@ -166,15 +157,15 @@ inline PolytopeMtdRef polytopeMtdReference(const std::vector<Vector3r>& A, const
     Ld best = std::numeric_limits<Ld>::infinity();
     for (const auto& F : facets) {
         bool interior;
-        const V3l z = detail::closestOnTriangle(F.p[0].cast<Ld>(), F.p[1].cast<Ld>(), F.p[2].cast<Ld>(), interior);
+        const V3l z =
+            detail::closestOnTriangle(F.p[0].cast<Ld>(), F.p[1].cast<Ld>(), F.p[2].cast<Ld>(), interior);
         near.push_back({z.norm(), z, interior, &F});
         best = std::min(best, z.norm());
     }
     r.depth = -Real(best);
     bool anyInterior = false;
     for (const auto& c : near) {
-        if (c.dist > best + Ld(tieMargin))
-            continue;
+        if (c.dist > best + Ld(tieMargin)) continue;
         if (c.interior) {
             V3l n;
             Ld d;

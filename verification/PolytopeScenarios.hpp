@@ -1,8 +1,8 @@
 #pragma once
 // Seeded test polytopes and contact configurations for the polytope MTD test and benchmark (needs
 // CGAL for the random hulls). Classes: separated (gaps 1e-6..1 of the size), touching (overlap or
-// gap 1e-12..1e-9 along the MTD normal), vertex-face, edge-edge, face-face (faces tilted up to 1e-3 rad), parallel
-// (faces parallel in floating point: axis-aligned boxes turned about the vertical only), deep
+// gap 1e-12..1e-9 along the MTD normal), vertex-face, edge-edge, face-face (faces tilted up to 1e-3 rad),
+// parallel (faces parallel in floating point: axis-aligned boxes turned about the vertical only), deep
 // (overlap 0.05..0.5 of the size along a random direction). "size" is the smaller inradius.
 #include "geom/ConvexPolytope.hpp"
 #include "geom/ConvexPolytopeMtd.hpp"
@@ -36,7 +36,8 @@ inline Real inradiusOf(const std::vector<Vector3r>& v, const std::vector<std::ve
     return r;
 }
 
-inline TestPolytope makePolytope(std::vector<Vector3r> v, std::vector<std::vector<int>> faces, std::string kind) {
+inline TestPolytope makePolytope(std::vector<Vector3r> v, std::vector<std::vector<int>> faces,
+                                 std::string kind) {
     TestPolytope t;
     t.inradius = inradiusOf(v, faces);
     t.shape = std::make_unique<ConvexPolytope>(std::move(v), faces);
@@ -49,14 +50,16 @@ inline TestPolytope makeBox(const Vector3r& h) {
     std::vector<Vector3r> v;
     for (int i = 0; i < 8; ++i)
         v.emplace_back(i & 1 ? h.x() : -h.x(), i & 2 ? h.y() : -h.y(), i & 4 ? h.z() : -h.z());
-    return makePolytope(v, {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}}, "box");
+    return makePolytope(
+        v, {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}}, "box");
 }
 
 inline TestPolytope makeOctahedron(const Vector3r& a) {
-    std::vector<Vector3r> v = {{a.x(), 0, 0}, {-a.x(), 0, 0}, {0, a.y(), 0}, {0, -a.y(), 0}, {0, 0, a.z()}, {0, 0, -a.z()}};
-    return makePolytope(v,
-                        {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}},
-                        "octahedron");
+    std::vector<Vector3r> v = {{a.x(), 0, 0},  {-a.x(), 0, 0}, {0, a.y(), 0},
+                               {0, -a.y(), 0}, {0, 0, a.z()},  {0, 0, -a.z()}};
+    return makePolytope(
+        v, {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}},
+        "octahedron");
 }
 
 // Hull of n random points on the ellipsoid of semi-axes a (all are vertices: the surface is convex).
@@ -112,7 +115,8 @@ struct Pool {
     std::vector<TestPolytope> hulls, boxes, octahedra;
     Pool(std::mt19937_64& rng, int nHulls, int maxVertices) {
         for (int i = 0; i < nHulls; ++i)
-            hulls.push_back(makeRandomHull(rng, int(std::lround(logUniform(rng, 6, maxVertices))), randomAxes(rng)));
+            hulls.push_back(
+                makeRandomHull(rng, int(std::lround(logUniform(rng, 6, maxVertices))), randomAxes(rng)));
         hulls.push_back(makeRandomHull(rng, maxVertices, randomAxes(rng)));
         for (int i = 0; i < 8; ++i) {
             boxes.push_back(makeBox(randomAxes(rng)));
@@ -139,7 +143,8 @@ struct Config {
 
 enum Class { Separated, Touching, VertexFace, EdgeEdge, FaceFace, Parallel, Deep, NumClasses };
 inline const char* className(int c) {
-    static const char* names[] = {"separated", "touching", "vertex-face", "edge-edge", "face-face", "parallel", "deep"};
+    static const char* names[] = {"separated", "touching", "vertex-face", "edge-edge",
+                                  "face-face", "parallel", "deep"};
     return names[c];
 }
 
@@ -165,7 +170,9 @@ inline Config draw(int cls, std::mt19937_64& rng, const Pool& pool) {
     const auto randomDir = [&] { return Vector3r(g(rng), g(rng), g(rng)).normalized(); };
     const Eigen::Quaterniond global = randomRotation(rng);
     const Vector3r up = global * Vector3r::UnitZ();
-    const auto about = [](const Vector3r& axis, double angle) { return Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis)); };
+    const auto about = [](const Vector3r& axis, double angle) {
+        return Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis));
+    };
     switch (cls) {
     case Separated:
     case Deep: {
@@ -174,7 +181,8 @@ inline Config draw(int cls, std::mt19937_64& rng, const Pool& pool) {
         c.oriA = randomRotation(rng);
         c.oriB = randomRotation(rng);
         c.size = std::min(c.A->inradius, c.B->inradius);
-        const Real delta = cls == Separated ? -logUniform(rng, 1e-6, 1) * c.size : (0.05 + 0.45 * u01(rng)) * c.size;
+        const Real delta =
+            cls == Separated ? -logUniform(rng, 1e-6, 1) * c.size : (0.05 + 0.45 * u01(rng)) * c.size;
         place(c, randomDir(), delta, Vector3r::Zero());
         return c;
     }
@@ -202,7 +210,8 @@ inline Config draw(int cls, std::mt19937_64& rng, const Pool& pool) {
         c.oriB = randomRotation(rng);
         c.size = std::min(c.A->inradius, c.B->inradius);
         const Vector3r h = c.A->shape->vertex(7);
-        const Vector3r lateral = global * Vector3r((2 * u01(rng) - 1) * 0.8 * h.x(), (2 * u01(rng) - 1) * 0.8 * h.y(), 0);
+        const Vector3r lateral =
+            global * Vector3r((2 * u01(rng) - 1) * 0.8 * h.x(), (2 * u01(rng) - 1) * 0.8 * h.y(), 0);
         place(c, up, logUniform(rng, 1e-9, 0.1) * c.size, lateral);
         // place() aligned centres; move B so its lowest vertex, not its centre, sits over the point.
         const PosedPolytope b(*c.B->shape, c.posB, c.oriB);
@@ -215,7 +224,8 @@ inline Config draw(int cls, std::mt19937_64& rng, const Pool& pool) {
         c.A = &pool.box(rng);
         c.B = &pool.box(rng);
         c.oriA = global * about(Vector3r::UnitX(), M_PI / 4 + 0.3 * (u01(rng) - 0.5));
-        c.oriB = global * about(Vector3r::UnitZ(), 0.3 + 2.5 * u01(rng)) * about(Vector3r::UnitY(), M_PI / 4 + 0.3 * (u01(rng) - 0.5));
+        c.oriB = global * about(Vector3r::UnitZ(), 0.3 + 2.5 * u01(rng)) *
+                 about(Vector3r::UnitY(), M_PI / 4 + 0.3 * (u01(rng) - 0.5));
         c.size = std::min(c.A->inradius, c.B->inradius);
         place(c, up, logUniform(rng, 1e-9, 0.1) * c.size, Vector3r::Zero());
         return c;
@@ -226,7 +236,8 @@ inline Config draw(int cls, std::mt19937_64& rng, const Pool& pool) {
         c.A = &pool.box(rng);
         c.B = &pool.box(rng);
         const Vector3r hA = c.A->shape->vertex(7), hB = c.B->shape->vertex(7);
-        const Vector3r lateral((2 * u01(rng) - 1) * hA.x(), (2 * u01(rng) - 1) * hA.y(), 0); // B's centre over A's face
+        const Vector3r lateral((2 * u01(rng) - 1) * hA.x(), (2 * u01(rng) - 1) * hA.y(),
+                               0); // B's centre over A's face
         const Eigen::Quaterniond spin = about(Vector3r::UnitZ(), 2 * M_PI * u01(rng));
         const Real delta = logUniform(rng, 1e-9, 0.3) * std::min(hA.z(), hB.z());
         if (cls == Parallel) {
@@ -239,7 +250,8 @@ inline Config draw(int cls, std::mt19937_64& rng, const Pool& pool) {
         // Half of them with tilts small enough that B's bottom face stays below A's top (a face
         // resting on a face), half up to 1e-3 rad (rocking onto an edge, or lifted off past A's edge).
         const Real maxTilt = u01(rng) < 0.5 ? std::min(1e-3, 0.5 * delta / hB.head<2>().norm()) : 1e-3;
-        const Eigen::Quaterniond tilt = about(randomDir().cross(Vector3r::UnitZ()).normalized(), logUniform(rng, 1e-9 * maxTilt / 1e-3, maxTilt));
+        const Eigen::Quaterniond tilt = about(randomDir().cross(Vector3r::UnitZ()).normalized(),
+                                              logUniform(rng, 1e-9 * maxTilt / 1e-3, maxTilt));
         c.oriA = global;
         c.oriB = global * tilt * spin;
         c.size = std::min(c.A->inradius, c.B->inradius);
@@ -250,7 +262,8 @@ inline Config draw(int cls, std::mt19937_64& rng, const Pool& pool) {
     return c;
 }
 
-inline std::vector<Vector3r> worldVertices(const TestPolytope& p, const Vector3r& pos, const Eigen::Quaterniond& q) {
+inline std::vector<Vector3r> worldVertices(const TestPolytope& p, const Vector3r& pos,
+                                           const Eigen::Quaterniond& q) {
     const PosedPolytope posed(*p.shape, pos, q);
     std::vector<Vector3r> v(posed.numVertices());
     for (int i = 0; i < posed.numVertices(); ++i)

@@ -25,16 +25,16 @@ ConvexPolytope::ConvexPolytope(std::vector<Vector3r> vertices, const std::vector
                 throw std::invalid_argument("ConvexPolytope: face " + std::to_string(f) + " names vertex " +
                                             std::to_string(a) + " of " + std::to_string(n));
             if (++directed[{a, b}] > 1)
-                throw std::invalid_argument("ConvexPolytope: edge " + std::to_string(a) + "-" + std::to_string(b) +
-                                            " appears twice with the same direction");
+                throw std::invalid_argument("ConvexPolytope: edge " + std::to_string(a) + "-" +
+                                            std::to_string(b) + " appears twice with the same direction");
         }
     }
     for (const auto& [e, count] : directed) {
         if (!directed.count({e.second, e.first}))
             throw std::invalid_argument("ConvexPolytope: edge " + std::to_string(e.first) + "-" +
-                                        std::to_string(e.second) + " belongs to one face only (open surface)");
-        if (e.first < e.second)
-            edges_.push_back(e);
+                                        std::to_string(e.second) +
+                                        " belongs to one face only (open surface)");
+        if (e.first < e.second) edges_.push_back(e);
     }
     std::vector<std::vector<int>> adjacent(n);
     for (const auto& [a, b] : edges_) {
@@ -85,8 +85,7 @@ int ConvexPolytope::support(const Vector3r& d, int warm) const {
                 next = *j;
             }
         }
-        if (next == at)
-            break;
+        if (next == at) break;
         at = next;
     }
     return at;

@@ -14,7 +14,9 @@ constexpr int maxHeap = 2048;
 constexpr int maxHorizon = 256;
 
 // Rounding level of a CSO point's coordinates: what no tolerance can go below.
-Real roundingOf(const CsoVertex& w) { return 64 * eps * (w.a.norm() + w.b.norm()); }
+Real roundingOf(const CsoVertex& w) {
+    return 64 * eps * (w.a.norm() + w.b.norm());
+}
 
 struct EpaFace {
     int v[3];       // counter-clockwise seen from outside
@@ -30,7 +32,9 @@ struct HeapEntry {
     Real d;
     int face, gen;
 };
-bool heapAfter(const HeapEntry& x, const HeapEntry& y) { return x.d > y.d || (x.d == y.d && x.face > y.face); }
+bool heapAfter(const HeapEntry& x, const HeapEntry& y) {
+    return x.d > y.d || (x.d == y.d && x.face > y.face);
+}
 
 // The expanding polytope, on fixed arrays (no allocation per call).
 class Epa {
@@ -56,8 +60,7 @@ class Epa {
         for (int k = 0; k < 4; ++k) {
             int a = tri[k][0], b = tri[k][1], c = tri[k][2];
             const Vector3r m = (vert[b].w - vert[a].w).cross(vert[c].w - vert[a].w);
-            if (m.dot(vert[k].w - vert[a].w) > 0)
-                std::swap(b, c);
+            if (m.dot(vert[k].w - vert[a].w) > 0) std::swap(b, c);
             f[k] = newFace(a, b, c);
         }
         // Each directed edge meets its reverse in one of the other faces.
@@ -77,8 +80,7 @@ class Epa {
         while (nh > 0) {
             std::pop_heap(heap.begin(), heap.begin() + nh, heapAfter);
             const HeapEntry h = heap[--nh];
-            if (face[h.face].live && face[h.face].gen == h.gen)
-                return h.face;
+            if (face[h.face].live && face[h.face].gen == h.gen) return h.face;
         }
         return -1;
     }
@@ -99,8 +101,7 @@ class Epa {
             const int g = horizon[k].first, eg = horizon[k].second;
             const int a = face[g].v[eg], b = face[g].v[(eg + 1) % 3];
             made[k] = newFace(b, a, wi);
-            if (failed)
-                return;
+            if (failed) return;
             face[made[k]].adj[0] = g;
             face[made[k]].adjEdge[0] = eg;
             face[g].adj[eg] = made[k];
@@ -175,8 +176,7 @@ class Epa {
         if (nh == maxHeap) { // drop stale entries
             int k = 0;
             for (int i = 0; i < nh; ++i)
-                if (face[heap[i].face].live && face[heap[i].face].gen == heap[i].gen)
-                    heap[k++] = heap[i];
+                if (face[heap[i].face].live && face[heap[i].face].gen == heap[i].gen) heap[k++] = heap[i];
             nh = k;
             std::make_heap(heap.begin(), heap.begin() + nh, heapAfter);
             if (nh == maxHeap) {
@@ -194,8 +194,7 @@ class Epa {
     }
 
     void silhouette(int g, int eg, const Vector3r& w) {
-        if (failed || !face[g].live)
-            return;
+        if (failed || !face[g].live) return;
         const EpaFace& G = face[g];
         if (G.degenerate || G.n.dot(w) - G.d > 0) {
             kill(g);
@@ -229,8 +228,7 @@ bool blowUp(GjkSimplex& s, CsoSupport& cso, Real thickness) {
             const Vector3r e = s.v[1].w - s.v[0].w;
             int k = 0;
             for (int i = 1; i < 3; ++i)
-                if (std::abs(e[i]) < std::abs(e[k]))
-                    k = i;
+                if (std::abs(e[i]) < std::abs(e[k])) k = i;
             const Vector3r d1 = e.cross(Vector3r::Unit(k)).normalized(), d2 = e.normalized().cross(d1);
             dirs[nd++] = d1;
             dirs[nd++] = -d1;
@@ -259,8 +257,7 @@ bool blowUp(GjkSimplex& s, CsoSupport& cso, Real thickness) {
                 bestW = w;
             }
         }
-        if (!(best > thickness))
-            return false;
+        if (!(best > thickness)) return false;
         s.v[s.n++] = bestW;
     }
     return true;
@@ -289,13 +286,11 @@ void runEpa(GjkSimplex& s, CsoSupport& cso, Real tol, Real scale, const Polytope
     for (int it = 1; it <= prm.maxEpaIterations && !epa.failed; ++it) {
         r.epaIterations = it;
         const int f = epa.nearest();
-        if (f < 0)
-            return;
+        if (f < 0) return;
         const EpaFace F = epa.face[f];
         // The origin clearly outside the nearest face (more than the hair solveMtd lets through):
         // rounding has broken the polytope's containment.
-        if (F.d < -2e-6 * scale)
-            return;
+        if (F.d < -2e-6 * scale) return;
         CsoVertex w;
         cso(F.n, w);
         const Real h = F.n.dot(w.w), gap = h - F.d;
@@ -319,8 +314,7 @@ void runEpa(GjkSimplex& s, CsoSupport& cso, Real tol, Real scale, const Polytope
             return;
         }
         const int wi = epa.addVertex(w);
-        if (wi < 0)
-            return;
+        if (wi < 0) return;
         epa.expand(f, wi);
     }
 }
@@ -332,8 +326,7 @@ PolytopeMtd solveMtd(CsoSupport& cso, const Vector3r& centreA, const Vector3r& c
     PolytopeMtd r;
     const Real tol = prm.tolerance * scale;
     Vector3r d0 = warm && warm->valid ? warm->normal : Vector3r(centreB - centreA);
-    if (!(d0.squaredNorm() > 0))
-        d0 = Vector3r::UnitX();
+    if (!(d0.squaredNorm() > 0)) d0 = Vector3r::UnitX();
     GjkSimplex s;
     s.n = 1;
     cso(d0, s.v[0]);
@@ -413,8 +406,7 @@ PolytopeMtd solveMtd(CsoSupport& cso, const Vector3r& centreA, const Vector3r& c
         r.gjkIterations = r.iterations = gjkIterations;
     }
     if (inside) {
-        if (blowUp(s, cso, 1e-6 * scale))
-            runEpa(s, cso, tol, scale, prm, hair, r);
+        if (blowUp(s, cso, 1e-6 * scale)) runEpa(s, cso, tol, scale, prm, hair, r);
 
         r.iterations += r.epaIterations;
     }

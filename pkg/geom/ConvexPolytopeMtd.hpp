@@ -23,10 +23,12 @@
 // Failure modes, each reported as converged == false (never a silent number): iteration limits;
 // EPA's fixed capacities (maxEpaVertices, maxEpaFaces) exceeded; a horizon that does not close or a
 // new face with the origin clearly outside it (rounding in very deep or very thin CSOs); a CSO that
-// cannot be blown up to a tetrahedron (a flat polytope). Accuracy is to rounding of the world
-// coordinates: far from the world origin (|pos| >> size) the vertex differences lose digits, as any
-// world-frame method does. Where two CSO facets are equally near (symmetric placements) the normal is
-// one of them, chosen by rounding; the depth is the same for both.
+// cannot be blown up to a tetrahedron (a flat polytope); a pair a hair apart (below ~1e-9 of the size)
+// whose nearest point of A - B is on a hull edge or vertex, where no direction is resolved in double
+// (GJK's certificate fails, and EPA's nearest face is not confirmed by the distance to it). Accuracy is to
+// rounding of the world coordinates: far from the world origin (|pos| >> size) the vertex differences lose
+// digits, as any world-frame method does. Where two CSO facets are equally near (symmetric placements) the
+// normal is one of them, chosen by rounding; the depth is the same for both.
 //
 // Polytope interface (a template parameter, see PosedPolytope in ConvexPolytope.hpp):
 //   Vector3r centre() const;                    a point inside, world frame
@@ -42,7 +44,7 @@
 namespace pe {
 
 struct PolytopeMtdParams {
-    Real tolerance = 1e-13;   // on depth and distance, relative to the smaller polytope's radius
+    Real tolerance = 1e-13; // on depth and distance, relative to the smaller polytope's radius
     int maxGjkIterations = 128;
     int maxEpaIterations = 128;
 };
@@ -50,24 +52,24 @@ struct PolytopeMtdParams {
 // What the next call on the same pair starts from (the previous step's answer).
 struct PolytopeMtdWarm {
     bool valid = false;
-    Vector3r normal = Vector3r::UnitX();   // last normal, body 1 to body 2
+    Vector3r normal = Vector3r::UnitX();  // last normal, body 1 to body 2
     std::array<int, 2> vertex = {-1, -1}; // last support vertices of A (along normal) and B (against)
 };
 
 enum class ContactPointRule { PatchCentroid, WitnessMidpoint };
 
 struct PolytopeMtd {
-    bool touching = false;    // depth >= 0
-    Real depth = 0;           // > 0 penetration, < 0 minus the distance [length]
-    Vector3r normal;          // unit, from body 1 to body 2
-    Vector3r contactPoint;    // world [length]
+    bool touching = false; // depth >= 0
+    Real depth = 0;        // > 0 penetration, < 0 minus the distance [length]
+    Vector3r normal;       // unit, from body 1 to body 2
+    Vector3r contactPoint; // world [length]
     ContactPointRule rule = ContactPointRule::WitnessMidpoint;
-    Real patchArea = 0;       // area of the contact patch (PatchCentroid) [length^2]
+    Real patchArea = 0;          // area of the contact patch (PatchCentroid) [length^2]
     Vector3r witness1, witness2; // closest points (separated) or EPA's witnesses (overlap), world
     int gjkIterations = 0, epaIterations = 0;
-    int iterations = 0;       // gjkIterations + epaIterations
+    int iterations = 0; // gjkIterations + epaIterations
     bool converged = false;
-    PolytopeMtdWarm warm;     // hand to the next call on this pair
+    PolytopeMtdWarm warm; // hand to the next call on this pair
 };
 
 namespace detail {
@@ -103,7 +105,8 @@ PolytopeMtd convexPolytopeMtd(const P1& a, const P2& b, const PolytopeMtdParams&
         cso.hintA = warm->vertex[0];
         cso.hintB = warm->vertex[1];
     }
-    PolytopeMtd r = detail::solveMtd(cso, a.centre(), b.centre(), std::min(a.radius(), b.radius()), prm, warm);
+    PolytopeMtd r =
+        detail::solveMtd(cso, a.centre(), b.centre(), std::min(a.radius(), b.radius()), prm, warm);
     r.contactPoint = (r.witness1 + r.witness2) / 2;
     r.rule = ContactPointRule::WitnessMidpoint;
     if (r.converged && r.depth > 0) {

@@ -114,10 +114,9 @@ Vector3r closestTetrahedron(GjkSimplex& s) {
         const Vector3r m = (s.v[face[k][1]].w - p0).cross(s.v[face[k][2]].w - p0);
         const Real sOrigin = -m.dot(p0), sOpposite = m.dot(s.v[k].w - p0);
         // Outside the face's plane, or a flat tetrahedron (no side to be on): test this face.
-        const bool flat = std::abs(sOpposite) <= 64 * std::numeric_limits<Real>::epsilon() * m.norm() *
-                                                     (s.v[k].w - p0).norm();
-        if (!flat && sOrigin * sOpposite >= 0)
-            continue;
+        const bool flat = std::abs(sOpposite) <=
+                          64 * std::numeric_limits<Real>::epsilon() * m.norm() * (s.v[k].w - p0).norm();
+        if (!flat && sOrigin * sOpposite >= 0) continue;
         inside = false;
         GjkSimplex t;
         t.n = 3;

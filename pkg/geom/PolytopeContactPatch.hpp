@@ -54,8 +54,7 @@ int section(const P& p, int start, const Vector3r& n, Real c, Real sign, const V
     const auto mark = [&seen](int i) { // true if i was not yet marked
         std::uint32_t h = (std::uint32_t(i) * 2654435761u) & (seen.size() - 1);
         while (seen[h] != -1) {
-            if (seen[h] == i)
-                return false;
+            if (seen[h] == i) return false;
             h = (h + 1) & (seen.size() - 1);
         }
         seen[h] = i;
@@ -73,14 +72,12 @@ int section(const P& p, int start, const Vector3r& n, Real c, Real sign, const V
             const Real sj = sign * (n.dot(xj) - c);
             if (sj > 0) {
                 if (mark(*j)) {
-                    if (++marked > maxCapVertices)
-                        return -1;
+                    if (++marked > maxCapVertices) return -1;
                     stack[top++] = *j;
                 }
                 continue;
             }
-            if (count == maxSectionPoints)
-                return -1;
+            if (count == maxSectionPoints) return -1;
             // si > 0 >= sj: the edge leaves the cap; sj == 0 gives xj itself.
             const Vector3r x = xi + (xj - xi) * (si / (si - sj)) - o;
             out[count++] = Eigen::Vector2d(u.dot(x), v.dot(x));
@@ -97,19 +94,16 @@ PatchCentroid contactPatchCentroid(const P1& a, const P2& b, const Vector3r& n, 
     PatchCentroid r;
     const Vector3r xa = a.vertex(ia), xb = b.vertex(ib);
     const Real c = (n.dot(xa) + n.dot(xb)) / 2;
-    if (!(n.dot(xa) > c && n.dot(xb) < c))
-        return r;
+    if (!(n.dot(xa) > c && n.dot(xb) < c)) return r;
     Vector3r u, v;
     detail::planeFrame(n, u, v);
     const Vector3r o = (xa + xb) / 2;
     std::array<Eigen::Vector2d, detail::maxSectionPoints> pa, pb;
     const int na = detail::section(a, ia, n, c, 1, o, u, v, pa.data());
     const int nb = detail::section(b, ib, n, c, -1, o, u, v, pb.data());
-    if (na < 3 || nb < 3)
-        return r;
+    if (na < 3 || nb < 3) return r;
     Eigen::Vector2d centroid;
-    if (!detail::sectionsCentroid(pa.data(), na, pb.data(), nb, centroid, r.area))
-        return r;
+    if (!detail::sectionsCentroid(pa.data(), na, pb.data(), nb, centroid, r.area)) return r;
     // o's own offset from P along n is removed: the point lies on P.
     r.point = o + centroid.x() * u + centroid.y() * v + (c - n.dot(o)) * n;
     r.valid = true;

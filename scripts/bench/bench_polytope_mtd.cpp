@@ -23,8 +23,8 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <functional>
 #include <fstream>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -41,20 +41,20 @@ double nsPerCall(const std::function<void()>& f) {
         for (int i = 0; i < reps; ++i)
             f();
         const double ns = std::chrono::duration<double, std::nano>(clock::now() - t0).count();
-        if (ns > 2e4 || reps >= 1 << 12)
-            return ns / reps;
+        if (ns > 2e4 || reps >= 1 << 12) return ns / reps;
         reps *= 4;
     }
 }
 
 double median(std::vector<double> v) {
-    if (v.empty())
-        return 0;
+    if (v.empty()) return 0;
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
     return v[v.size() / 2];
 }
 
-Real angle(const Vector3r& a, const Vector3r& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); }
+Real angle(const Vector3r& a, const Vector3r& b) {
+    return std::atan2(a.cross(b).norm(), a.dot(b));
+}
 
 volatile double sink;
 
@@ -65,12 +65,14 @@ int main(int argc, char** argv) {
     const std::string csvPath = argc > 2 ? argv[2] : "build/bench/polytope_mtd.csv";
     std::filesystem::create_directories(std::filesystem::path(csvPath).parent_path());
     std::ofstream csv(csvPath);
-    csv << "class,configurations,max_depth_error,max_normal_error_rad,normals_compared,unreported_failures,not_converged,median_ns,"
+    csv << "class,configurations,max_depth_error,max_normal_error_rad,normals_compared,unreported_failures,"
+           "not_converged,median_ns,"
            "mean_iterations,max_iterations,patch_centroid_pct,allocations\n";
     std::mt19937_64 prng(2024);
     const ps::Pool pool(prng, 24, 1026);
-    std::printf("%-12s %9s %12s %12s %9s %8s %11s %9s %8s %6s %8s %7s\n", "class", "configs", "depth_err", "normal_err",
-                "compared", "failures", "unconverged", "median_ns", "mean_it", "max_it", "patch_%", "allocs");
+    std::printf("%-12s %9s %12s %12s %9s %8s %11s %9s %8s %6s %8s %7s\n", "class", "configs", "depth_err",
+                "normal_err", "compared", "failures", "unconverged", "median_ns", "mean_it", "max_it",
+                "patch_%", "allocs");
     for (int cls = 0; cls < ps::NumClasses; ++cls) {
         std::mt19937_64 rng(77 + cls);
         Real maxDe = 0, maxNe = 0;
@@ -82,8 +84,8 @@ int main(int argc, char** argv) {
             const PosedPolytope a(*c.A->shape, c.posA, c.oriA), b(*c.B->shape, c.posB, c.oriB);
             const PolytopeMtd r = convexPolytopeMtd(a, b);
             const auto ref = reference::polytopeMtdReference(ps::worldVertices(*c.A, c.posA, c.oriA),
-                                                             ps::worldVertices(*c.B, c.posB, c.oriB), 1e-11 * c.size,
-                                                             c.size);
+                                                             ps::worldVertices(*c.B, c.posB, c.oriB),
+                                                             1e-11 * c.size, c.size);
             const Real de = r.converged ? std::abs(r.depth - ref.depth) / c.size : 0;
             Real ne = r.converged ? M_PI : 0;
             for (const auto& m : ref.normals)
@@ -94,12 +96,15 @@ int main(int argc, char** argv) {
                 maxNe = std::max(maxNe, ne);
             }
             notConverged += !r.converged;
-            const bool bad = r.converged && (!std::isfinite(r.depth) || de > 1e-10 ||
-                                             (ref.normalComparable && ne > 1e-8) || r.touching != (ref.depth >= 0));
+            const bool bad =
+                r.converged && (!std::isfinite(r.depth) || de > 1e-10 ||
+                                (ref.normalComparable && ne > 1e-8) || r.touching != (ref.depth >= 0));
             if (bad && ++failures <= 5)
-                std::fprintf(stderr, "FAIL %s #%d: converged %d depth %.17g ref %.17g size %g normal error %.3g %s/%s\n",
-                             ps::className(cls), i, r.converged, r.depth, ref.depth, c.size, ne, c.A->kind.c_str(),
-                             c.B->kind.c_str());
+                std::fprintf(
+                    stderr,
+                    "FAIL %s #%d: converged %d depth %.17g ref %.17g size %g normal error %.3g %s/%s\n",
+                    ps::className(cls), i, r.converged, r.depth, ref.depth, c.size, ne, c.A->kind.c_str(),
+                    c.B->kind.c_str());
             itSum += r.iterations;
             maxIt = std::max(maxIt, r.iterations);
             if (r.depth > 0) {
@@ -116,18 +121,21 @@ int main(int argc, char** argv) {
         }
         const double med = median(ns), meanIt = double(itSum) / perClass;
         const double patchPct = contacts ? 100.0 * patches / contacts : 0;
-        std::printf("%-12s %9d %12.2e %12.2e %9d %8d %11d %9.0f %8.2f %6d %8.1f %7ld\n", ps::className(cls), perClass,
-                    maxDe, maxNe, compared, failures, notConverged, med, meanIt, maxIt, patchPct, allocs);
+        std::printf("%-12s %9d %12.2e %12.2e %9d %8d %11d %9.0f %8.2f %6d %8.1f %7ld\n", ps::className(cls),
+                    perClass, maxDe, maxNe, compared, failures, notConverged, med, meanIt, maxIt, patchPct,
+                    allocs);
         std::fflush(stdout);
         csv << ps::className(cls) << ',' << perClass << ',' << maxDe << ',' << maxNe << ',' << compared << ','
-            << failures << ',' << notConverged << ',' << med << ',' << meanIt << ',' << maxIt << ',' << patchPct << ',' << allocs << '\n';
+            << failures << ',' << notConverged << ',' << med << ',' << meanIt << ',' << maxIt << ','
+            << patchPct << ',' << allocs << '\n';
     }
     // Yardstick: two spheres, overlap test and a ScGeom-like fill.
     std::mt19937_64 rng(5);
     std::normal_distribution<double> g;
     std::vector<double> ns;
     for (int i = 0; i < 1000; ++i) {
-        const Vector3r p1(g(rng), g(rng), g(rng)), p2 = p1 + Vector3r(g(rng), g(rng), g(rng)).normalized() * 1.9;
+        const Vector3r p1(g(rng), g(rng), g(rng)),
+            p2 = p1 + Vector3r(g(rng), g(rng), g(rng)).normalized() * 1.9;
         const Real r1 = 1, r2 = 1;
         ns.push_back(nsPerCall([&] {
             const Vector3r d = p2 - p1;

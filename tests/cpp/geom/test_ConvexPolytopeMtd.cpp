@@ -17,16 +17,20 @@ constexpr Real depthTol = 1e-10;  // of the size (smaller inradius)
 constexpr Real normalTol = 1e-8;  // rad
 constexpr Real tieMargin = 1e-11; // of the size: facets this close are equally good answers
 
-Real angle(const Vector3r& a, const Vector3r& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); }
+Real angle(const Vector3r& a, const Vector3r& b) {
+    return std::atan2(a.cross(b).norm(), a.dot(b));
+}
 
-PolytopeMtd solve(const ps::Config& c, const PolytopeMtdParams& prm = {}, const PolytopeMtdWarm* warm = nullptr) {
-    return convexPolytopeMtd(PosedPolytope(*c.A->shape, c.posA, c.oriA), PosedPolytope(*c.B->shape, c.posB, c.oriB),
-                             prm, warm);
+PolytopeMtd solve(const ps::Config& c, const PolytopeMtdParams& prm = {},
+                  const PolytopeMtdWarm* warm = nullptr) {
+    return convexPolytopeMtd(PosedPolytope(*c.A->shape, c.posA, c.oriA),
+                             PosedPolytope(*c.B->shape, c.posB, c.oriB), prm, warm);
 }
 
 reference::PolytopeMtdRef referenceOf(const ps::Config& c) {
     return reference::polytopeMtdReference(ps::worldVertices(*c.A, c.posA, c.oriA),
-                                           ps::worldVertices(*c.B, c.posB, c.oriB), tieMargin * c.size, c.size);
+                                           ps::worldVertices(*c.B, c.posB, c.oriB), tieMargin * c.size,
+                                           c.size);
 }
 
 Real normalError(const reference::PolytopeMtdRef& ref, const Vector3r& n) {
@@ -74,17 +78,18 @@ TEST(ConvexPolytopeMtd, MatchesCgalMinkowskiHullInEveryClass) {
                 ++contacts;
                 patches += r.rule == ContactPointRule::PatchCentroid;
             }
-            const bool bad = !std::isfinite(r.depth) || de > depthTol || (ref.normalComparable && ne > normalTol) ||
-                             r.touching != (ref.depth >= 0) || !r.contactPoint.allFinite();
+            const bool bad = !std::isfinite(r.depth) || de > depthTol ||
+                             (ref.normalComparable && ne > normalTol) || r.touching != (ref.depth >= 0) ||
+                             !r.contactPoint.allFinite();
             if (bad && ++unreported <= 3)
-                ADD_FAILURE() << ps::className(cls) << " #" << i << ": depth " << r.depth << " vs " << ref.depth
-                              << " (size " << c.size << "), normal error " << ne << ", " << c.A->kind << " / "
-                              << c.B->kind;
+                ADD_FAILURE() << ps::className(cls) << " #" << i << ": depth " << r.depth << " vs "
+                              << ref.depth << " (size " << c.size << "), normal error " << ne << ", "
+                              << c.A->kind << " / " << c.B->kind;
         }
         std::printf("%-12s %5d configurations, max depth error %.2e of size, max normal error %.2e rad (%d "
                     "compared), %d unreported failures, %d not converged, patch rule %d of %d contacts\n",
-                    ps::className(cls), perClass, maxDepthErr, maxNormalErr, compared, unreported, notConverged,
-                    patches, contacts);
+                    ps::className(cls), perClass, maxDepthErr, maxNormalErr, compared, unreported,
+                    notConverged, patches, contacts);
         EXPECT_EQ(unreported, 0) << ps::className(cls);
         EXPECT_EQ(patches, contacts) << ps::className(cls);
         if (cls == ps::Touching)
@@ -99,7 +104,8 @@ TEST(ConvexPolytopeMtd, MatchesCgalMinkowskiHullInEveryClass) {
 // rad about any horizontal axis must leave the point there (no torque spike), and the normal
 // within the tilt of the vertical, in any frame.
 TEST(ConvexPolytopeMtd, BoxOnBoxContactPointIsPatchCentreAndStableUnderTinyTilts) {
-    const ps::TestPolytope lower = ps::makeBox(Vector3r(1, 1, 0.5)), upper = ps::makeBox(Vector3r(0.5, 0.5, 0.5));
+    const ps::TestPolytope lower = ps::makeBox(Vector3r(1, 1, 0.5)),
+                           upper = ps::makeBox(Vector3r(0.5, 0.5, 0.5));
     const Real delta = 1e-3;
     std::mt19937_64 rng(3);
     for (int frame = 0; frame < 4; ++frame) {
@@ -107,7 +113,8 @@ TEST(ConvexPolytopeMtd, BoxOnBoxContactPointIsPatchCentreAndStableUnderTinyTilts
         const Vector3r shift = frame == 0 ? Vector3r::Zero() : Vector3r(0.3, -0.2, 0.1);
         const Vector3r expected = shift + g * Vector3r(0.6, 0.3, 0.5 - delta / 2);
         for (const Real tilt : {0.0, 1e-9, -1e-9}) {
-            for (const Vector3r axis : {Vector3r(1, 0, 0), Vector3r(0, 1, 0), Vector3r(Vector3r(1, 1, 0).normalized())}) {
+            for (const Vector3r axis :
+                 {Vector3r(1, 0, 0), Vector3r(0, 1, 0), Vector3r(Vector3r(1, 1, 0).normalized())}) {
                 const Eigen::Quaterniond q = g * Eigen::Quaterniond(Eigen::AngleAxisd(tilt, axis));
                 const PosedPolytope a(*lower.shape, shift, g);
                 const PosedPolytope b(*upper.shape, shift + g * Vector3r(0.7, 0.3, 1 - delta), q);
@@ -128,7 +135,8 @@ TEST(ConvexPolytopeMtd, BoxOnBoxContactPointIsPatchCentreAndStableUnderTinyTilts
 // per rad where the patch narrows to a strip; a rule that jumped between face centre and edge
 // (witness points) would move ~0.4 in one step.
 TEST(ConvexPolytopeMtd, RockingFromFaceToEdgeMovesContactPointContinuously) {
-    const ps::TestPolytope lower = ps::makeBox(Vector3r(1, 1, 0.5)), upper = ps::makeBox(Vector3r(0.5, 0.5, 0.5));
+    const ps::TestPolytope lower = ps::makeBox(Vector3r(1, 1, 0.5)),
+                           upper = ps::makeBox(Vector3r(0.5, 0.5, 0.5));
     const PosedPolytope a(*lower.shape, Vector3r::Zero(), Eigen::Quaterniond::Identity());
     Vector3r lastPoint, lastNormal;
     Real maxStep = 0, maxTurn = 0;
@@ -147,8 +155,8 @@ TEST(ConvexPolytopeMtd, RockingFromFaceToEdgeMovesContactPointContinuously) {
         lastPoint = r.contactPoint;
         lastNormal = r.normal;
     }
-    std::printf("rocking: largest contact point step %.3e, largest normal turn %.3e rad per %.0e rad\n", maxStep,
-                maxTurn, step);
+    std::printf("rocking: largest contact point step %.3e, largest normal turn %.3e rad per %.0e rad\n",
+                maxStep, maxTurn, step);
     EXPECT_LT(maxStep, 0.02);
     EXPECT_LT(maxTurn, step + 1e-12);
 }
@@ -163,8 +171,7 @@ TEST(ConvexPolytopeMtd, DeterministicSwapAndScaleInvariant) {
         const ps::Config c = ps::draw(cls, rng, smallPool());
         const PolytopeMtd r1 = solve(c), r2 = solve(c);
         EXPECT_EQ(r1.converged, r2.converged);
-        if (!r1.converged)
-            continue; // a touching hair the solver reports as unresolved
+        if (!r1.converged) continue; // a touching hair the solver reports as unresolved
         EXPECT_EQ(r1.depth, r2.depth);
         EXPECT_EQ(r1.normal, r2.normal);
         EXPECT_EQ(r1.contactPoint, r2.contactPoint);
@@ -173,14 +180,11 @@ TEST(ConvexPolytopeMtd, DeterministicSwapAndScaleInvariant) {
         std::swap(s.posA, s.posB);
         std::swap(s.oriA, s.oriB);
         const PolytopeMtd rs = solve(s);
-        if (!rs.converged)
-            continue;
+        if (!rs.converged) continue;
         EXPECT_NEAR(rs.depth, r1.depth, 1e-12 * c.size) << ps::className(cls);
         const auto ref = referenceOf(c);
-        if (ref.normalComparable)
-            EXPECT_LT(normalError(ref, -rs.normal), normalTol) << ps::className(cls);
-        if (r1.depth > 0)
-            EXPECT_LT((rs.contactPoint - r1.contactPoint).norm(), 1e-9) << ps::className(cls);
+        if (ref.normalComparable) EXPECT_LT(normalError(ref, -rs.normal), normalTol) << ps::className(cls);
+        if (r1.depth > 0) EXPECT_LT((rs.contactPoint - r1.contactPoint).norm(), 1e-9) << ps::className(cls);
         for (const Real scale : {1e-3, 1e-1, 1e1, 1e3}) {
             const auto scaled = [scale](const ps::TestPolytope& p) {
                 std::vector<Vector3r> v;
@@ -191,13 +195,14 @@ TEST(ConvexPolytopeMtd, DeterministicSwapAndScaleInvariant) {
             const ps::TestPolytope A = scaled(*c.A), B = scaled(*c.B);
             const PolytopeMtd rk = convexPolytopeMtd(PosedPolytope(*A.shape, scale * c.posA, c.oriA),
                                                      PosedPolytope(*B.shape, scale * c.posB, c.oriB));
-            if (!rk.converged)
-                continue;
-            EXPECT_NEAR(rk.depth / scale, r1.depth, depthTol * c.size) << ps::className(cls) << " scale " << scale;
+            if (!rk.converged) continue;
+            EXPECT_NEAR(rk.depth / scale, r1.depth, depthTol * c.size)
+                << ps::className(cls) << " scale " << scale;
             if (ref.normalComparable)
                 EXPECT_LT(normalError(ref, rk.normal), normalTol) << ps::className(cls) << " scale " << scale;
             if (r1.depth > 0)
-                EXPECT_LT((rk.contactPoint / scale - r1.contactPoint).norm(), 1e-8 * c.size) << ps::className(cls);
+                EXPECT_LT((rk.contactPoint / scale - r1.contactPoint).norm(), 1e-8 * c.size)
+                    << ps::className(cls);
         }
         ++n;
     }
@@ -212,13 +217,11 @@ TEST(ConvexPolytopeMtd, WarmStartGivesTheSameAnswerInFewerIterations) {
         const int cls = i % ps::NumClasses;
         ps::Config c = ps::draw(cls, rng, smallPool());
         const PolytopeMtd before = solve(c);
-        if (!before.converged)
-            continue;
+        if (!before.converged) continue;
         c.posB += Vector3r(1e-6, -2e-6, 1e-6) * c.size;
         c.oriB = c.oriB * Eigen::Quaterniond(Eigen::AngleAxisd(1e-6, Vector3r::UnitX()));
         const PolytopeMtd rc = solve(c), rw = solve(c, {}, &before.warm);
-        if (!rc.converged || !rw.converged)
-            continue;
+        if (!rc.converged || !rw.converged) continue;
         EXPECT_NEAR(rw.depth, rc.depth, 1e-12 * c.size);
         cold += rc.iterations;
         warm += rw.iterations;
@@ -252,6 +255,7 @@ TEST(ConvexPolytope, RejectsBadSurfaces) {
     EXPECT_NO_THROW(ConvexPolytope(v, {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}}));
     EXPECT_THROW(ConvexPolytope(v, {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}}), std::invalid_argument);
     EXPECT_THROW(ConvexPolytope(v, {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 4}}), std::invalid_argument);
-    EXPECT_THROW(ConvexPolytope({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2}, {0, 2, 1}}), std::invalid_argument);
+    EXPECT_THROW(ConvexPolytope({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2}, {0, 2, 1}}),
+                 std::invalid_argument);
     EXPECT_THROW(ConvexPolytope(v, {{0, 2}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}}), std::invalid_argument);
 }
