@@ -48,7 +48,8 @@ file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS tests/cpp/*.cpp)
 add_executable(pe_tests ${TEST_SOURCES})
 target_include_directories(pe_tests PRIVATE tests/cpp)
 target_link_libraries(pe_tests PRIVATE pe_core pe_verification GTest::gtest GTest::gtest_main)
-# CGAL (header-only) proves the angular particle convex in the tests; pe_core never depends on it.
+# CGAL (header-only) is the tests' exact reference (the angular particle's convexity, the polytopes'
+# minimum translation distance); pe_core never depends on it.
 find_package(CGAL REQUIRED)
 target_link_libraries(pe_tests PRIVATE CGAL::CGAL)
 include(GoogleTest)
@@ -62,3 +63,4 @@ foreach(src ${BENCH_SOURCES})
   target_link_libraries(${name} PRIVATE pe_core)
 endforeach()
 target_link_libraries(bench_contact PRIVATE pe_verification)
+target_link_libraries(bench_polytope_mtd PRIVATE pe_verification CGAL::CGAL)
