@@ -28,18 +28,31 @@ class BodyPoses {
 
     // Per slot: the pose (poly-ellipsoids only), the tight box, the triangle (facets only).
     const std::vector<Pose>& poses() const { return pose_; }
+    // Per slot: the path length no point of the body can have exceeded since the first update
+    // [length], summed over the updates: |step of its position| + 2 reach sin(turn / 2) (the chord
+    // of a point at the body's reach from its position; reach 0 for a sphere), a PFacet the largest
+    // of its nodes' steps (a point of the triangle moves by a convex combination of theirs). A walls'
+    // turn is not counted: a wall is a plane through its position, normal to its axis.
+    const std::vector<Real>& travel() const { return travel_; }
     const std::vector<Aabb>& boxes() const { return boxes_; }
     const std::vector<Facet>& facets() const { return facet_; }
 
     // Bytes of the poses, boxes and triangles.
     void addMemoryUse(MemoryUse& out) const {
         out.emplace_back("poses and boxes", bytesOf(pose_) + bytesOf(boxes_) + bytesOf(facet_));
+        out.emplace_back("travel (sleeping pairs)",
+                         bytesOf(lastPos_) + bytesOf(lastOri_) + bytesOf(step_) + bytesOf(travel_));
     }
 
   private:
     void place(const EngineBodies& bodies, int s, long& bad);
+    // This update's step of slot s (its own state; PFacets are done after, from their nodes').
+    Real stepOf(const EngineBodies& bodies, int s);
 
     std::vector<Pose> pose_;
+    std::vector<Vector3r> lastPos_; // the state's position and orientation at the last update
+    std::vector<Eigen::Quaterniond> lastOri_;
+    std::vector<Real> step_, travel_;
     std::vector<Aabb> boxes_;
     std::vector<Facet> facet_;
     std::vector<ThreadCounts> bad_; // per thread: a state that is not finite was met

@@ -25,6 +25,22 @@ void mirrorForces(const MindlinPhys& m, FrictPhys& p) {
     p.ks = m.ks;
     p.normal = m.normal;
 }
+
+// The travel at which a pair just evaluated must be looked at again (-1: next step). Only a pair
+// that is not a contact and whose functor proved a gap: then -depth is a lower bound of the distance
+// between the bodies (a bounding sphere's distance, or the gap along a separating direction), and
+// they cannot touch before their points have moved that far between them. Only PE-PE and facet
+// pairs: their separated results leave nothing that a contact's bits depend on (a new PE-PE contact
+// is solved from a cold start, a facet's warm normal only ends a separated call sooner); walls,
+// boxes and spheres are cheap already. The margin covers the rounding of the sums of travel.
+Real sleepUntil(const EngineContact& c, const EngineBodies& bodies, Real moved) {
+    const BodyKind k1 = bodies.kind[c.b1];
+    if (c.real || !c.geom.converged || !(c.geom.penetrationDepth < 0) ||
+        !(k1 == BodyKind::PolyEllipsoid || k1 == BodyKind::Facet))
+        return -1;
+    const Real gap = -c.geom.penetrationDepth;
+    return moved + gap * (1 - 1e-6) - 1e-9 * moved;
+}
 } // namespace
 
 ContactModel::ContactModel(const EngineParams& p) : params_(p) {
@@ -50,12 +66,24 @@ ContactCounts ContactModel::evaluate(std::vector<EngineContact>& pairs,
     forces.resize(m);
     real.resize(m);
     clearCounts(counts_, pool);
+    const std::vector<Real>& travel = scene.poses.travel();
+    // Sleeping pairs (EngineContact::skipUntil) in open space only: in a deforming periodic cell an
+    // image also moves with the cell, which travel does not count.
+    const bool sleep = params_.sleepingPairs && scene.cell == nullptr;
     forChunks(pool, m, 512, [&](int lo, int hi, int t) {
-        long nonConverged = 0, contacts = 0, created = 0;
+        long nonConverged = 0, contacts = 0, created = 0, asleep = 0;
         for (int i = lo; i < hi; ++i) {
             EngineContact& c = pairs[i];
+            const Real moved = travel[c.b1] + travel[c.b2];
+            if (c.skipUntil > moved) { // still apart: the same as a narrow phase that found it so
+                forces[i] = ContactForces();
+                real[i] = 0;
+                ++asleep;
+                continue;
+            }
             ContactLawState* ls = lawStates.empty() ? nullptr : &lawStates[i];
             evaluate(c, ls, scene, dt, forces[i]); // zero unless real
+            c.skipUntil = sleep ? sleepUntil(c, scene.bodies, moved) : -1;
             real[i] = c.real;
             nonConverged += !c.geom.converged;
             contacts += c.real;
@@ -64,12 +92,14 @@ ContactCounts ContactModel::evaluate(std::vector<EngineContact>& pairs,
         counts_[t].count += nonConverged;
         counts_[t].contacts += contacts;
         counts_[t].created += created;
+        counts_[t].asleep += asleep;
     });
     ContactCounts n;
     for (const ThreadCounts& c : counts_) {
         n.nonConverged += c.count;
         n.contacts += c.contacts;
         n.created += c.created;
+        n.asleep += c.asleep;
     }
     return n;
 }

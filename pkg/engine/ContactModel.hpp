@@ -37,6 +37,7 @@ struct ContactCounts {
     long nonConverged = 0; // narrow-phase calls that reported no convergence
     long contacts = 0;     // pairs in contact
     long created = 0;      // of which became contacts this step
+    long asleep = 0;       // pairs not solved: asleep (EngineContact::skipUntil)
 };
 
 class ContactModel {

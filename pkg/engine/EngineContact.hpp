@@ -29,8 +29,12 @@ struct EngineContact {
     bool sphereLike = false; // both bodies spheres: YADE's sphere kinematics and torque arms
     bool created = false;    // became a contact this step
     FacetFeature feature;    // facet contacts: the triangle feature touched (face, edge, vertex)
-    ScGeom geom;             // this step's geometry (normal 1 -> 2)
-    FrictPhys phys;          // stiffnesses and shear history; meaningful while real
+    // A pair proved apart by a gap g sleeps while its two bodies' travel since then (BodyPoses::travel,
+    // summed) stays below the gap: it is evaluated again once travel1 + travel2 reaches skipUntil
+    // (travel at the proof plus the gap, less a rounding margin). -1: evaluated every step.
+    Real skipUntil = -1;
+    ScGeom geom;    // this step's geometry (normal 1 -> 2)
+    FrictPhys phys; // stiffnesses and shear history; meaningful while real
     // This step's forces and torques are the engine's pairForces(), not kept here: a record is read
     // and written at every step, and 72 bytes less of it is that much less memory traffic.
 

@@ -23,6 +23,9 @@ struct EngineParams {
     Real shearDampingRatio = 0;
     // Keep contacts whose depth went negative, with zero force (YADE's Law2.neverErase).
     bool neverErase = false;
+    // Pairs proved apart sleep until their bodies have travelled their gap (EngineContact::skipUntil;
+    // open space only). Off: every pair is solved every step, with the same results.
+    bool sleepingPairs = true;
     ContactLaw law = ContactLaw::CundallStrack;
     // Mindlin only: viscous damping as fractions of critical of the tangent stiffnesses (YADE's
     // Ip2_FrictMat_FrictMat_MindlinPhys.betan, betas), 0 = off. CundallStrack uses the ratios above.

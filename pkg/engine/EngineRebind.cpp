@@ -85,6 +85,7 @@ void PolyEllipsoidEngine::adoptContacts(const PolyEllipsoidEngine& from, bool re
         EngineContact c = o;
         c.b1 = b1;
         c.b2 = b2;
+        c.skipUntil = -1; // the new core's travel starts from zero
         pairs.push_back(c);
         if (withLaw) law.push_back(oldLaw[i]);
         if (refreshFriction) {

@@ -21,7 +21,7 @@ template <class F> void forChunks(WorkerPool* pool, int n, int least, F&& f) {
 
 // One thread's counts in a loop.
 struct alignas(64) ThreadCounts {
-    long count = 0, contacts = 0, created = 0;
+    long count = 0, contacts = 0, created = 0, asleep = 0;
 };
 
 // counts zeroed, one entry per thread of pool (which, once the vector has grown to the pool's size,

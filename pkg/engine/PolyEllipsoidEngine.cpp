@@ -105,6 +105,7 @@ void PolyEllipsoidEngine::step(Real dt) {
     counters_.nonConverged += counts.nonConverged;
     counters_.contacts = counts.contacts;
     counters_.newContacts += counts.created;
+    counters_.pairsAsleep += counts.asleep;
     const auto t3 = WallClock::now();
 
     // Per body: its pairs' forces, a membrane's loads on its nodes; the slots to write back.

@@ -54,6 +54,7 @@ struct EngineCounters {
         0;             // pairs evaluated (a pair that becomes a contact twice: warm, then cold), cumulative
     long contacts = 0; // contacts at the last step
     long newContacts = 0;  // cumulative
+    long pairsAsleep = 0;  // of pairsTested, those not solved as they were asleep, cumulative
     long nonConverged = 0; // narrow-phase calls that reported no convergence, cumulative
     long broadRebuilds = 0;
     // Wall time of step()'s phases, cumulative [s]: states checked, poses and boxes; broad phase and

@@ -52,7 +52,8 @@ struct PyEngine {
 
 std::shared_ptr<PyEngine> makeEngine(Real verletFraction, Real tolerance, Real normalDamping,
                                      Real shearDamping, bool neverErase, int threads, const std::string& law,
-                                     Real betan, Real betas, Real krot, Real ktwist, Real rollingFriction) {
+                                     Real betan, Real betas, Real krot, Real ktwist, Real rollingFriction,
+                                     bool sleepingPairs) {
     EngineParams p;
     p.verletFraction = checkFinite(verletFraction, "verletFraction");
     p.ig2.tolerance = checkFinite(tolerance, "tolerance");
@@ -61,6 +62,7 @@ std::shared_ptr<PyEngine> makeEngine(Real verletFraction, Real tolerance, Real n
     p.normalDampingRatio = checkFinite(normalDamping, "normalDamping");
     p.shearDampingRatio = checkFinite(shearDamping, "shearDamping");
     p.neverErase = neverErase;
+    p.sleepingPairs = sleepingPairs;
     p.threads = threads; // checked by the engine's constructor
     if (law == contactLawName(ContactLaw::CundallStrack))
         p.law = ContactLaw::CundallStrack;
@@ -295,6 +297,7 @@ bp::dict counters(const PyEngine& e) {
     d["pairsTested"] = c.pairsTested;
     d["contacts"] = c.contacts;
     d["newContacts"] = c.newContacts;
+    d["pairsAsleep"] = c.pairsAsleep;
     d["nonConverged"] = c.nonConverged;
     d["broadPhaseRebuilds"] = c.broadRebuilds;
     d["candidatePairs"] = (long)e.engine.broadPhase().stats().candidatePairs;
@@ -453,7 +456,7 @@ void exportEngine() {
                                    bp::arg("neverErase") = false, bp::arg("threads") = 0,
                                    bp::arg("law") = std::string("CundallStrack"), bp::arg("betan") = 0.0,
                                    bp::arg("betas") = 0.0, bp::arg("krot") = 0.0, bp::arg("ktwist") = 0.0,
-                                   bp::arg("rollingFriction") = 0.0)))
+                                   bp::arg("rollingFriction") = 0.0, bp::arg("sleepingPairs") = true)))
         .def("addMaterial", &addMaterial, (bp::arg("young"), bp::arg("poisson"), bp::arg("frictionAngle")))
         .def("addPolyEllipsoid", &addPE,
              (bp::arg("id"), bp::arg("shape"), bp::arg("material"), bp::arg("mass")))

@@ -114,7 +114,7 @@ _watchBodyContainer()
 
 def Engine(label='polyEllipsoidEngine', verletFraction=0.1, tolerance=1e-12, normalDamping=0.,
            shearDamping=0., neverErase=False, threads=0, law='CundallStrack', betan=0., betas=None,
-           krot=0., ktwist=0., rollingFriction=0.):
+           krot=0., ktwist=0., rollingFriction=0., sleepingPairs=True):
     """A YADE engine (a PyRunner) that computes every contact of the poly-ellipsoids in the scene.
 
     Contact laws, with YADE's numbers (materials: FrictMat young [Pa], poisson, frictionAngle [rad]):
@@ -150,6 +150,11 @@ def Engine(label='polyEllipsoidEngine', verletFraction=0.1, tolerance=1e-12, nor
     :param krot: rolling (bending) stiffness [N m/rad], 0 = none.
     :param ktwist: twisting stiffness [N m/rad], 0 = none.
     :param rollingFriction: plastic limit of the rolling moment [-] (needs krot > 0), 0 = no limit.
+    :param sleepingPairs: a pair of a poly-ellipsoid and another one or a facet, proved apart by a
+        gap, is not solved again until the two bodies have moved that far (the sum of each one's
+        path, rotation included; open space only, not in a periodic cell). Exact: the same contacts
+        to the bit as solving every pair every step (False), at a fraction of the cost for the many
+        pairs near a membrane or in a loose packing.
 
     Process-wide: it lowers Python's thread switch interval (sys.setswitchinterval) to 1e-5 s if it
     is longer, for the rest of the process. YADE runs its engines in a worker thread while the
@@ -167,8 +172,9 @@ def Engine(label='polyEllipsoidEngine', verletFraction=0.1, tolerance=1e-12, nor
                   neverErase=bool(neverErase), threads=int(threads))
     # Only what differs from the default law is recorded, so a default engine's O.tags are as before.
     extra = dict(law=law, betan=float(betan), betas=float(betan if betas is None else betas), krot=float(krot),
-                 ktwist=float(ktwist), rollingFriction=float(rollingFriction))
-    defaults = dict(law='CundallStrack', betan=0., betas=0., krot=0., ktwist=0., rollingFriction=0.)
+                 ktwist=float(ktwist), rollingFriction=float(rollingFriction), sleepingPairs=bool(sleepingPairs))
+    defaults = dict(law='CundallStrack', betan=0., betas=0., krot=0., ktwist=0., rollingFriction=0.,
+                    sleepingPairs=True)
     params.update({k: v for k, v in extra.items() if v != defaults[k]})
     EngineCore(**params)  # checks every value now, with an error that names it
     sys.setswitchinterval(min(sys.getswitchinterval(), 1e-5))
@@ -576,7 +582,8 @@ def refresh(label='polyEllipsoidEngine', refreshFriction=False):
 
 
 def counters(label='polyEllipsoidEngine'):
-    """The engine's counters: steps, pairsTested, contacts, newContacts, nonConverged,
+    """The engine's counters: steps, pairsTested, pairsAsleep (of those, pairs not solved: asleep, see
+    Engine's sleepingPairs), contacts, newContacts, nonConverged,
     broadPhaseRebuilds, candidatePairs, stepSeconds (the engine's wall time), computeSeconds (its
     compiled work), bridgeSeconds (the rest: the exchange of states and forces with YADE), and the
     compiled work's phases: posesSeconds (states checked, poses, bounding boxes), broadPhaseSeconds
