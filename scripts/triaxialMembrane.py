@@ -85,6 +85,10 @@ P = triaxrun.params(
     overwrite=0,
     maxSteps=600000,
     threads=1,               # OpenMP threads of the engine [-]
+    # The engine's Verlet margin over the smallest least semi-axis [-]: no result depends on it (pairs
+    # apart sleep until their gap is used up); 0.3 rather than the engine's 0.1 rebuilds the broad
+    # phase a third as often: 12 % less compiled work for the spheres (callgrind), the same for pebbles.
+    verletFraction=0.3,
     recordEvery=200,         # steps between CSV lines [-]
     vtkEvery=0,              # records between VTK snapshots, 0 = at the end of each stage only [-]
     progressSeconds=10.,     # wall-clock seconds between progress lines [s]
@@ -124,7 +128,7 @@ d50 = sorted(sizes)[len(sizes) // 2]
 
 # The membrane's node links are YADE interactions: the InteractionLoop must be there when they are made.
 ig2, ip2, law2 = membrane.MEMBRANE_FUNCTORS()
-peEngine = pe.Engine(threads=int(P.threads))
+peEngine = pe.Engine(threads=int(P.threads), verletFraction=float(P.verletFraction))
 newton = wrapper.NewtonIntegrator(damping=P.damping)
 if SHEET:  # no YADE interaction at all
     O.engines = [wrapper.ForceResetter(), peEngine, newton]

@@ -1,7 +1,8 @@
 """Sleeping pairs (pe.Engine's sleepingPairs): a pair proved apart is not solved again until its
 bodies have travelled its gap. That must change nothing: the same runs with and without it end on
 the very same bits (a settling heap of pebbles on a floor with a moving facet mesh, and pebbles
-thrown against the elastic sheet), while most pair evaluations are in fact skipped."""
+thrown against the elastic sheet), while most pair evaluations are in fact skipped; and so does
+the broad phase's Verlet margin, which only decides how many pairs are listed."""
 import math
 import random
 
@@ -90,6 +91,19 @@ def test_sleeping_pairs_change_no_bit(scene, steps, sampled):
     assert awakeCounters['pairsAsleep'] == 0
     # a good part of the pairs listed were not solved (pairsTested counts every pair, every step)
     assert asleepCounters['pairsAsleep'] > 0.2 * asleepCounters['pairsTested'], asleepCounters
+
+
+def test_the_verlet_margin_changes_no_bit():
+    """A wider margin lists more pairs and rebuilds less often; the extra pairs sleep or are apart,
+    so the run is the same to the bit."""
+    got = []
+    for fraction in (0.1, 0.4):
+        _heap(True)
+        O.engines = [O.engines[0], pe.Engine(sleepingPairs=True, verletFraction=fraction), O.engines[2]]
+        pe.run(6000)
+        got.append((_state(), pe.counters()['broadPhaseRebuilds'], pe.counters()['pairsTested']))
+    assert got[0][0] == got[1][0]
+    assert got[1][1] < got[0][1] and got[1][2] > got[0][2]
 
 
 def test_a_periodic_cell_keeps_every_pair_awake():
