@@ -96,10 +96,18 @@ void BodyPoses::place(const EngineBodies& bodies, int s, long& bad) {
     }
     Aabb& b = boxes_[s];
     switch (bodies.kind[s]) {
-    case BodyKind::PolyEllipsoid:
+    case BodyKind::PolyEllipsoid: {
         pose_[s] = poseOf(bodies, s);
-        b = Bo1_PolyEllipsoid_Aabb::go(bodies.shapes[bodies.shape[s]].shape, pose_[s].centre, pose_[s].ori);
+        const ShapeEntry& e = bodies.shapes[bodies.shape[s]];
+        if (e.isSphere) { // (its box turns with it unchanged: six support functions saved)
+            const Real r = e.shape.maxSemiAxis();
+            b.min = pose_[s].centre.array() - r;
+            b.max = pose_[s].centre.array() + r;
+        } else {
+            b = Bo1_PolyEllipsoid_Aabb::go(e.shape, pose_[s].centre, pose_[s].ori);
+        }
         break;
+    }
     case BodyKind::Sphere:
         b.min = st.pos.array() - bodies.radius[s];
         b.max = st.pos.array() + bodies.radius[s];
