@@ -7,6 +7,7 @@ import math
 import pytest
 
 import polyellipsoid as pe
+from thrown_pebbles import throwPebbles
 from polyellipsoid import membrane
 from yade import wrapper
 from yade.minieigenHP import Vector3
@@ -119,16 +120,7 @@ def test_pebbles_sliding_over_the_mesh_resume_exactly_from_a_checkpoint(tmp_path
     scene's materials apart by id() of short-lived Python objects gave the frictionless membrane
     the pebbles' friction.)"""
     m, sheet = _scene(nCirc=12)
-    mat = wrapper.FrictMat(young=1e7, poisson=0.3, frictionAngle=0.5, density=2650, label='grain')
-    O.materials.append(mat)
-    shape = pe.PolyEllipsoid((2e-3, 1.5e-3, 1.8e-3, 1.4e-3, 1.2e-3, 1.3e-3))
-    ids = []
-    for k in range(6):
-        a = 2 * math.pi * k / 6
-        b = O.bodies.append(pe.body(shape, mat, pos=Vector3(0.006 * math.cos(a), 0.006 * math.sin(a), 0.005 + 0.002 * k)))
-        # outwards, and along the wall: across the triangles' edges
-        O.bodies[b].state.vel = Vector3(math.cos(a) - 0.8 * math.sin(a), math.sin(a) + 0.8 * math.cos(a), 0.3)
-        ids.append(b)
+    ids = throwPebbles()
     O.run(1500, True)
     path = str(tmp_path / 'mesh.yade.gz')
     pe.save(path)

@@ -7,9 +7,9 @@ import math
 import pytest
 
 import polyellipsoid as pe
+from thrown_pebbles import throwPebbles
 from polyellipsoid import membrane
 from yade import wrapper, utils
-from yade.minieigenHP import Vector3
 
 O = wrapper.Omega()
 R, H = 0.01, 0.02
@@ -48,17 +48,7 @@ def test_read_outs_are_the_gridpfacet_membranes_on_the_same_mesh():
 
 
 def _throwPebbles(m):
-    mat = wrapper.FrictMat(young=1e7, poisson=0.3, frictionAngle=0.5, density=2650, label='grain')
-    O.materials.append(mat)
-    shape = pe.PolyEllipsoid((2e-3, 1.5e-3, 1.8e-3, 1.4e-3, 1.2e-3, 1.3e-3))
-    ids = []
-    for k in range(6):
-        a = 2 * math.pi * k / 6
-        b = O.bodies.append(pe.body(shape, mat, pos=Vector3(0.006 * math.cos(a), 0.006 * math.sin(a),
-                                                             0.005 + 0.002 * k)))
-        # outwards and along the membrane: across its triangles' edges
-        O.bodies[b].state.vel = Vector3(math.cos(a) - 0.8 * math.sin(a), math.sin(a) + 0.8 * math.cos(a), 0.3)
-        ids.append(b)
+    ids = throwPebbles()
     m.release()
     m.setPressure(1e3)
     O.dt = min(1e-6, 0.5 * min(pe.criticalTimeStep(), m.criticalTimeStep()))

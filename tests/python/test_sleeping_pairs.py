@@ -3,12 +3,12 @@ bodies have travelled its gap. That must change nothing: the same runs with and 
 the very same bits (a settling heap of pebbles on a floor with a moving facet mesh, and pebbles
 thrown against the elastic sheet), while most pair evaluations are in fact skipped; and so does
 the broad phase's Verlet margin, which only decides how many pairs are listed."""
-import math
 import random
 
 import pytest
 
 import polyellipsoid as pe
+from thrown_pebbles import throwPebbles
 from polyellipsoid import membrane
 from yade import wrapper, utils
 from yade.minieigenHP import Vector3, Quaternion
@@ -53,13 +53,7 @@ def _sheet(sleeping):
     bottom = O.bodies.append(utils.wall(0., axis=2, sense=1, material=walls))
     top = O.bodies.append(utils.wall(H, axis=2, sense=-1, material=walls))
     m = membrane.elasticMembrane((0, 0, 0), 0.01, H, 12, 4e-4, 100., 1e-4, sheetMat, bottom, top)
-    mat = wrapper.FrictMat(young=1e7, poisson=0.3, frictionAngle=0.5, density=2650, label='grain')
-    O.materials.append(mat)
-    shape = pe.PolyEllipsoid((2e-3, 1.5e-3, 1.8e-3, 1.4e-3, 1.2e-3, 1.3e-3))
-    for k in range(6):
-        a = 2 * math.pi * k / 6
-        b = O.bodies.append(pe.body(shape, mat, pos=Vector3(0.006 * math.cos(a), 0.006 * math.sin(a), 0.005 + 0.002 * k)))
-        O.bodies[b].state.vel = Vector3(math.cos(a) - 0.8 * math.sin(a), math.sin(a) + 0.8 * math.cos(a), 0.3)
+    throwPebbles()
     m.release()
     m.setPressure(1e3)
     O.dt = min(1e-6, 0.5 * min(pe.criticalTimeStep(), m.criticalTimeStep()))
