@@ -214,6 +214,42 @@ Vector3r towardOrigin(const GjkSimplex& s) {
     return m.dot(s.v[0].w + s.v[1].w + s.v[2].w) > 0 ? Vector3r(-m) : m;
 }
 
+// Closest-feature finish for GJK ending on an edge or a vertex of A - B (s.n == 1 or 2, closest
+// point v). The normal must lie in that feature's normal cone, or the support along it is another
+// vertex, higher by (angle off the cone) x (edge length), and the certificate fails. -v/|v| is off by
+// about eps |w| / |v| rad (v is a difference of O(|w|) numbers): nothing where the pair is apart by
+// much, but far outside the cone a hair apart (|v| ~ 1e-12 |w|), where an edge's cone, a flat fan,
+// is missed whatever the size of the error. So: the component along the edge is removed (the fan is
+// orthogonal to it, and the edge's direction is exact to rounding), then each support vertex still
+// above the feature along n gives a face of the cone, n is projected onto it (kept orthogonal to the
+// edge), a few times. Every n of the cone gives h(n) = n . v_feature = -|v| cos(angle to v), the
+// distance to rounding; the certificate in solveMtd checks the result, this only proposes it.
+Vector3r closestFeatureNormal(const GjkSimplex& s, const Vector3r& v, CsoSupport& cso, Real tol) {
+    Vector3r n = -v.normalized();
+    if (s.n > 2) return n;
+    Vector3r e = Vector3r::Zero();
+    if (s.n == 2) {
+        e = (s.v[1].w - s.v[0].w).normalized();
+        const Vector3r m = n - e * e.dot(n);
+        if (!(m.squaredNorm() > 0.25)) return n;
+        n = m.normalized();
+    }
+    const Vector3r& p = s.v[0].w;
+    for (int k = 0; k < 8; ++k) {
+        CsoVertex w;
+        cso(n, w);
+        Vector3r g = w.w - p; // n . g > 0: w is above the feature along n
+        if (!(n.dot(g) > tol)) break;
+        g -= e * e.dot(g);
+        const Real gg = g.squaredNorm();
+        if (!(gg > 0)) break;
+        const Vector3r m = n - g * (n.dot(g) / gg);
+        if (!(m.squaredNorm() > 0.25)) break; // the cone is not near n: leave it to EPA
+        n = m.normalized();
+    }
+    return n;
+}
+
 // Adds support points until the simplex is a tetrahedron of non-zero volume; false if A - B is flat.
 bool blowUp(GjkSimplex& s, CsoSupport& cso, Real thickness) {
     while (s.n < 4) {
@@ -378,7 +414,7 @@ PolytopeMtd solveMtd(CsoSupport& cso, const Vector3r& centreA, const Vector3r& c
             r.normal = m;
             r.depth = m.dot(s.v[0].w + s.v[1].w + s.v[2].w) / 3;
         } else {
-            r.normal = -v.normalized();
+            r.normal = closestFeatureNormal(s, v, cso, std::max(tol, roundingOf(s.v[0])));
             r.depth = -v.norm();
         }
         // Certificate: the true value lies between -|v| (v is a point of A - B) and the overlap h

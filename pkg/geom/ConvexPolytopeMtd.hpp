@@ -23,12 +23,16 @@
 // Failure modes, each reported as converged == false (never a silent number): iteration limits;
 // EPA's fixed capacities (maxEpaVertices, maxEpaFaces) exceeded; a horizon that does not close or a
 // new face with the origin clearly outside it (rounding in very deep or very thin CSOs); a CSO that
-// cannot be blown up to a tetrahedron (a flat polytope); a pair a hair apart (below ~1e-9 of the size)
-// whose nearest point of A - B is on a hull edge or vertex, where no direction is resolved in double
-// (GJK's certificate fails, and EPA's nearest face is not confirmed by the distance to it). Accuracy is to
-// rounding of the world coordinates: far from the world origin (|pos| >> size) the vertex differences lose
-// digits, as any world-frame method does. Where two CSO facets are equally near (symmetric placements) the
-// normal is one of them, chosen by rounding; the depth is the same for both.
+// cannot be blown up to a tetrahedron (a flat polytope). A pair a hair apart (below ~1e-9 of the size)
+// whose nearest point of A - B is on a hull edge or vertex has a direction -v/|v| that double does not
+// resolve (its error, eps |w| / |v|, misses an edge's flat normal cone, and the certificate fails): a
+// closest-feature finish moves it into that feature's normal cone (closestFeatureNormal in the .cpp),
+// where any direction gives the distance to rounding; the normal is then one of that cone's, the depth
+// exact. Only if that too fails does EPA get the pair, whose answer must then be confirmed by the
+// distance to its face.
+// Accuracy is to rounding of the world coordinates: far from the world origin (|pos| >> size) the vertex
+// differences lose digits, as any world-frame method does. Where two CSO facets are equally near (symmetric
+// placements) the normal is one of them, chosen by rounding; the depth is the same for both.
 //
 // Polytope interface (a template parameter, see PosedPolytope in ConvexPolytope.hpp):
 //   Vector3r centre() const;                    a point inside, world frame

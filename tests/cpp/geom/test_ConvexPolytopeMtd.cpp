@@ -50,9 +50,8 @@ const ps::Pool& smallPool() {
 
 // Every class against the reference: depth within 1e-10 of the size, normal within 1e-8 rad of a
 // facet normal that ties for the least (all of them where the minimum is unique). No converged answer
-// may be wrong (an unreported failure). Solves reported as not converged are counted: none allowed,
-// except in the touching class, where a pair a hair (< 1e-9 of the size) apart and facing an edge of
-// A - B has a direction that double cannot resolve; those must stay rare.
+// may be wrong (an unreported failure), and none may be reported as not converged: a pair a hair
+// (< 1e-9 of the size) apart facing an edge or vertex of A - B is finished by the closest-feature step.
 TEST(ConvexPolytopeMtd, MatchesCgalMinkowskiHullInEveryClass) {
     const int perClass = 1500;
     for (int cls = 0; cls < ps::NumClasses; ++cls) {
@@ -92,10 +91,7 @@ TEST(ConvexPolytopeMtd, MatchesCgalMinkowskiHullInEveryClass) {
                     notConverged, patches, contacts);
         EXPECT_EQ(unreported, 0) << ps::className(cls);
         EXPECT_EQ(patches, contacts) << ps::className(cls);
-        if (cls == ps::Touching)
-            EXPECT_LT(notConverged, perClass / 20);
-        else
-            EXPECT_EQ(notConverged, 0) << ps::className(cls);
+        EXPECT_EQ(notConverged, 0) << ps::className(cls);
     }
 }
 
