@@ -64,8 +64,12 @@ struct Config {
     Real size; // smaller least semi-axis [length]
 };
 
-inline PosedAngularPolyEllipsoid posedA(const Config& c) { return {*c.A, c.posA, c.oriA}; }
-inline PosedAngularPolyEllipsoid posedB(const Config& c) { return {*c.B, c.posB, c.oriB}; }
+inline PosedAngularPolyEllipsoid posedA(const Config& c) {
+    return {*c.A, c.posA, c.oriA};
+}
+inline PosedAngularPolyEllipsoid posedB(const Config& c) {
+    return {*c.B, c.posB, c.oriB};
+}
 
 inline std::vector<Vector3r> worldVertices(const AngularPolyEllipsoid& s, const Vector3r& pos,
                                            const Eigen::Quaterniond& q) {
@@ -124,8 +128,8 @@ inline Config draw(int cls, std::mt19937_64& rng, const Pool& pool) {
         c.oriA = randomRotation(rng);
         c.oriB = randomRotation(rng);
         const Vector3r u = randomDir();
-        const Real delta = cls == Deep ? (0.05 + 0.45 * u01(rng)) * c.size
-                                       : -logUniform(rng, 1e-6, 1) * c.size;
+        const Real delta =
+            cls == Deep ? (0.05 + 0.45 * u01(rng)) * c.size : -logUniform(rng, 1e-6, 1) * c.size;
         place(c, u, delta, Vector3r(g(rng), g(rng), g(rng)) * 0.2 * c.size);
         if (cls != Touching) return c;
         // Moved along the solver's own normal to an overlap or gap of 1e-12..1e-9 of the size.
@@ -189,8 +193,8 @@ inline Config draw(int cls, std::mt19937_64& rng, const Pool& pool) {
         const Vector3r nB = faceNormal(*c.B, h), cB = faceCentroid(*c.B, h);
         const Eigen::Quaterniond spin = about(Vector3r::UnitZ(), 2 * M_PI * u01(rng));
         const Real maxTilt = 1e-3;
-        const Eigen::Quaterniond tilt = about(randomDir().cross(Vector3r::UnitZ()).normalized(),
-                                              logUniform(rng, 1e-9, maxTilt));
+        const Eigen::Quaterniond tilt =
+            about(randomDir().cross(Vector3r::UnitZ()).normalized(), logUniform(rng, 1e-9, maxTilt));
         c.oriA = pointUp(nA);
         c.oriB = global * tilt * spin * Eigen::Quaterniond::FromTwoVectors(nB, -Vector3r::UnitZ());
         const Vector3r lateral = c.oriA * cA - c.oriB * cB;

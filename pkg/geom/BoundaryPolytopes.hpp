@@ -18,7 +18,8 @@ class PosedBox {
     Real radius() const { return r_; }
     // Vertex i: bit k of i set for +extents[k].
     Vector3r vertex(int i) const {
-        return c_ + rot_ * Vector3r(i & 1 ? h_.x() : -h_.x(), i & 2 ? h_.y() : -h_.y(), i & 4 ? h_.z() : -h_.z());
+        return c_ +
+               rot_ * Vector3r(i & 1 ? h_.x() : -h_.x(), i & 2 ? h_.y() : -h_.y(), i & 4 ? h_.z() : -h_.z());
     }
     const int* neighboursBegin(int i) const { return table[i]; }
     const int* neighboursEnd(int i) const { return table[i] + 3; }

@@ -90,6 +90,7 @@ class Epa {
         const Vector3r& w = vert[wi].w;
         nhz = 0;
         kill(f);
+        visibleAbove = roundingOf(vert[wi]);
         for (int e = 0; e < 3 && !failed; ++e)
             silhouette(face[f].adj[e], face[f].adjEdge[e], w);
         if (failed || nhz < 3) {
@@ -138,6 +139,10 @@ class Epa {
     int nfree = 0, nf = 0;
     std::array<std::pair<int, int>, maxHorizon> horizon; // (face, edge) seen from the dead side
     int nhz = 0;
+    // w sees a face only if above its plane by more than rounding: where w is coplanar with faces
+    // (parallel faces of A and B make whole coplanar CSO facets), a rounding-level "visible" would
+    // remove faces on both sides of the fan and leave new faces wound inwards.
+    Real visibleAbove = 0;
 
     int newFace(int a, int b, int c) {
         int s;
@@ -196,7 +201,7 @@ class Epa {
     void silhouette(int g, int eg, const Vector3r& w) {
         if (failed || !face[g].live) return;
         const EpaFace& G = face[g];
-        if (G.degenerate || G.n.dot(w) - G.d > 0) {
+        if (G.degenerate || G.n.dot(w) - G.d > visibleAbove) {
             kill(g);
             silhouette(G.adj[(eg + 1) % 3], G.adjEdge[(eg + 1) % 3], w);
             silhouette(G.adj[(eg + 2) % 3], G.adjEdge[(eg + 2) % 3], w);
@@ -299,6 +304,33 @@ bool blowUp(GjkSimplex& s, CsoSupport& cso, Real thickness) {
     return true;
 }
 
+// Distance from the origin to the faces of the expanding polytope that are coplanar with face f (to
+// 1e-10 in the normals' cosine), a few dozen at most: an upper bound on the distance to A - B, since
+// every face lies in it. f alone would do where the origin's foot lies in its own triangle; on a CSO
+// facet triangulated by EPA into several, the foot may lie in a neighbour's.
+Real facetDistance(const Epa& epa, int f) {
+    constexpr int maxFaces = 64;
+    int stack[maxFaces], seen[maxFaces], top = 0, nSeen = 0;
+    stack[top++] = seen[nSeen++] = f;
+    Real best = std::numeric_limits<Real>::infinity();
+    const Vector3r& n = epa.face[f].n;
+    while (top > 0) {
+        const EpaFace& G = epa.face[stack[--top]];
+        GjkSimplex t;
+        t.n = 3;
+        for (int k = 0; k < 3; ++k)
+            t.v[k] = epa.vert[G.v[k]];
+        best = std::min(best, closestToOrigin(t).norm());
+        for (int k = 0; k < 3; ++k) {
+            const int g = G.adj[k];
+            if (!epa.face[g].live || epa.face[g].degenerate || !(epa.face[g].n.dot(n) >= 1 - 1e-10)) continue;
+            if (std::find(seen, seen + nSeen, g) != seen + nSeen || nSeen == maxFaces) continue;
+            stack[top++] = seen[nSeen++] = g;
+        }
+    }
+    return best;
+}
+
 void witnessesOnFace(const Epa& epa, const EpaFace& f, PolytopeMtd& r) {
     const Vector3r p = f.d * f.n;
     const Vector3r &x0 = epa.vert[f.v[0]].w, &x1 = epa.vert[f.v[1]].w, &x2 = epa.vert[f.v[2]].w;
@@ -336,13 +368,10 @@ void runEpa(GjkSimplex& s, CsoSupport& cso, Real tol, Real scale, const Polytope
         if (gap <= std::max(tol, roundingOf(w)) || known) {
             // A known vertex as support: F is a facet of A - B up to rounding, unless the gap says not.
             r.converged = gap <= std::max(tol, roundingOf(w));
-            if (outside) {
-                GjkSimplex t;
-                t.n = 3;
-                for (int k = 0; k < 3; ++k)
-                    t.v[k] = epa.vert[F.v[k]];
-                r.converged = r.converged && h + closestToOrigin(t).norm() <= std::max(tol, roundingOf(w));
-            }
+            // With F.d >= 0 every face is at least as far: the origin is in the expanding polytope,
+            // hence in A - B, and EPA's answer stands as it is.
+            if (outside && F.d < 0)
+                r.converged = r.converged && h + facetDistance(epa, f) <= std::max(tol, roundingOf(w));
             r.normal = F.n;
             r.depth = h;
             r.warm.vertex = {w.ia, w.ib};

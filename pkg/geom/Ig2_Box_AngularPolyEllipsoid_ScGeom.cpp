@@ -5,8 +5,8 @@
 
 namespace pe {
 
-bool Ig2_Box_AngularPolyEllipsoid_ScGeom::go(const Box& box, const AngularPolyEllipsoid& shape, const Pose& pose,
-                                             AngularContactWarm* warm, ScGeom& out) {
+bool Ig2_Box_AngularPolyEllipsoid_ScGeom::go(const Box& box, const AngularPolyEllipsoid& shape,
+                                             const Pose& pose, AngularContactWarm* warm, ScGeom& out) {
     const PosedBox a(box);
     const PosedAngularPolyEllipsoid b(shape, pose.centre, pose.ori);
     out.converged = true;

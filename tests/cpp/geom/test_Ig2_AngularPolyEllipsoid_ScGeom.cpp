@@ -75,7 +75,8 @@ struct Tally {
         bool bad;
         if (rejectedByBound) {
             ++rejected;
-            bad = !(ref.depth < 0 && g.penetrationDepth < 0 && g.penetrationDepth >= ref.depth - 1e-14 * size);
+            bad =
+                !(ref.depth < 0 && g.penetrationDepth < 0 && g.penetrationDepth >= ref.depth - 1e-14 * size);
         } else {
             const Real de = std::abs(g.penetrationDepth - ref.depth) / size, ne = normalError(ref, g.normal);
             maxDe = std::max(maxDe, de);
@@ -116,8 +117,8 @@ TEST(Ig2_AngularPolyEllipsoid_AngularPolyEllipsoid_ScGeom, MatchesCgalMinkowskiH
             }
             std::printf("level %d %-12s %4d: max depth error %.2e, max normal error %.2e rad (%d compared), "
                         "%d rejected by bounds, %d unreported, %d not converged\n",
-                        level, as::className(cls), t.n, t.maxDe, t.maxNe, t.compared, t.rejected, t.unreported,
-                        t.notConverged);
+                        level, as::className(cls), t.n, t.maxDe, t.maxNe, t.compared, t.rejected,
+                        t.unreported, t.notConverged);
             EXPECT_EQ(t.unreported, 0) << level << " " << as::className(cls);
             EXPECT_EQ(t.notConverged, 0) << level << " " << as::className(cls);
         }
@@ -179,7 +180,8 @@ TEST(Ig2_AngularPolyEllipsoid_AngularPolyEllipsoid_ScGeom, SwapRigidMotionScaleA
             EXPECT_NEAR(gk.penetrationDepth / scale, g1.penetrationDepth, depthTol * c.size)
                 << as::className(cls) << " scale " << scale;
             if (ref.normalComparable) EXPECT_LT(normalError(ref, gk.normal), normalTol);
-            EXPECT_LT((gk.contactPoint / scale - g1.contactPoint).norm(), 1e-8 * c.size) << as::className(cls);
+            EXPECT_LT((gk.contactPoint / scale - g1.contactPoint).norm(), 1e-8 * c.size)
+                << as::className(cls);
         }
 
         AngularContactWarm warm;
@@ -252,8 +254,8 @@ TEST(Ig2_Wall_AngularPolyEllipsoid_ScGeom, ExactDepthAndStableFacePatch) {
             const bool plus = sense == 1 || (sense == 0 && dPlus < dMinus);
             EXPECT_EQ(g.penetrationDepth, plus ? dPlus : dMinus);
             EXPECT_EQ(g.normal, Vector3r(0, 0, plus ? 1 : -1));
-            EXPECT_NEAR(g.normal.dot(g.contactPoint), (plus ? 1 : -1) * wall.position - g.penetrationDepth / 2,
-                        1e-14);
+            EXPECT_NEAR(g.normal.dot(g.contactPoint),
+                        (plus ? 1 : -1) * wall.position - g.penetrationDepth / 2, 1e-14);
         }
     }
     for (int level = 1; level <= 3; ++level) {
@@ -299,8 +301,8 @@ TEST(Ig2_AngularPolyEllipsoid_AngularPolyEllipsoid_ScGeom, FaceOnFaceIsStableUnd
         c.posB += Vector3r(top.x(), top.y(), 0) - Vector3r(0.1, -0.2, 0);
         const Pose pa = poseOf(Vector3r::Zero(), qa);
         ScGeom g0;
-        ASSERT_TRUE(Ig2_AngularPolyEllipsoid_AngularPolyEllipsoid_ScGeom::go(lower, pa, upper,
-                                                                             poseOf(c.posB, c.oriB), nullptr, g0));
+        ASSERT_TRUE(Ig2_AngularPolyEllipsoid_AngularPolyEllipsoid_ScGeom::go(
+            lower, pa, upper, poseOf(c.posB, c.oriB), nullptr, g0));
         EXPECT_LT(angle(g0.normal, Vector3r::UnitZ()), 1e-12) << level;
         EXPECT_NEAR(g0.penetrationDepth, 1e-6, 1e-12);
         const Vector3r pivot(top.x(), top.y(), top.z());
@@ -315,17 +317,19 @@ TEST(Ig2_AngularPolyEllipsoid_AngularPolyEllipsoid_ScGeom, FaceOnFaceIsStableUnd
             }
         for (int k = 0; k < 8; ++k) {
             const Real tilt = (k % 2 ? 1 : -1) * 1e-9;
-            const Eigen::Quaterniond t(Eigen::AngleAxisd(tilt, Vector3r(std::cos(0.9 * k), std::sin(0.9 * k), 0)));
+            const Eigen::Quaterniond t(
+                Eigen::AngleAxisd(tilt, Vector3r(std::cos(0.9 * k), std::sin(0.9 * k), 0)));
             ScGeom g;
             AngularContactWarm warm;
             const Pose pb = poseOf(pivot + t * (c.posB - pivot), t * c.oriB);
-            ASSERT_TRUE(Ig2_AngularPolyEllipsoid_AngularPolyEllipsoid_ScGeom::go(lower, pa, upper, pb, &warm, g));
+            ASSERT_TRUE(
+                Ig2_AngularPolyEllipsoid_AngularPolyEllipsoid_ScGeom::go(lower, pa, upper, pb, &warm, g));
             // The normal is a CSO facet's: A's face (z), B's (tilted by the tilt) or an edge-edge one
             // between them, e_A x e_B, off z by at most tilt / sin(angle of the edges).
             EXPECT_LT(angle(g.normal, Vector3r::UnitZ()), 1e-9 / minSin + 1e-12) << level;
-            const auto ref = reference::polytopeMtdReference(
-                as::worldVertices(lower, pa.centre, pa.ori), as::worldVertices(upper, pb.centre, pb.ori),
-                tieMargin * c.size, c.size);
+            const auto ref = reference::polytopeMtdReference(as::worldVertices(lower, pa.centre, pa.ori),
+                                                             as::worldVertices(upper, pb.centre, pb.ori),
+                                                             tieMargin * c.size, c.size);
             EXPECT_LT(normalError(ref, g.normal), normalTol) << level;
             EXPECT_NEAR(g.penetrationDepth, ref.depth, depthTol * c.size) << level;
             EXPECT_LT((g.contactPoint - g0.contactPoint).norm(), 10 * 1e-9) << level;
@@ -350,7 +354,8 @@ TEST(Ig2_Boundary_AngularPolyEllipsoid_ScGeom, MatchesCgalMinkowskiHull) {
         const PosedAngularPolyEllipsoid p(s, c, q);
         const Real hB = -u.dot(p.vertex(p.support(-u)) - c); // particle's reach against u
         // Overlaps from -0.3 to 0.3 of the size, half of them tiny.
-        const Real delta = (i % 2 ? 1 : -1) * (i % 4 < 2 ? as::logUniform(rng, 1e-9, 1e-3) : 0.3 * (i % 7) / 6) * size;
+        const Real delta =
+            (i % 2 ? 1 : -1) * (i % 4 < 2 ? as::logUniform(rng, 1e-9, 1e-3) : 0.3 * (i % 7) / 6) * size;
         const auto check = [&](Tally& t, const char* what, const std::vector<Vector3r>& A, Real radius,
                                const ScGeom& g, bool contact) {
             auto ref = reference::polytopeMtdReference(A, as::worldVertices(s, c, q), tieMargin * size, size);
@@ -387,11 +392,76 @@ TEST(Ig2_Boundary_AngularPolyEllipsoid_ScGeom, MatchesCgalMinkowskiHull) {
             check(facet, "facet", {fa.v[0], fa.v[1], fa.v[2]}, r, g, k);
         }
     }
-    for (const auto& [name, t] : {std::pair<const char*, Tally*>{"box", &box}, {"sphere", &sphere}, {"facet", &facet}}) {
-        std::printf("%-7s %4d: max depth error %.2e, max normal error %.2e rad (%d compared), %d rejected, %d "
-                    "unreported, %d not converged\n",
-                    name, t->n, t->maxDe, t->maxNe, t->compared, t->rejected, t->unreported, t->notConverged);
+    for (const auto& [name, t] :
+         {std::pair<const char*, Tally*>{"box", &box}, {"sphere", &sphere}, {"facet", &facet}}) {
+        std::printf(
+            "%-7s %4d: max depth error %.2e, max normal error %.2e rad (%d compared), %d rejected, %d "
+            "unreported, %d not converged\n",
+            name, t->n, t->maxDe, t->maxNe, t->compared, t->rejected, t->unreported, t->notConverged);
         EXPECT_EQ(t->unreported, 0) << name;
         EXPECT_EQ(t->notConverged, 0) << name;
     }
+}
+
+// A face resting on a large facet (radius 0) or PFacet (0.05), pressed 1e-6: normal +z, depth 1e-6,
+// the contact point over the face's centre (the section at the mid-plane is the face grown by O(depth))
+// and continuous under +-1e-9 rad tilts, as on a wall.
+TEST(Ig2_Facet_AngularPolyEllipsoid_ScGeom, FaceRestingOnFacetIsStable) {
+    std::mt19937_64 rng(43);
+    for (const Real r : {0.0, 0.05}) {
+        for (int level = 1; level <= 3; ++level) {
+            const AngularPolyEllipsoid& s = poolOf(level).pick(rng);
+            const int f = std::uniform_int_distribution<int>(0, s.mesh().faceCount() - 1)(rng);
+            const as::Config c = restingOnFace(s, f, r - 1e-6);
+            const Facet facet{{Vector3r(-5, -5, 0), Vector3r(5, -5, 0), Vector3r(0, 5, 0)}, r};
+            const Vector3r faceCentre = c.posB + c.oriB * as::faceCentroid(s, f);
+            ScGeom g0;
+            ASSERT_TRUE(Ig2_Facet_AngularPolyEllipsoid_ScGeom::go(facet, Vector3r::Zero(), s,
+                                                                  poseOf(c.posB, c.oriB), nullptr, g0));
+            EXPECT_LT(angle(g0.normal, Vector3r::UnitZ()), 1e-12);
+            EXPECT_NEAR(g0.penetrationDepth, 1e-6, 1e-12);
+            EXPECT_LT((g0.contactPoint - faceCentre).head<2>().norm(), 1e-3) << level;
+            EXPECT_NEAR(g0.contactPoint.z(), r - 0.5e-6, 1e-12);
+            for (int k = 0; k < 6; ++k) {
+                const Real tilt = (k % 2 ? 1 : -1) * 1e-9;
+                const Eigen::Quaterniond t(Eigen::AngleAxisd(tilt, Vector3r(std::cos(k), std::sin(k), 0)));
+                ScGeom g;
+                ASSERT_TRUE(Ig2_Facet_AngularPolyEllipsoid_ScGeom::go(
+                    facet, Vector3r::Zero(), s, poseOf(faceCentre + t * (c.posB - faceCentre), t * c.oriB),
+                    nullptr, g));
+                EXPECT_LT((g.contactPoint - g0.contactPoint).norm(), 10 * 1e-9) << level << " r " << r;
+                EXPECT_LT((g.branch2.cross(g.normal) - g0.branch2.cross(g0.normal)).norm(), 10 * 1e-9);
+            }
+        }
+    }
+}
+
+// Rocking a level-2 particle resting on a face from -0.02 to 0.02 rad about a horizontal axis through
+// the face centre, pressed 1e-4 into a wall: the contact point moves continuously. With steps of 2e-5
+// and of 5e-6 rad the largest step of the point shrinks with the step (a jump, as the lowest-vertex
+// rule makes when the lowest vertex changes, would stay the same size, about a face's).
+TEST(Ig2_Wall_AngularPolyEllipsoid_ScGeom, RockingFromFaceToEdgeMovesContactPointContinuously) {
+    const AngularPolyEllipsoid s({0.9, 0.7, 0.6, 0.8, 0.5, 0.45}, 2);
+    const int f = 5;
+    const as::Config c = restingOnFace(s, f, -1e-4);
+    const Vector3r faceCentre = c.posB + c.oriB * as::faceCentroid(s, f);
+    const Wall wall{2, 0, 1};
+    const auto largestStep = [&](int steps) {
+        Vector3r last;
+        Real maxStep = 0;
+        int warm = -1;
+        for (int k = -steps; k <= steps; ++k) {
+            const Eigen::Quaterniond t(Eigen::AngleAxisd(0.02 * k / steps, Vector3r(0.6, 0.8, 0)));
+            ScGeom g;
+            EXPECT_TRUE(Ig2_Wall_AngularPolyEllipsoid_ScGeom::go(
+                wall, s, poseOf(faceCentre + t * (c.posB - faceCentre), t * c.oriB), g, &warm));
+            if (k > -steps) maxStep = std::max(maxStep, (g.contactPoint - last).norm());
+            last = g.contactPoint;
+        }
+        return maxStep;
+    };
+    const Real coarse = largestStep(1000), fine = largestStep(4000);
+    std::printf("wall rocking: largest contact point step %.3e per 2e-5 rad, %.3e per 5e-6 rad\n", coarse,
+                fine);
+    EXPECT_LT(fine, 0.5 * coarse);
 }
