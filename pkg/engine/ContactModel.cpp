@@ -33,12 +33,12 @@ void mirrorForces(const MindlinPhys& m, FrictPhys& p) {
 // pairs: their separated results leave nothing that a contact's bits depend on (a new PE-PE contact
 // is solved from a cold start, a facet's warm normal only ends a separated call sooner); walls,
 // boxes and spheres are cheap already. The margin covers the rounding of the sums of travel.
-Real sleepUntil(const EngineContact& c, const EngineBodies& bodies, Real moved) {
+Real sleepUntil(const EnginePair& c, const ScGeom& geom, const EngineBodies& bodies, Real moved) {
     const BodyKind k1 = bodies.kind[c.b1];
-    if (c.real || !c.geom.converged || !(c.geom.penetrationDepth < 0) ||
+    if (c.real || !geom.converged || !(geom.penetrationDepth < 0) ||
         !(k1 == BodyKind::PolyEllipsoid || k1 == BodyKind::Facet))
         return -1;
-    const Real gap = -c.geom.penetrationDepth;
+    const Real gap = -geom.penetrationDepth;
     return moved + gap * (1 - 1e-6) - 1e-9 * moved;
 }
 } // namespace
@@ -51,48 +51,91 @@ ContactModel::ContactModel(const EngineParams& p) : params_(p) {
     lawSpheres_.neverErase = lawShapes_.neverErase = p.neverErase;
 }
 
-ContactCounts ContactModel::evaluate(std::vector<EngineContact>& pairs,
-                                     std::vector<ContactLawState>& lawStates, const ContactScene& scene,
-                                     Real dt, std::vector<ContactForces>& forces, std::vector<char>& real,
+ContactCounts ContactModel::evaluate(PairList& list, const ContactScene& scene, Real dt,
+                                     std::vector<ContactForces>& forces, std::vector<int>& live,
                                      WorkerPool* pool) {
+    std::vector<EnginePair>& pairs = list.pairs();
+    std::vector<EngineContact>& contacts = list.contacts();
     const int m = int(pairs.size());
+    const bool withLaw = params_.hasLawState();
     // Below a few hundred pairs the workers cost more than they save (and far more on a loaded
     // machine, where a worker's turn waits for the scheduler).
-    // Each pair's forces also go to a compact array (forces), which the per-body sums read: far
-    // fewer cache lines than the pair records. Each thread starts on its own contiguous block (pairs
+    // Each contact's forces also go to a compact array (forces), which the per-body sums read: far
+    // fewer cache lines than the records. Each thread starts on its own contiguous block (pairs
     // are sorted by their lower body, so it then sums mostly the forces it wrote itself, in its own
     // cache; with OpenMP's interleaved dynamic chunks the sums did not speed up at all on 2 threads)
     // and takes the others' leftovers only once its block is done.
-    forces.resize(m);
-    real.resize(m);
+    if (live.capacity() < pairs.capacity()) live.reserve(pairs.capacity()); // no doubling beyond the pairs'
+    live.resize(m);
+    if (forces.capacity() < contacts.capacity()) forces.reserve(contacts.capacity());
+    forces.resize(contacts.size());
     clearCounts(counts_, pool);
     const std::vector<Real>& travel = scene.poses.travel();
-    // Sleeping pairs (EngineContact::skipUntil) in open space only: in a deforming periodic cell an
+    // Sleeping pairs (EnginePair::skipUntil) in open space only: in a deforming periodic cell an
     // image also moves with the cell, which travel does not count.
     const bool sleep = params_.sleepingPairs && scene.cell == nullptr;
     forChunks(pool, m, 512, [&](int lo, int hi, int t) {
-        long nonConverged = 0, contacts = 0, created = 0, asleep = 0;
+        long nonConverged = 0, inContact = 0, created = 0, asleep = 0;
         for (int i = lo; i < hi; ++i) {
-            EngineContact& c = pairs[i];
-            const Real moved = travel[c.b1] + travel[c.b2];
-            if (c.skipUntil > moved) { // still apart: the same as a narrow phase that found it so
-                forces[i] = ContactForces();
-                real[i] = 0;
+            EnginePair& p = pairs[i];
+            const Real moved = travel[p.b1] + travel[p.b2];
+            if (p.skipUntil > moved) { // still apart: the same as a narrow phase that found it so
+                live[i] = p.contact >= 0 ? PairList::kRelease : -1;
                 ++asleep;
                 continue;
             }
-            ContactLawState* ls = lawStates.empty() ? nullptr : &lawStates[i];
-            evaluate(c, ls, scene, dt, forces[i]); // zero unless real
-            c.skipUntil = sleep ? sleepUntil(c, scene.bodies, moved) : -1;
-            real[i] = c.real;
-            nonConverged += !c.geom.converged;
-            contacts += c.real;
-            created += c.real && c.created;
+            if (p.contact >= 0) {
+                EngineContact& c = contacts[p.contact];
+                ContactLawState* ls = withLaw ? &list.lawStates()[p.contact] : nullptr;
+                evaluate(p, c, ls, scene, dt, forces[p.contact]); // zero unless real
+                p.skipUntil = sleep ? sleepUntil(p, c.geom, scene.bodies, moved) : -1;
+                live[i] = p.real ? p.contact : PairList::kRelease;
+                nonConverged += !c.geom.converged;
+                inContact += p.real;
+                created += p.real && p.created;
+                continue;
+            }
+            // No record: not in contact last step. Apart, all it keeps is the normal; touching, it is
+            // evaluated in full below, once it has a record.
+            p.created = false;
+            ScGeom geom;
+            geom.normal = p.normal;
+            FacetFeature feature;
+            if (geometry(p, geom, feature, scene)) {
+                live[i] = PairList::kNeedsContact;
+                continue;
+            }
+            p.normal = geom.normal;
+            p.hasNormal = geom.normal.allFinite() && geom.normal.squaredNorm() > 0.5;
+            p.skipUntil = sleep ? sleepUntil(p, geom, scene.bodies, moved) : -1;
+            live[i] = -1;
+            nonConverged += !geom.converged;
         }
         counts_[t].count += nonConverged;
-        counts_[t].contacts += contacts;
+        counts_[t].contacts += inContact;
         counts_[t].created += created;
         counts_[t].asleep += asleep;
+    });
+    list.assignContacts(live, pending_, withLaw);
+    if (forces.capacity() < contacts.capacity()) forces.reserve(contacts.capacity());
+    forces.resize(contacts.size());
+    forChunks(pool, int(pending_.size()), 64, [&](int lo, int hi, int t) {
+        long nonConverged = 0, inContact = 0, created = 0;
+        for (int k = lo; k < hi; ++k) {
+            const int i = pending_[k];
+            EnginePair& p = pairs[i];
+            EngineContact& c = contacts[p.contact];
+            ContactLawState* ls = withLaw ? &list.lawStates()[p.contact] : nullptr;
+            evaluate(p, c, ls, scene, dt, forces[p.contact], true);
+            p.skipUntil = sleep ? sleepUntil(p, c.geom, scene.bodies, travel[p.b1] + travel[p.b2]) : -1;
+            live[i] = p.real ? p.contact : -1; // (a record not in contact is given back next step)
+            nonConverged += !c.geom.converged;
+            inContact += p.real;
+            created += p.real && p.created;
+        }
+        counts_[t].count += nonConverged;
+        counts_[t].contacts += inContact;
+        counts_[t].created += created;
     });
     ContactCounts n;
     for (const ThreadCounts& c : counts_) {
@@ -104,86 +147,88 @@ ContactCounts ContactModel::evaluate(std::vector<EngineContact>& pairs,
     return n;
 }
 
-bool ContactModel::geometry(EngineContact& c, const ContactScene& scene) const {
+bool ContactModel::geometry(const EnginePair& p, ScGeom& geom, FacetFeature& feature,
+                            const ContactScene& scene) const {
     const EngineBodies& bodies = scene.bodies;
     const std::vector<Pose>& pose = scene.poses.poses();
-    const BodyKind k1 = bodies.kind[c.b1];
-    Pose p2 = pose[c.b2];
-    if (scene.cell && c.cellDist != Eigen::Vector3i::Zero()) {
-        const Vector3r shift = scene.cell->intrShiftPos(c.cellDist);
+    const BodyKind k1 = bodies.kind[p.b1];
+    Pose p2 = pose[p.b2];
+    if (scene.cell && p.cellDist != Eigen::Vector3i::Zero()) {
+        const Vector3r shift = scene.cell->intrShiftPos(p.cellDist);
         p2.centre += shift;
         p2.centroid += shift;
     }
-    const PolyEllipsoid& s2 = bodies.shapes[bodies.shape[c.b2]].shape;
-    // A copy: the functor overwrites c.geom while it reads the warm start.
-    const Vector3r warmCopy = c.geom.normal;
-    const Vector3r* warm = c.hasNormal ? &warmCopy : nullptr;
-    const BodyState& st1 = bodies.state[c.b1];
+    const PolyEllipsoid& s2 = bodies.shapes[bodies.shape[p.b2]].shape;
+    // A copy: the functor overwrites geom while it reads the warm start.
+    const Vector3r warmCopy = geom.normal;
+    const Vector3r* warm = p.hasNormal ? &warmCopy : nullptr;
+    const BodyState& st1 = bodies.state[p.b1];
     bool touching = false;
     switch (k1) {
     case BodyKind::PolyEllipsoid: {
         // The Mindlin law needs the curvature radii when a contact is made (its stiffness is fixed
         // then): asked for only on pairs not yet in contact, where a touching call is a creation.
-        const Ig2Params& prm = params_.law == ContactLaw::Mindlin && !c.real ? ig2Radii_ : params_.ig2;
-        const PolyEllipsoid& s1 = bodies.shapes[bodies.shape[c.b1]].shape;
-        touching = Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom::go(s1, pose[c.b1], s2, p2, warm, prm, c.geom);
+        const Ig2Params& prm = params_.law == ContactLaw::Mindlin && !p.real ? ig2Radii_ : params_.ig2;
+        const PolyEllipsoid& s1 = bodies.shapes[bodies.shape[p.b1]].shape;
+        touching = Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom::go(s1, pose[p.b1], s2, p2, warm, prm, geom);
         break;
     }
     case BodyKind::Sphere:
         touching =
-            Ig2_Sphere_PolyEllipsoid_ScGeom::go(Sphere{st1.pos, bodies.radius[c.b1]}, s2, p2, c.geom, warm);
+            Ig2_Sphere_PolyEllipsoid_ScGeom::go(Sphere{st1.pos, bodies.radius[p.b1]}, s2, p2, geom, warm);
         break;
     case BodyKind::Wall: {
-        const int ax = bodies.wallAxis[c.b1];
-        const Wall wall{ax, st1.pos[ax], bodies.wallSense[c.b1]};
-        touching = Ig2_Wall_PolyEllipsoid_ScGeom::go(wall, s2, p2, c.geom);
-        c.geom.branch1 = c.geom.contactPoint - st1.pos;
+        const int ax = bodies.wallAxis[p.b1];
+        const Wall wall{ax, st1.pos[ax], bodies.wallSense[p.b1]};
+        touching = Ig2_Wall_PolyEllipsoid_ScGeom::go(wall, s2, p2, geom);
+        geom.branch1 = geom.contactPoint - st1.pos;
         break;
     }
     case BodyKind::Box:
         touching =
-            Ig2_Box_PolyEllipsoid_ScGeom::go(Box{st1.pos, bodies.extents[c.b1], st1.ori}, s2, p2, c.geom);
+            Ig2_Box_PolyEllipsoid_ScGeom::go(Box{st1.pos, bodies.extents[p.b1], st1.ori}, s2, p2, geom);
         break;
     case BodyKind::Facet:
         // (a separated pair's distance is not used: the first direction that proves it ends the solve,
         // its last one first)
-        touching = Ig2_Facet_PolyEllipsoid_ScGeom::go(scene.poses.facets()[c.b1], st1.pos, s2, p2, c.geom,
-                                                      &c.feature, true, warm);
+        touching = Ig2_Facet_PolyEllipsoid_ScGeom::go(scene.poses.facets()[p.b1], st1.pos, s2, p2, geom,
+                                                      &feature, true, warm);
         break;
     case BodyKind::Node:
         break; // never paired: not in the broad phase
     }
     // Functors report touching at depth 0 too; a contact needs overlap, as YADE's Law2 (un < 0 erases).
-    return touching && c.geom.converged && c.geom.penetrationDepth >= 0;
+    return touching && geom.converged && geom.penetrationDepth >= 0;
 }
 
-void ContactModel::hertzRadii(const EngineContact& c, const ContactScene& scene, Real& r1, Real& r2) const {
+void ContactModel::hertzRadii(const EnginePair& p, const EngineContact& c, const ContactScene& scene,
+                              Real& r1, Real& r2) const {
     const EngineBodies& bodies = scene.bodies;
     const Real inf = std::numeric_limits<Real>::infinity();
-    const BodyKind k1 = bodies.kind[c.b1];
+    const BodyKind k1 = bodies.kind[p.b1];
     // Body 2 is a poly-ellipsoid; its touching point is its support point along -normal.
-    const ShapeEntry& e2 = bodies.shapes[bodies.shape[c.b2]];
+    const ShapeEntry& e2 = bodies.shapes[bodies.shape[p.b2]];
     if (e2.isSphere) {
-        r2 = bodies.radius[c.b2];
+        r2 = bodies.radius[p.b2];
     } else if (k1 == BodyKind::PolyEllipsoid) {
         r2 = hertzRadius(c.geom.radii2); // the Ig2 filled them (ig2Radii_)
     } else {
-        const Vector3r x = e2.shape.support(scene.poses.poses()[c.b2].ori.conjugate() * (-c.geom.normal));
+        const Vector3r x = e2.shape.support(scene.poses.poses()[p.b2].ori.conjugate() * (-c.geom.normal));
         const PolyEllipsoid::Curvatures k = e2.shape.curvatures(x);
         r2 = 1 / std::sqrt(k.k1 * k.k2);
     }
     switch (k1) {
     case BodyKind::PolyEllipsoid:
-        r1 = bodies.shapes[bodies.shape[c.b1]].isSphere ? bodies.radius[c.b1] : hertzRadius(c.geom.radii1);
+        r1 = bodies.shapes[bodies.shape[p.b1]].isSphere ? bodies.radius[p.b1] : hertzRadius(c.geom.radii1);
         break;
     case BodyKind::Sphere:
-        r1 = bodies.radius[c.b1];
+        r1 = bodies.radius[p.b1];
         break;
     case BodyKind::Facet:
         // A PFacet's vertex is a sphere of its radius; its edges (cylinders, radii r and inf: geometric
         // mean inf) and faces are flat. A plain facet's edges and corners are taken as flat too: Hertz
         // has no sharp edge, and the particle's curvature then sets the contact.
-        r1 = c.feature.type == FacetFeature::Vertex && bodies.radius[c.b1] > 0 ? bodies.radius[c.b1] : inf;
+        r1 = c.feature.type == FacetFeature::Vertex && bodies.radius[p.b1] > 0 ? bodies.radius[p.b1] : inf;
         break;
     case BodyKind::Wall:
     case BodyKind::Box:
@@ -193,14 +238,15 @@ void ContactModel::hertzRadii(const EngineContact& c, const ContactScene& scene,
     }
 }
 
-void ContactModel::makePhysics(EngineContact& c, ContactLawState* ls, const ContactScene& scene) const {
+void ContactModel::makePhysics(const EnginePair& p, EngineContact& c, ContactLawState* ls,
+                               const ContactScene& scene) const {
     const EngineBodies& bodies = scene.bodies;
-    const Real r2 = bodies.radius[c.b2];
+    const Real r2 = bodies.radius[p.b2];
     ReferenceRadii rr{};
-    switch (bodies.kind[c.b1]) {
+    switch (bodies.kind[p.b1]) {
     case BodyKind::PolyEllipsoid:
     case BodyKind::Sphere:
-        rr = refRadiiSphereSphere(bodies.radius[c.b1], r2);
+        rr = refRadiiSphereSphere(bodies.radius[p.b1], r2);
         break;
     case BodyKind::Wall:
         rr = refRadiiWallSphere(r2);
@@ -214,24 +260,24 @@ void ContactModel::makePhysics(EngineContact& c, ContactLawState* ls, const Cont
     case BodyKind::Node:
         break;
     }
-    const FrictMat& m1 = bodies.materials[bodies.material[c.b1]];
-    const FrictMat& m2 = bodies.materials[bodies.material[c.b2]];
+    const FrictMat& m1 = bodies.materials[bodies.material[p.b1]];
+    const FrictMat& m2 = bodies.materials[bodies.material[p.b2]];
     if (params_.law == ContactLaw::CundallStrack) {
         c.phys = Ip2_FrictMat_FrictMat_FrictPhys::go(m1, m2, rr.radius1, rr.radius2);
         if (params_.normalDampingRatio > 0 || params_.shearDampingRatio > 0)
-            setDampingRatios(c.phys, bodies.mass[c.b1], bodies.mass[c.b2], params_.normalDampingRatio,
+            setDampingRatios(c.phys, bodies.mass[p.b1], bodies.mass[p.b2], params_.normalDampingRatio,
                              params_.shearDampingRatio);
     } else {
         // Stiffness from the surfaces' curvature where they touch; the reference radii stay the
         // lever arms of the kinematics (as for CundallStrack; for spheres both are YADE's radii).
         Real h1, h2;
-        hertzRadii(c, scene, h1, h2);
+        hertzRadii(p, c, scene, h1, h2);
         MindlinPhys& m = ls->mindlin;
         m = Ip2_FrictMat_FrictMat_MindlinPhys::go(m1, m2, h1, h2);
         m.radius1 = rr.radius1;
         m.radius2 = rr.radius2;
         if (params_.betan > 0 || params_.betas > 0)
-            setMindlinDamping(m, bodies.mass[c.b1], bodies.mass[c.b2], params_.betan, params_.betas);
+            setMindlinDamping(m, bodies.mass[p.b1], bodies.mass[p.b2], params_.betan, params_.betas);
         c.phys = FrictPhys();
         c.phys.tangensOfFrictionAngle = m.tangensOfFrictionAngle;
         c.phys.radius1 = rr.radius1;
@@ -242,25 +288,29 @@ void ContactModel::makePhysics(EngineContact& c, ContactLawState* ls, const Cont
             rollingResistance(params_.krot, params_.ktwist, params_.rollingFriction, rr.radius1, rr.radius2);
 }
 
-void ContactModel::evaluate(EngineContact& c, ContactLawState* ls, const ContactScene& scene, Real dt,
-                            ContactForces& forces) const {
+void ContactModel::evaluate(EnginePair& p, EngineContact& c, ContactLawState* ls, const ContactScene& scene,
+                            Real dt, ContactForces& forces, bool warmTouching) const {
     const EngineBodies& bodies = scene.bodies;
-    c.created = false;
-    bool touching = geometry(c, scene);
+    p.created = false;
+    const BodyKind k1 = bodies.kind[p.b1];
+    const bool solvedCold =
+        !p.real && p.hasNormal && (k1 == BodyKind::PolyEllipsoid || k1 == BodyKind::Sphere);
+    // (a warm result that is solved again cold is read for nothing but whether it touched)
+    bool touching = warmTouching && solvedCold ? true : geometry(p, c.geom, c.feature, scene);
     // A new contact is solved again from a cold start, so that its geometry does not depend on
     // whether the pair was followed (warm) while apart, which hangs on when the broad phase last
     // rebuilt: that keeps a run resumed from a checkpoint on the very bits of the straight run. Only
     // the PE-PE and sphere functors' contacts depend on the warm normal (a facet's only ends a
     // separated pair sooner; walls and boxes take none): the others are not solved twice, which for
     // a membrane's facet contacts that the mesh rule hands to a neighbour would be every step.
-    const BodyKind k1 = bodies.kind[c.b1];
-    if (touching && !c.real && c.hasNormal && (k1 == BodyKind::PolyEllipsoid || k1 == BodyKind::Sphere)) {
-        c.hasNormal = false;
-        touching = geometry(c, scene);
+    if (touching && solvedCold) {
+        p.hasNormal = false;
+        touching = geometry(p, c.geom, c.feature, scene);
     }
-    c.hasNormal = c.geom.normal.allFinite() && c.geom.normal.squaredNorm() > 0.5;
+    p.hasNormal = c.geom.normal.allFinite() && c.geom.normal.squaredNorm() > 0.5;
+    p.normal = c.geom.normal;
     if (!touching) {
-        if (c.real && params_.neverErase) {
+        if (p.real && params_.neverErase) {
             c.phys.normalForce = c.phys.shearForce = Vector3r::Zero();
             // What each Law2 does with a kept contact that opened (its depth < 0 branch).
             if (params_.law == ContactLaw::Mindlin) {
@@ -271,37 +321,37 @@ void ContactModel::evaluate(EngineContact& c, ContactLawState* ls, const Contact
                 ls->rolling.momentBend = ls->rolling.momentTwist = Vector3r::Zero();
             }
         }
-        c.real = c.real && params_.neverErase;
+        p.real = p.real && params_.neverErase;
         forces = ContactForces();
         return;
     }
-    const bool isNew = !c.real;
-    c.created = isNew;
-    if (isNew) makePhysics(c, ls, scene);
-    const BodyState& st2 = bodies.state[c.b2];
-    const BodyVelocity v1 = velocityOf(c.b1, c.geom.contactPoint, scene), v2{st2.vel, st2.angVel};
+    const bool isNew = !p.real;
+    p.created = isNew;
+    if (isNew) makePhysics(p, c, ls, scene);
+    const BodyState& st2 = bodies.state[p.b2];
+    const BodyVelocity v1 = velocityOf(p.b1, c.geom.contactPoint, scene), v2{st2.vel, st2.angVel};
     const Vector3r shiftVel =
-        scene.cell ? Vector3r(scene.velGrad * scene.prevHSize * c.cellDist.cast<Real>()) : Vector3r::Zero();
+        scene.cell ? Vector3r(scene.velGrad * scene.prevHSize * p.cellDist.cast<Real>()) : Vector3r::Zero();
     // YADE's sphere kinematics (avoidGranularRatcheting) where YADE uses them: spheres against spheres
     // and walls; true material velocities for boxes, facets and any non-spherical particle.
     const bool radiiKin =
-        c.sphereLike && (k1 == BodyKind::PolyEllipsoid || k1 == BodyKind::Sphere || k1 == BodyKind::Wall);
+        p.sphereLike && (k1 == BodyKind::PolyEllipsoid || k1 == BodyKind::Sphere || k1 == BodyKind::Wall);
     const ContactKinematics kin =
         radiiKin ? ContactKinematics::SphereRadii : ContactKinematics::BranchVectors;
     RollingResistance* rolling = params_.hasRolling() ? &ls->rolling : nullptr;
     if (params_.law == ContactLaw::CundallStrack) {
-        const Law2_ScGeom_FrictPhys_CundallStrack& law = c.sphereLike ? lawSpheres_ : lawShapes_;
-        c.real = law.go(c.geom, c.phys, v1, v2, shiftVel, dt, isNew, kin, forces, rolling);
+        const Law2_ScGeom_FrictPhys_CundallStrack& law = p.sphereLike ? lawSpheres_ : lawShapes_;
+        p.real = law.go(c.geom, c.phys, v1, v2, shiftVel, dt, isNew, kin, forces, rolling);
     } else {
         Law2_ScGeom_MindlinPhys_Mindlin law;
         law.neverErase = params_.neverErase;
         // YADE's Mindlin takes the branch vectors as lever arms, but the sphere arms in a periodic cell.
-        law.sphericalBodies = c.sphereLike && scene.cell;
+        law.sphericalBodies = p.sphereLike && scene.cell;
         MindlinPhys& m = ls->mindlin;
-        c.real = law.go(c.geom, m, v1, v2, shiftVel, dt, isNew, kin, forces, rolling);
+        p.real = law.go(c.geom, m, v1, v2, shiftVel, dt, isNew, kin, forces, rolling);
         mirrorForces(m, c.phys);
     }
-    if (!c.real) forces = ContactForces();
+    if (!p.real) forces = ContactForces();
 }
 
 BodyVelocity ContactModel::velocityOf(int s, const Vector3r& point, const ContactScene& scene) const {

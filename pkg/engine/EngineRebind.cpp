@@ -62,18 +62,17 @@ void PolyEllipsoidEngine::adoptContacts(const PolyEllipsoidEngine& from, bool re
         if (t >= 0 && nb.kind[t] == ob.kind[s] && nb.isPFacet(t) == ob.isPFacet(s)) slotMap[s] = t;
     }
 
-    const std::vector<EngineContact>& oldPairs = from.pairList_.pairs();
-    const std::vector<ContactLawState>& oldLaw = from.pairList_.lawStates();
+    const std::vector<EnginePair>& oldPairs = from.pairList_.pairs();
     const bool withLaw = params_.hasLawState();
-    const bool withForces =
-        from.pairSum_.size() == oldPairs.size() && from.pairReal_.size() == oldPairs.size();
-    std::vector<EngineContact> pairs;
+    const bool withForces = from.pairLive_.size() == oldPairs.size();
+    std::vector<EnginePair> pairs;
+    std::vector<EngineContact> contacts;
     std::vector<ContactLawState> law;
     std::vector<ContactForces> forces;
-    std::vector<char> real;
+    std::vector<int> live;
     pairs.reserve(oldPairs.size());
     for (std::size_t i = 0; i < oldPairs.size(); ++i) {
-        const EngineContact& o = oldPairs[i];
+        const EnginePair& o = oldPairs[i];
         const int b1 = slotMap[o.b1], b2 = slotMap[o.b2];
         if (b1 < 0 || b2 < 0) continue;
         if (!isBoundary(nb.kind[b1]) && b1 > b2)
@@ -82,24 +81,28 @@ void PolyEllipsoidEngine::adoptContacts(const PolyEllipsoidEngine& from, bool re
                                    " would change its order (slots " + std::to_string(o.b1) + ", " +
                                    std::to_string(o.b2) + " -> " + std::to_string(b1) + ", " +
                                    std::to_string(b2) + "): the bodies are not in the same order");
-        EngineContact c = o;
+        EnginePair c = o;
         c.b1 = b1;
         c.b2 = b2;
         c.skipUntil = -1; // the new core's travel starts from zero
+        // A record is all a contact has; one not in contact would be given back at the next step.
+        c.contact = -1;
+        if (o.real) {
+            c.contact = int(contacts.size());
+            contacts.push_back(from.contactOf(i));
+            if (withLaw) law.push_back(from.lawStateOf(i));
+            if (refreshFriction) {
+                const Real t = frictionTangent(nb.materials[nb.material[b1]], nb.materials[nb.material[b2]]);
+                contacts.back().phys.tangensOfFrictionAngle = t;
+                if (params_.law == ContactLaw::Mindlin) law.back().mindlin.tangensOfFrictionAngle = t;
+            }
+            if (withForces) forces.push_back(from.pairForces(i));
+        }
         pairs.push_back(c);
-        if (withLaw) law.push_back(oldLaw[i]);
-        if (refreshFriction) {
-            const Real t = frictionTangent(nb.materials[nb.material[b1]], nb.materials[nb.material[b2]]);
-            pairs.back().phys.tangensOfFrictionAngle = t;
-            if (params_.law == ContactLaw::Mindlin) law.back().mindlin.tangensOfFrictionAngle = t;
-        }
-        if (withForces) {
-            forces.push_back(from.pairSum_[i]);
-            real.push_back(from.pairReal_[i]);
-        }
+        if (withForces) live.push_back(o.real ? c.contact : -1);
     }
     // Sorted by key already when the bodies kept their order; if not, sorted again (stably: the
-    // merge takes records of one key in list order).
+    // merge takes pairs of one key in list order). The records stay where they are.
     const auto byKey = [&](std::size_t a, std::size_t b) { return pairs[a].key() < pairs[b].key(); };
     bool sorted = true;
     for (std::size_t i = 1; i < pairs.size() && sorted; ++i)
@@ -117,15 +120,13 @@ void PolyEllipsoidEngine::adoptContacts(const PolyEllipsoidEngine& from, bool re
             v.swap(out);
         };
         permute(pairs);
-        permute(law);
-        permute(forces);
-        permute(real);
+        permute(live);
     }
 
     // Checked and built: only now is anything replaced.
-    pairList_.restore(std::move(pairs), std::move(law));
+    pairList_.restore(std::move(pairs), std::move(contacts), std::move(law));
     pairSum_ = std::move(forces);
-    pairReal_ = std::move(real);
+    pairLive_ = std::move(live);
     counters_ = from.counters_;
     stepsBefore_ = from.stepsBefore_;
     membrane_.adoptSenses(from.membrane_, slotMap);

@@ -26,19 +26,23 @@ std::string PolyEllipsoidEngine::stateToText() const {
     o << "bodies " << bodies().size() << "\n";
     for (int s = 0; s < bodies().size(); ++s)
         o << bodies().yadeId[s] << " " << int(bodies().kind[s]) << "\n";
-    const std::vector<EngineContact>& pairs = pairList_.pairs();
-    const std::vector<ContactLawState>& lawStates = pairList_.lawStates();
+    const std::vector<EnginePair>& pairs = pairList_.pairs();
     long n = 0;
-    for (const EngineContact& c : pairs)
+    for (const EnginePair& c : pairs)
         n += c.real || c.hasNormal;
     o << "pairs " << n << "\n";
+    // A pair not in contact has no physics (its record, if it still holds one, is never read again):
+    // written as a fresh one's.
+    const EngineContact fresh;
+    const ContactLawState freshLaw;
     for (std::size_t i = 0; i < pairs.size(); ++i) {
-        const EngineContact& c = pairs[i];
+        const EnginePair& c = pairs[i];
         if (!(c.real || c.hasNormal)) continue;
         o << c.b1 << " " << c.b2 << " " << c.cellDist[0] << " " << c.cellDist[1] << " " << c.cellDist[2]
           << " " << int(c.real) << " " << int(c.hasNormal);
-        put(o, c.geom.normal);
-        const FrictPhys& p = c.phys;
+        put(o, c.normal);
+        const FrictPhys& p = c.real ? contactOf(i).phys : fresh.phys;
+        const ContactLawState& law = !c.real ? freshLaw : params_.hasLawState() ? lawStateOf(i) : freshLaw;
         for (Real x : {p.kn, p.ks, p.tangensOfFrictionAngle, p.cn, p.cs, p.radius1, p.radius2})
             put(o, x);
         put(o, p.normalForce);
@@ -46,7 +50,7 @@ std::string PolyEllipsoidEngine::stateToText() const {
         put(o, p.normal);
         put(o, p.shearInc);
         if (mindlin) {
-            const MindlinPhys& m = lawStates[i].mindlin;
+            const MindlinPhys& m = law.mindlin;
             for (Real x : {m.kno, m.kso, m.tangensOfFrictionAngle, m.betan, m.betas, m.mbar, m.radius1,
                            m.radius2, m.kn, m.ks})
                 put(o, x);
@@ -54,7 +58,7 @@ std::string PolyEllipsoidEngine::stateToText() const {
                 put(o, *v);
         }
         if (rolling) {
-            const RollingResistance& r = lawStates[i].rolling;
+            const RollingResistance& r = law.rolling;
             for (Real x : {r.kr, r.ktw, r.maxBendPl})
                 put(o, x);
             put(o, r.momentBend);
@@ -105,11 +109,14 @@ void PolyEllipsoidEngine::stateFromText(const std::string& text) {
     r.expect("pairs");
     const long np = r.integer();
     if (np < 0) r.fail("negative pair count");
-    std::vector<EngineContact> pairs(np);
-    std::vector<ContactLawState> lawState(params_.hasLawState() ? np : 0);
+    std::vector<EnginePair> pairs(np);
+    std::vector<EngineContact> contacts;
+    std::vector<ContactLawState> lawStates;
     for (long i = 0; i < np; ++i) {
         r.line = int(i + 1);
-        EngineContact& c = pairs[i];
+        EnginePair& c = pairs[i];
+        EngineContact contact;
+        ContactLawState law;
         c.b1 = int(r.integer());
         c.b2 = int(r.integer());
         if (c.b1 < 0 || c.b2 < 0 || c.b1 >= nb || c.b2 >= nb || c.b1 == c.b2) r.fail("bad body slots");
@@ -117,8 +124,8 @@ void PolyEllipsoidEngine::stateFromText(const std::string& text) {
             c.cellDist[k] = int(r.integer());
         c.real = r.integer() != 0;
         c.hasNormal = r.integer() != 0;
-        c.geom.normal = r.vec();
-        FrictPhys& p = c.phys;
+        c.normal = contact.geom.normal = r.vec();
+        FrictPhys& p = contact.phys;
         for (Real* x : {&p.kn, &p.ks, &p.tangensOfFrictionAngle, &p.cn, &p.cs, &p.radius1, &p.radius2})
             *x = r.real();
         p.normalForce = r.vec();
@@ -126,7 +133,7 @@ void PolyEllipsoidEngine::stateFromText(const std::string& text) {
         p.normal = r.vec();
         p.shearInc = r.vec();
         if (mindlin) {
-            MindlinPhys& m = lawState[i].mindlin;
+            MindlinPhys& m = law.mindlin;
             for (Real* x : {&m.kno, &m.kso, &m.tangensOfFrictionAngle, &m.betan, &m.betas, &m.mbar,
                             &m.radius1, &m.radius2, &m.kn, &m.ks})
                 *x = r.real();
@@ -134,17 +141,22 @@ void PolyEllipsoidEngine::stateFromText(const std::string& text) {
                 *v = r.vec();
         }
         if (rolling) {
-            RollingResistance& rr = lawState[i].rolling;
+            RollingResistance& rr = law.rolling;
             for (Real* x : {&rr.kr, &rr.ktw, &rr.maxBendPl})
                 *x = r.real();
             rr.momentBend = r.vec();
             rr.momentTwist = r.vec();
         }
         if (i > 0 && !(pairs[i - 1].key() < c.key())) r.fail("pairs not sorted");
+        if (c.real) {
+            c.contact = int(contacts.size());
+            contacts.push_back(contact);
+            if (params_.hasLawState()) lawStates.push_back(law);
+        }
     }
     r.expect("end");
     // All read and checked: only now is anything replaced.
-    pairList_.restore(std::move(pairs), std::move(lawState));
+    pairList_.restore(std::move(pairs), std::move(contacts), std::move(lawStates));
     pairSum_.clear(); // no forces until the next step (pairForces() reads zero)
     // (the counters stay this engine's own: steps, pairs and seconds alike)
     stepsBefore_ = steps - counters_.steps;

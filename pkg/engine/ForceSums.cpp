@@ -6,7 +6,7 @@
 
 namespace pe {
 
-void ForceSums::buildIncidence(const std::vector<EngineContact>& pairs, const EngineBodies& bodies,
+void ForceSums::buildIncidence(const std::vector<EnginePair>& pairs, const EngineBodies& bodies,
                                WorkerPool* pool) {
     // Per body, its pairs in pair order (a counting sort): entry 2 i + side, side 0 for body 1 (which
     // takes -force2 and torque1), 1 for body 2. A PFacet's side is left out (its nodes take it).
@@ -29,7 +29,7 @@ void ForceSums::buildIncidence(const std::vector<EngineContact>& pairs, const En
         };
         forChunks(pool, B, 2, run); // (B is the pool's size: each thread starts on a block of its own)
     };
-    blocks([&](int* at, int, const EngineContact& c) {
+    blocks([&](int* at, int, const EnginePair& c) {
         if (!bodies.isPFacet(c.b1)) ++at[c.b1];
         ++at[c.b2];
     });
@@ -46,15 +46,15 @@ void ForceSums::buildIncidence(const std::vector<EngineContact>& pairs, const En
     }
     incStart_[n] = next;
     incEntry_.resize(next);
-    blocks([&](int* at, int i, const EngineContact& c) {
+    blocks([&](int* at, int i, const EnginePair& c) {
         if (!bodies.isPFacet(c.b1)) incEntry_[at[c.b1]++] = 2 * i;
         incEntry_[at[c.b2]++] = 2 * i + 1;
     });
     valid_ = true;
 }
 
-void ForceSums::sum(const std::vector<EngineContact>& pairs, const std::vector<ContactForces>& forces,
-                    const std::vector<char>& real, const EngineBodies& bodies, WorkerPool* pool) {
+void ForceSums::sum(const std::vector<EnginePair>& pairs, const std::vector<ContactForces>& forces,
+                    const std::vector<int>& live, const EngineBodies& bodies, WorkerPool* pool) {
     // A pair that is not a contact (about half the candidates) is skipped without reading its
     // forces: they are zeros, which would change no sum (a sum that starts at +0 never becomes -0),
     // so skipping them gives the same bits.
@@ -69,8 +69,9 @@ void ForceSums::sum(const std::vector<EngineContact>& pairs, const std::vector<C
             char any = 0;
             for (int k = incStart_[s]; k < incStart_[s + 1]; ++k) {
                 const int e = incEntry_[k];
-                if (!real[e >> 1]) continue;
-                const ContactForces& c = forces[e >> 1];
+                const int r = live[e >> 1];
+                if (r < 0) continue;
+                const ContactForces& c = forces[r];
                 any = 1;
                 if (e & 1) {
                     f += c.force2;

@@ -18,10 +18,11 @@ namespace pe {
 
 class ForceSums {
   public:
-    // Per slot: the sums of this step's pairs that are in contact (real), from their forces. A
-    // PFacet's pairs are left out: their forces go to its nodes (MembraneLoads).
-    void sum(const std::vector<EngineContact>& pairs, const std::vector<ContactForces>& forces,
-             const std::vector<char>& real, const EngineBodies& bodies, WorkerPool* pool);
+    // Per slot: the sums of this step's pairs that are in contact (live[i] >= 0: pair i's forces
+    // are forces[live[i]]). A PFacet's pairs are left out: their forces go to its nodes
+    // (MembraneLoads).
+    void sum(const std::vector<EnginePair>& pairs, const std::vector<ContactForces>& forces,
+             const std::vector<int>& live, const EngineBodies& bodies, WorkerPool* pool);
     // The pair list changed: the next sum makes the incidence again.
     void invalidate() { valid_ = false; }
     // A load that is no pair's, added after sum.
@@ -49,8 +50,7 @@ class ForceSums {
     }
 
   private:
-    void buildIncidence(const std::vector<EngineContact>& pairs, const EngineBodies& bodies,
-                        WorkerPool* pool);
+    void buildIncidence(const std::vector<EnginePair>& pairs, const EngineBodies& bodies, WorkerPool* pool);
 
     std::vector<Vector3r> force_, torque_;
     std::vector<char> hit_; // per slot: got a force this step

@@ -42,7 +42,7 @@ void MembraneLoads::adoptSenses(const MembraneLoads& from, const std::vector<int
         if (pressureSense_[i] == 0) pressureSense_[i] = senseOf[pressureFacets_[i]];
 }
 
-void MembraneLoads::addLoads(const std::vector<EngineContact>& pairs,
+void MembraneLoads::addLoads(const std::vector<EnginePair>& pairs, const std::vector<EngineContact>& contacts,
                              const std::vector<ContactForces>& forces, const EngineBodies& bodies,
                              bool hasFacets, const std::vector<Facet>& facets, ForceSums& sums) {
     if (!valid_) {
@@ -53,8 +53,10 @@ void MembraneLoads::addLoads(const std::vector<EngineContact>& pairs,
         valid_ = true;
     }
     for (int i : facetPairs_) {
-        const EngineContact& c = pairs[i];
-        if (c.real) addOnNodes(c.b1, c.geom.contactPoint, -forces[i].force2, bodies, facets, sums);
+        const EnginePair& p = pairs[i];
+        if (p.real)
+            addOnNodes(p.b1, contacts[p.contact].geom.contactPoint, -forces[p.contact].force2, bodies, facets,
+                       sums);
     }
     if (!pressureFacets_.empty()) addPressure(bodies, facets, sums);
 }

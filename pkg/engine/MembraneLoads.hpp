@@ -20,10 +20,11 @@ class MembraneLoads {
     void setPressure(const std::vector<int>& pfacetSlots, Real pressure, const Vector3r& axisPoint,
                      const Vector3r& axisDir, const EngineBodies& bodies);
     // Adds to sums, in this order: the forces of this step's PFacet contacts on their nodes, in pair
-    // order, then the pressure (facets: per slot, the facets' global triangles).
-    void addLoads(const std::vector<EngineContact>& pairs, const std::vector<ContactForces>& forces,
-                  const EngineBodies& bodies, bool hasFacets, const std::vector<Facet>& facets,
-                  ForceSums& sums);
+    // order, then the pressure (facets: per slot, the facets' global triangles; forces: per contact
+    // record).
+    void addLoads(const std::vector<EnginePair>& pairs, const std::vector<EngineContact>& contacts,
+                  const std::vector<ContactForces>& forces, const EngineBodies& bodies, bool hasFacets,
+                  const std::vector<Facet>& facets, ForceSums& sums);
     // After PolyEllipsoidEngine::adoptContacts: each pressure facet that `from` loaded too (slotMap:
     // from's slot -> this one's, -1 if gone) keeps the inward sense `from` fixed for it.
     void adoptSenses(const MembraneLoads& from, const std::vector<int>& slotMap);

@@ -4,9 +4,9 @@
 
 namespace pe {
 
-void MeshContacts::select(std::vector<EngineContact>& pairs, const EngineBodies& bodies,
-                          const std::vector<Facet>& facets, std::vector<ContactForces>& forces,
-                          std::vector<char>& real, ContactCounts& counts) {
+void MeshContacts::select(std::vector<EnginePair>& pairs, const std::vector<EngineContact>& contacts,
+                          const EngineBodies& bodies, const std::vector<Facet>& facets,
+                          std::vector<ContactForces>& forces, std::vector<int>& live, ContactCounts& counts) {
     // Facet contacts of each particle, grouped by particle and in pair order within a group (the
     // pair index breaks ties: the order of a stable sort by particle, without its buffer).
     std::vector<int>& idx = byParticle_;
@@ -23,8 +23,9 @@ void MeshContacts::select(std::vector<EngineContact>& pairs, const EngineBodies&
         if (e - g > 1) {
             refs_.clear();
             for (std::size_t k = g; k < e; ++k) {
-                const EngineContact& c = pairs[idx[k]];
-                refs_.push_back({&facets[c.b1], c.feature, c.geom.normal, c.geom.penetrationDepth});
+                const EnginePair& p = pairs[idx[k]];
+                const EngineContact& c = contacts[p.contact];
+                refs_.push_back({&facets[p.b1], c.feature, c.geom.normal, c.geom.penetrationDepth});
             }
             if (refs_.size() > keepSize_) {
                 keepSize_ = std::max(refs_.size(), 2 * keepSize_);
@@ -34,13 +35,13 @@ void MeshContacts::select(std::vector<EngineContact>& pairs, const EngineBodies&
             selectFacetContacts(refs_.data(), int(refs_.size()), keep_.get(), tol);
             for (std::size_t k = g; k < e; ++k) {
                 if (keep_[k - g]) continue;
-                EngineContact& c = pairs[idx[k]];
+                EnginePair& p = pairs[idx[k]];
                 --counts.contacts;
-                counts.created -= c.created;
-                c.real = false;
-                c.created = false;
-                forces[idx[k]] = ContactForces();
-                real[idx[k]] = 0;
+                counts.created -= p.created;
+                p.real = false;
+                p.created = false;
+                forces[p.contact] = ContactForces();
+                live[idx[k]] = -1;
             }
         }
         g = e;

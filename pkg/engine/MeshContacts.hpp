@@ -18,11 +18,12 @@ namespace pe {
 class MeshContacts {
   public:
     // Drops the duplicates among this step's facet contacts (facets: per slot, the facets' global
-    // triangles); a dropped pair's forces[i], real[i] are zeroed, and counts loses it (and its
-    // creation). Allocates nothing once its buffers have grown to the largest step.
-    void select(std::vector<EngineContact>& pairs, const EngineBodies& bodies,
-                const std::vector<Facet>& facets, std::vector<ContactForces>& forces, std::vector<char>& real,
-                ContactCounts& counts);
+    // triangles); a dropped pair is no longer real, its forces (by its contact record) are zeroed,
+    // live[i] = -1, and counts loses it (and its creation). Allocates nothing once its buffers have
+    // grown to the largest step.
+    void select(std::vector<EnginePair>& pairs, const std::vector<EngineContact>& contacts,
+                const EngineBodies& bodies, const std::vector<Facet>& facets,
+                std::vector<ContactForces>& forces, std::vector<int>& live, ContactCounts& counts);
 
   private:
     std::vector<int> byParticle_;       // the facet contacts, by particle then pair order

@@ -41,70 +41,74 @@ bool PairList::update(const std::vector<CandidatePair>& candidates, bool rebuilt
 void PairList::merge(const std::vector<CandidatePair>& candidates, const EngineBodies& bodies,
                      bool withLawState) {
     const auto& kind = bodies.kind;
-    // Merge broad-phase candidates (sorted by (id1, id2), i.e. by key) with the wall pairs: only the
-    // identities here, on one thread (20 bytes a pair); the records (400 bytes) are filled below.
-    nextIds_.clear();
-    std::size_t iw = 0;
-    auto pushWallsBefore = [&](long long key) {
-        while (iw < wallIds_.size() && wallIds_[iw].key() < key)
-            nextIds_.push_back(wallIds_[iw++]);
-    };
-    for (const CandidatePair& cp : candidates) {
-        const bool bd1 = isBoundary(kind[cp.id1]), bd2 = isBoundary(kind[cp.id2]);
-        if (bd1 && bd2) continue;
+    // The new list is the broad-phase candidates (sorted by (id1, id2), i.e. by key) merged with the
+    // wall pairs, a wall pair after a candidate of the same key. It is walked twice, forwards and
+    // backwards, rather than written out (20 bytes a pair, as much as the candidate list again).
+    const auto identity = [&](const CandidatePair& cp) {
         // Boundary first, as YADE's functors; body 2 is then seen from body 1's image.
-        const PairIdentity c =
-            bd2 ? PairIdentity{cp.id2, cp.id1, -cp.cellDist} : PairIdentity{cp.id1, cp.id2, cp.cellDist};
-        pushWallsBefore(c.key());
-        nextIds_.push_back(c);
-    }
-    pushWallsBefore(std::numeric_limits<long long>::max());
-    // Each record takes over its pair's history from the last step (both lists sorted by key), in
-    // place: one list of records, not two (they are most of the engine's memory in a dense packing,
-    // ~400 bytes a pair). First the old records whose pair goes on are packed to the front, in key
-    // order; then, from the back, each goes to its new place (never before where it is, since the
-    // new list holds them in the same order, among others) and the new pairs get fresh records. A
-    // record is the old one copied, or a new one, as it would be from a second list.
-    const int m = int(nextIds_.size());
-    const bool laws = withLawState && lawState_.size() == pairs_.size();
+        return isBoundary(kind[cp.id2]) ? PairIdentity{cp.id2, cp.id1, -cp.cellDist}
+                                        : PairIdentity{cp.id1, cp.id2, cp.cellDist};
+    };
+    const auto paired = [&](const CandidatePair& cp) {
+        return !(isBoundary(kind[cp.id1]) && isBoundary(kind[cp.id2]));
+    };
+    const std::size_t nc = candidates.size(), nw = wallIds_.size();
+    std::size_t m = nw;
+    for (const CandidatePair& cp : candidates)
+        m += paired(cp);
+    // Forwards: the next new pair's key (max once all are passed) and a step past it.
+    std::size_t fc = 0, fw = 0;
+    const auto nextKey = [&]() {
+        while (fc < nc && !paired(candidates[fc]))
+            ++fc;
+        const long long kc = fc < nc ? identity(candidates[fc]).key() : std::numeric_limits<long long>::max();
+        const long long kw = fw < nw ? wallIds_[fw].key() : std::numeric_limits<long long>::max();
+        return std::min(kc, kw);
+    };
+    const auto skipOne = [&]() {
+        const bool wall = fw < nw && (fc == nc || wallIds_[fw].key() < identity(candidates[fc]).key());
+        ++(wall ? fw : fc);
+    };
+    // Backwards: the new pairs from the last one.
+    std::size_t bc = nc, bw = nw;
+    const auto previous = [&]() {
+        while (bc > 0 && !paired(candidates[bc - 1]))
+            --bc;
+        const bool wall = bw > 0 && (bc == 0 || wallIds_[bw - 1].key() >= identity(candidates[bc - 1]).key());
+        return wall ? wallIds_[--bw] : identity(candidates[--bc]);
+    };
+    if (withLawState && lawState_.size() != contacts_.size())
+        lawState_.assign(contacts_.size(), ContactLawState());
     std::size_t kept = 0;
-    {
-        std::size_t j = 0;
-        for (std::size_t io = 0; io < pairs_.size(); ++io) {
-            const long long k = pairs_[io].key();
-            while (j < nextIds_.size() && nextIds_[j].key() < k)
-                ++j;
-            if (j == nextIds_.size()) break;
-            if (nextIds_[j].key() != k) continue;
-            if (kept != io) {
-                pairs_[kept] = pairs_[io];
-                if (laws) lawState_[kept] = lawState_[io];
-            }
-            ++kept;
+    for (std::size_t io = 0; io < pairs_.size(); ++io) {
+        const long long k = pairs_[io].key();
+        long long next = nextKey();
+        while (next < k) {
+            skipOne();
+            next = nextKey();
         }
+        if (next == std::numeric_limits<long long>::max()) break;
+        if (next != k) continue;
+        if (kept != io) pairs_[kept] = pairs_[io];
+        ++kept;
     }
+    if (m > pairs_.capacity()) pairs_.reserve(grown(m));
     pairs_.resize(std::max<std::size_t>(m, kept));
-    if (withLawState) lawState_.resize(pairs_.size());
-    std::size_t src = kept; // the kept records not placed yet are [0, src)
-    for (int i = m - 1; i >= 0; --i) {
-        const PairIdentity& id = nextIds_[i];
-        EngineContact& c = pairs_[i];
+    std::size_t src = kept; // the kept pairs not placed yet are [0, src)
+    for (long i = long(m) - 1; i >= 0; --i) {
+        const PairIdentity id = previous();
+        EnginePair& c = pairs_[i];
         const bool old = src > 0 && pairs_[src - 1].key() == id.key();
         if (old) {
-            // What a pair carries: whether it touched, its normal (warm start), geometry and
-            // stiffnesses with the shear history; the rest is this step's.
+            // What a pair carries: whether it touched, its normal (warm start), its contact record
+            // (geometry, stiffnesses with the shear history); the rest is this step's.
             --src;
-            if (src != std::size_t(i)) {
-                c = pairs_[src];
-                if (withLawState) lawState_[i] = laws ? lawState_[src] : ContactLawState();
-            } else if (withLawState && !laws) {
-                lawState_[i] = ContactLawState();
-            }
+            if (src != std::size_t(i)) c = pairs_[src];
             c.created = false;
-            c.feature = FacetFeature();
+            if (c.contact >= 0 && !c.real) c.contact = -1;
+            if (c.contact >= 0) contacts_[c.contact].feature = FacetFeature();
         } else {
-            c = EngineContact();
-            if (withLawState) lawState_[i] = ContactLawState();
+            c = EnginePair();
         }
         c.b1 = id.b1;
         c.b2 = id.b2;
@@ -115,12 +119,88 @@ void PairList::merge(const std::vector<CandidatePair>& candidates, const EngineB
         c.sphereLike = s1 && s2;
     }
     pairs_.resize(m);
-    if (withLawState) lawState_.resize(m);
+    sortContacts(withLawState);
 }
 
-void PairList::restore(std::vector<EngineContact>&& pairs, std::vector<ContactLawState>&& lawStates) {
+void PairList::sortContacts(bool withLawState) {
+    // Records in pair order, so that the step's loop over the pairs reads them as one stream: the
+    // free entries that contacts made since the last merge took are scattered, and reading them
+    // there made a dense packing's step slower than with the records inside the pairs. dest_[k]:
+    // where record k goes; the unheld ones after the held, in their order.
+    const int n = int(contacts_.size());
+    dest_.assign(n, -1);
+    int next = 0;
+    for (EnginePair& p : pairs_)
+        if (p.contact >= 0) {
+            dest_[p.contact] = next;
+            p.contact = next++;
+        }
+    const int held = next;
+    for (int k = 0; k < n; ++k)
+        if (dest_[k] < 0) dest_[k] = next++;
+    const bool laws = withLawState && lawState_.size() == contacts_.size();
+    // In place: each swap puts one record where it goes.
+    for (int k = 0; k < n; ++k)
+        while (dest_[k] != k) {
+            const int j = dest_[k];
+            std::swap(contacts_[k], contacts_[j]);
+            if (laws) std::swap(lawState_[k], lawState_[j]);
+            std::swap(dest_[k], dest_[j]);
+        }
+    free_.clear();
+    for (int k = n - 1; k >= held; --k)
+        free_.push_back(k); // the lowest last: taken first
+}
+
+int PairList::takeContact(bool withLawState) {
+    int k;
+    if (free_.empty()) {
+        // Grown by an eighth, not doubled: the pool is the engine's largest array, and a doubled one
+        // would be up to half empty for the rest of the run.
+        if (contacts_.size() == contacts_.capacity()) {
+            const std::size_t room = grown(contacts_.size());
+            contacts_.reserve(room);
+            if (withLawState) lawState_.reserve(room);
+        }
+        k = int(contacts_.size());
+        contacts_.emplace_back();
+        if (withLawState) lawState_.emplace_back();
+    } else {
+        k = free_.back();
+        free_.pop_back();
+        contacts_[k] = EngineContact();
+        if (withLawState) lawState_[k] = ContactLawState();
+    }
+    return k;
+}
+
+void PairList::assignContacts(std::vector<int>& live, std::vector<int>& pending, bool withLawState) {
+    if (withLawState && lawState_.size() != contacts_.size())
+        lawState_.assign(contacts_.size(), ContactLawState());
+    pending.clear();
+    for (int i = 0; i < int(pairs_.size()); ++i) {
+        int& l = live[i];
+        if (l == kRelease) {
+            free_.push_back(pairs_[i].contact);
+            pairs_[i].contact = -1;
+            l = -1;
+        } else if (l == kNeedsContact) {
+            pending.push_back(i);
+        }
+    }
+    for (int i : pending) {
+        EnginePair& p = pairs_[i];
+        p.contact = live[i] = takeContact(withLawState);
+        contacts_[p.contact].geom.normal = p.normal;
+    }
+}
+
+void PairList::restore(std::vector<EnginePair>&& pairs, std::vector<EngineContact>&& contacts,
+                       std::vector<ContactLawState>&& lawStates) {
     pairs_ = std::move(pairs);
+    contacts_ = std::move(contacts);
     lawState_ = std::move(lawStates);
+    sortContacts(!lawState_.empty());
     valid_ = false;
 }
 

@@ -55,7 +55,7 @@ MemoryUse PolyEllipsoidEngine::memoryUse() const {
     poses_.addMemoryUse(out);
     broad_.addMemoryUse(out);
     pairList_.addMemoryUse(out);
-    out.emplace_back("pairs: forces", bytesOf(pairSum_) + bytesOf(pairReal_));
+    out.emplace_back("pairs: forces", bytesOf(pairSum_) + bytesOf(pairLive_));
     sums_.addMemoryUse(out);
     return out;
 }
@@ -89,18 +89,20 @@ void PolyEllipsoidEngine::step(Real dt) {
     if (pairList_.update(candidates, broad_.rebuiltLastStep(), broad_.params().verletDist, registry_,
                          poses_.boxes(), params_.hasLawState()))
         pairsChanged();
-    std::vector<EngineContact>& pairs = pairList_.pairs();
-    const int m = int(pairs.size());
+    const int m = int(pairList_.pairs().size());
     const auto t2 = WallClock::now();
 
     // Narrow phase and law of every pair, then the mesh rule on the facet contacts.
-    if (params_.hasLawState() && pairList_.lawStates().size() != pairs.size())
+    if (params_.hasLawState() && pairList_.lawStates().size() != pairList_.contacts().size())
         throw std::logic_error("engine: " + std::to_string(pairList_.lawStates().size()) +
-                               " law states for " + std::to_string(m) + " pairs");
+                               " law states for " + std::to_string(pairList_.contacts().size()) +
+                               " contact records");
     const ContactScene scene{bodies, poses_, cell(), velGrad_, prevHSize_};
-    ContactCounts counts =
-        model_.evaluate(pairs, pairList_.lawStates(), scene, dt, pairSum_, pairReal_, pool);
-    if (registry_.hasFacets()) mesh_.select(pairs, bodies, poses_.facets(), pairSum_, pairReal_, counts);
+    ContactCounts counts = model_.evaluate(pairList_, scene, dt, pairSum_, pairLive_, pool);
+    std::vector<EnginePair>& pairs = pairList_.pairs();
+    const std::vector<EngineContact>& contacts = pairList_.contacts();
+    if (registry_.hasFacets())
+        mesh_.select(pairs, contacts, bodies, poses_.facets(), pairSum_, pairLive_, counts);
     counters_.pairsTested += m;
     counters_.nonConverged += counts.nonConverged;
     counters_.contacts = counts.contacts;
@@ -109,8 +111,8 @@ void PolyEllipsoidEngine::step(Real dt) {
     const auto t3 = WallClock::now();
 
     // Per body: its pairs' forces, a membrane's loads on its nodes; the slots to write back.
-    sums_.sum(pairs, pairSum_, pairReal_, bodies, pool);
-    membrane_.addLoads(pairs, pairSum_, bodies, registry_.hasFacets(), poses_.facets(), sums_);
+    sums_.sum(pairs, pairSum_, pairLive_, bodies, pool);
+    membrane_.addLoads(pairs, contacts, pairSum_, bodies, registry_.hasFacets(), poses_.facets(), sums_);
     if (sheet_.attached()) sheet_.step(sums_, dt);
     sums_.listLoaded();
     ++counters_.steps;

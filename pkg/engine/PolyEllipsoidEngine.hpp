@@ -40,6 +40,7 @@
 #include <array>
 #include <cstddef>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -141,15 +142,23 @@ class PolyEllipsoidEngine {
     const std::vector<int>& loadedSlots() const { return sums_.loaded(); }
 
     const EngineBodies& bodies() const { return registry_.bodies(); }
-    const std::vector<EngineContact>& pairs() const { return pairList_.pairs(); }
+    const std::vector<EnginePair>& pairs() const { return pairList_.pairs(); }
+    // Pair i's contact record: geometry, stiffnesses, shear history (pairs()[i].contact >= 0, as it
+    // is whenever pairs()[i].real; std::out_of_range otherwise).
+    const EngineContact& contactOf(std::size_t i) const { return pairList_.contacts().at(recordOf(i)); }
+    // The optional laws' states by contact record (as contactOf), when params().hasLawState(); else
+    // empty.
+    const std::vector<ContactLawState>& lawStates() const { return pairList_.lawStates(); }
+    // Pair i's optional laws' state, when params().hasLawState() (std::out_of_range otherwise).
+    const ContactLawState& lawStateOf(std::size_t i) const { return pairList_.lawStates().at(recordOf(i)); }
     // Pair i's forces and torques of the last step (zero unless real, and after a restored state
     // until its first step).
     const ContactForces& pairForces(std::size_t i) const {
         static const ContactForces zero;
-        return i < pairSum_.size() && pairSum_.size() == pairs().size() ? pairSum_[i] : zero;
+        if (!(i < pairs().size() && pairs()[i].real && pairLive_.size() == pairs().size())) return zero;
+        const int k = pairs()[i].contact;
+        return k >= 0 && std::size_t(k) < pairSum_.size() ? pairSum_[k] : zero;
     }
-    // Per pair, in the order of pairs(), when params().hasLawState(); empty otherwise.
-    const std::vector<ContactLawState>& lawStates() const { return pairList_.lawStates(); }
     const EngineCounters& counters() const { return counters_; }
     const BroadPhase& broadPhase() const { return broad_; }
     const EngineParams& params() const { return params_; }
@@ -191,6 +200,11 @@ class PolyEllipsoidEngine {
     // The pairs' records were made anew: what was derived from the old list is made again.
     void pairsChanged();
     [[noreturn]] void throwNotFinite() const;
+    int recordOf(std::size_t i) const {
+        const int k = pairs().at(i).contact;
+        if (k < 0) throw std::out_of_range("pair " + std::to_string(i) + " has no contact record");
+        return k;
+    }
     static const Vector3r& summed(const std::vector<Vector3r>& v, int slot) {
         static const Vector3r zero = Vector3r::Zero();
         return slot < int(v.size()) ? v[slot] : zero;
@@ -206,8 +220,8 @@ class PolyEllipsoidEngine {
     Matrix3r prevHSize_ = Matrix3r::Identity();
     PairList pairList_;
     ContactModel model_;
-    std::vector<ContactForces> pairSum_; // per pair, this step: its forces (zero unless real)
-    std::vector<char> pairReal_;         // per pair, this step: in contact
+    std::vector<ContactForces> pairSum_; // per contact record, this step: its forces (zero unless real)
+    std::vector<int> pairLive_;          // per pair, this step: its record if in contact, else -1
     MeshContacts mesh_;
     ForceSums sums_;
     MembraneLoads membrane_;

@@ -14,11 +14,12 @@ Matrix3r loveWeberStress(const PolyEllipsoidEngine& e, Real volume) {
     Matrix3r s = Matrix3r::Zero();
     const auto& kind = e.bodies().kind;
     for (std::size_t i = 0; i < e.pairs().size(); ++i) {
-        const EngineContact& c = e.pairs()[i];
+        const EnginePair& c = e.pairs()[i];
         if (!c.real) continue;
         const Vector3r& f2 = e.pairForces(i).force2;
-        if (kind[c.b1] == BodyKind::PolyEllipsoid) s -= f2 * c.geom.branch1.transpose();
-        if (kind[c.b2] == BodyKind::PolyEllipsoid) s += f2 * c.geom.branch2.transpose();
+        const ScGeom& g = e.contactOf(i).geom;
+        if (kind[c.b1] == BodyKind::PolyEllipsoid) s -= f2 * g.branch1.transpose();
+        if (kind[c.b2] == BodyKind::PolyEllipsoid) s += f2 * g.branch2.transpose();
     }
     return s / volume;
 }
@@ -27,9 +28,11 @@ Matrix3r fabricTensor(const PolyEllipsoidEngine& e, int* count) {
     Matrix3r F = Matrix3r::Zero();
     int n = 0;
     const auto& kind = e.bodies().kind;
-    for (const EngineContact& c : e.pairs()) {
+    for (std::size_t i = 0; i < e.pairs().size(); ++i) {
+        const EnginePair& c = e.pairs()[i];
         if (!c.real || kind[c.b1] != BodyKind::PolyEllipsoid) continue;
-        F += c.geom.normal * c.geom.normal.transpose();
+        const Vector3r& normal = e.contactOf(i).geom.normal;
+        F += normal * normal.transpose();
         ++n;
     }
     if (count) *count = n;
@@ -39,7 +42,7 @@ Matrix3r fabricTensor(const PolyEllipsoidEngine& e, int* count) {
 Real coordinationNumber(const PolyEllipsoidEngine& e, bool withBoundaries, bool skipFree) {
     const EngineBodies& b = e.bodies();
     std::vector<int> n(b.size(), 0);
-    for (const EngineContact& c : e.pairs()) {
+    for (const EnginePair& c : e.pairs()) {
         if (!c.real) continue;
         const bool p1 = b.kind[c.b1] == BodyKind::PolyEllipsoid, p2 = b.kind[c.b2] == BodyKind::PolyEllipsoid;
         if (p1 && p2) {

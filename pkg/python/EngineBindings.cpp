@@ -354,9 +354,10 @@ bp::dict contacts(const PyEngine& e) {
     };
     for (int k = 0; k < n; ++k) {
         const std::size_t i = real[k];
-        const EngineContact& c = eng.pairs()[i];
-        id1[k] = yid[c.b1];
-        id2[k] = yid[c.b2];
+        const EnginePair& p = eng.pairs()[i];
+        const EngineContact& c = eng.contactOf(i);
+        id1[k] = yid[p.b1];
+        id2[k] = yid[p.b2];
         put(point + 3 * k, c.geom.contactPoint);
         put(normal + 3 * k, c.geom.normal);
         depth[k] = c.geom.penetrationDepth;

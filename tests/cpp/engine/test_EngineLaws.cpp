@@ -53,9 +53,9 @@ TEST(EngineLaws, MindlinSpherePairIsHertzAndTheLaw2Itself) {
         const Real fn = kno * std::pow(depth, 1.5);
         EXPECT_NEAR(e.force(b).x(), fn, 1e-12 * fn);
         EXPECT_NEAR(e.force(a).x(), -fn, 1e-12 * fn);
-        const EngineContact& c = e.pairs()[0];
+        const EngineContact& c = e.contactOf(0);
         EXPECT_NEAR(c.phys.kn, 1.5 * kno * std::sqrt(depth), 1e-12 * c.phys.kn);
-        EXPECT_NEAR(e.lawStates()[0].mindlin.kno, kno, 1e-12 * kno);
+        EXPECT_NEAR(e.lawStateOf(0).mindlin.kno, kno, 1e-12 * kno);
 
         // The same contact through the functors, as YADE chains them: the very same bits.
         ScGeom g;
@@ -91,7 +91,7 @@ TEST(EngineLaws, MindlinTakesTheCurvatureRadiiAtTheContact) {
         ASSERT_EQ(e.counters().contacts, 1);
         const Real fn = kno1 * std::pow(depth, 1.5);
         EXPECT_NEAR(e.force(s).z(), fn, 1e-9 * fn);
-        EXPECT_NEAR(e.lawStates()[0].mindlin.kno, kno1, 1e-9 * kno1);
+        EXPECT_NEAR(e.lawStateOf(0).mindlin.kno, kno1, 1e-9 * kno1);
     }
     {
         PolyEllipsoidEngine e(mindlin());
@@ -131,7 +131,7 @@ TEST(EngineLaws, MindlinWithRollingCheckpointResumesExactlyAndOtherLawsAreRefuse
     // Some moments were built up (the state carries them).
     Real moments = 0;
     for (std::size_t i = 0; i < a.pairs().size(); ++i)
-        if (a.pairs()[i].real) moments += a.lawStates()[i].rolling.momentBend.norm();
+        if (a.pairs()[i].real) moments += a.lawStateOf(i).rolling.momentBend.norm();
     ASSERT_GT(moments, 0);
     const std::string text = a.stateToText();
     b.stateFromText(text);

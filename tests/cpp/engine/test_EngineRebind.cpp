@@ -89,9 +89,12 @@ std::vector<int> range(int lo, int hi) {
 // The real contacts as YADE id pairs -> (normal force, shear force).
 std::map<std::pair<int, int>, std::pair<Vector3r, Vector3r>> realContacts(const PolyEllipsoidEngine& e) {
     std::map<std::pair<int, int>, std::pair<Vector3r, Vector3r>> out;
-    for (const EngineContact& c : e.pairs())
-        if (c.real)
-            out[{e.bodies().yadeId[c.b1], e.bodies().yadeId[c.b2]}] = {c.phys.normalForce, c.phys.shearForce};
+    for (std::size_t i = 0; i < e.pairs().size(); ++i) {
+        const EnginePair& c = e.pairs()[i];
+        if (!c.real) continue;
+        const FrictPhys& p = e.contactOf(i).phys;
+        out[{e.bodies().yadeId[c.b1], e.bodies().yadeId[c.b2]}] = {p.normalForce, p.shearForce};
+    }
     return out;
 }
 
@@ -205,8 +208,8 @@ TEST(EngineRebind, RefreshedFrictionReachesBothLaws) {
         ASSERT_EQ(f.pairs().size(), e.pairs().size());
         int real = 0;
         for (std::size_t i = 0; i < f.pairs().size(); ++i) {
-            const FrictPhys &p = f.pairs()[i].phys, &q = e.pairs()[i].phys;
             if (!f.pairs()[i].real) continue;
+            const FrictPhys &p = f.contactOf(i).phys, &q = e.contactOf(i).phys;
             ++real;
             EXPECT_EQ(p.tangensOfFrictionAngle, std::tan(0.2));
             EXPECT_EQ(q.tangensOfFrictionAngle, std::tan(0.5));
@@ -215,7 +218,7 @@ TEST(EngineRebind, RefreshedFrictionReachesBothLaws) {
             EXPECT_EQ(p.ks, q.ks);
             EXPECT_EQ(p.shearForce, q.shearForce);
             if (law == ContactLaw::Mindlin) {
-                const MindlinPhys &m = f.lawStates()[i].mindlin, &n = e.lawStates()[i].mindlin;
+                const MindlinPhys &m = f.lawStateOf(i).mindlin, &n = e.lawStateOf(i).mindlin;
                 EXPECT_EQ(m.tangensOfFrictionAngle, std::tan(0.2));
                 EXPECT_EQ(m.kno, n.kno);
                 EXPECT_EQ(m.shearElastic, n.shearElastic);
@@ -225,8 +228,11 @@ TEST(EngineRebind, RefreshedFrictionReachesBothLaws) {
         // Without refreshFriction the contacts keep their own.
         PolyEllipsoidEngine g = s.bind(range(0, 151));
         g.adoptContacts(e, false);
-        for (const EngineContact& c : g.pairs())
-            if (c.real) EXPECT_EQ(c.phys.tangensOfFrictionAngle, std::tan(0.5));
+        for (std::size_t i = 0; i < g.pairs().size(); ++i) {
+            if (g.pairs()[i].real) {
+                EXPECT_EQ(g.contactOf(i).phys.tangensOfFrictionAngle, std::tan(0.5));
+            }
+        }
     }
 }
 

@@ -56,7 +56,7 @@ TEST(EngineSheet, OneContactAtASharedVertexAndNodeForcesKeepResultantAndMoment) 
     Vector3r point = Vector3r::Zero();
     for (std::size_t i = 0; i < e.pairs().size(); ++i)
         if (e.pairs()[i].real) {
-            point = e.pairs()[i].geom.contactPoint;
+            point = e.contactOf(i).geom.contactPoint;
             EXPECT_GE(e.bodies().yadeId[e.pairs()[i].b1], kFirstId); // a sheet triangle's id
         }
     // The sheet's forces at its reference configuration are the contact's alone.

@@ -51,7 +51,7 @@ TEST(PolyEllipsoidEngine, BodySumsAreThePairSumsInPairOrderOnAnyThreadCount) {
     std::vector<Vector3r> f(n, Vector3r::Zero()), t(n, Vector3r::Zero());
     long contacts = 0;
     for (std::size_t i = 0; i < a.pairs().size(); ++i) {
-        const EngineContact& c = a.pairs()[i];
+        const EnginePair& c = a.pairs()[i];
         if (!c.real) continue;
         ++contacts;
         const ContactForces& cf = a.pairForces(i);
@@ -97,7 +97,7 @@ TEST(PolyEllipsoidEngine, ABodyWithPairsAllAlongTheListSumsThemInPairOrderOnAnyT
     Vector3r f = Vector3r::Zero();
     long onWall = 0;
     for (std::size_t i = 0; i < a.pairs().size(); ++i) {
-        const EngineContact& c = a.pairs()[i];
+        const EnginePair& c = a.pairs()[i];
         if (!c.real || c.b1 != wall) continue;
         ++onWall;
         f -= a.pairForces(i).force2;
