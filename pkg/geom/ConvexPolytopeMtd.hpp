@@ -63,13 +63,14 @@ struct PolytopeMtdWarm {
 enum class ContactPointRule { PatchCentroid, WitnessMidpoint };
 
 struct PolytopeMtd {
-    bool touching = false; // depth >= 0
-    Real depth = 0;        // > 0 penetration, < 0 minus the distance [length]
-    Vector3r normal;       // unit, from body 1 to body 2
-    Vector3r contactPoint; // world [length]
+    bool touching = false;                    // depth >= 0
+    Real depth = 0;                           // > 0 penetration, < 0 minus the distance [length]
+    Vector3r normal = Vector3r::UnitX();      // unit, from body 1 to body 2
+    Vector3r contactPoint = Vector3r::Zero(); // world [length]
     ContactPointRule rule = ContactPointRule::WitnessMidpoint;
-    Real patchArea = 0;          // area of the contact patch (PatchCentroid) [length^2]
-    Vector3r witness1, witness2; // closest points (separated) or EPA's witnesses (overlap), world
+    Real patchArea = 0; // area of the contact patch (PatchCentroid) [length^2]
+    Vector3r witness1 = Vector3r::Zero(),
+             witness2 = Vector3r::Zero(); // closest points (separated) or EPA's witnesses (overlap), world
     int gjkIterations = 0, epaIterations = 0;
     int iterations = 0; // gjkIterations + epaIterations
     bool converged = false;

@@ -17,8 +17,8 @@
 // reference resolves them) on all configurations at levels 0..2 and on every fourth at level 3 (its
 // hulls have 66564 points). --sweep: the accuracy sweep alone, N configurations per level (split evenly
 // over the seven classes of AngularScenarios) at the levels named, no timing (the reference takes
-// ~0.1, 0.5, 4, 50 ms per configuration at levels 0..3); failures = converged but off by more than 1e-10 of the size in
-// depth or 1e-8 rad in normal, or the contact reported wrong; unconverged counted apart.
+// ~0.1, 0.5, 4, 50 ms per configuration at levels 0..3); failures = converged but off by more than 1e-10 of
+// the size in depth or 1e-8 rad in normal, or the contact reported wrong; unconverged counted apart.
 #include "geom/Ig2_AngularPolyEllipsoid_AngularPolyEllipsoid_ScGeom.hpp"
 #include "geom/Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom.hpp"
 #include "verification/AngularScenarios.hpp"
@@ -77,12 +77,13 @@ struct Errors {
             ++unconverged;
             return;
         }
-        const auto ref = reference::polytopeMtdReference(as::worldVertices(*c.A, c.posA, c.oriA),
-                                                         as::worldVertices(*c.B, c.posB, c.oriB),
-                                                         1e-11 * c.size, c.size);
+        const auto ref =
+            reference::polytopeMtdReference(as::worldVertices(*c.A, c.posA, c.oriA),
+                                            as::worldVertices(*c.B, c.posB, c.oriB), 1e-11 * c.size, c.size);
         if (g.iterations == 0) { // a bound rejection: minus a lower bound of the gap
             ++rejected;
-            failures += !(ref.depth < 0 && g.penetrationDepth < 0 && g.penetrationDepth >= ref.depth - 1e-14 * c.size);
+            failures += !(ref.depth < 0 && g.penetrationDepth < 0 &&
+                          g.penetrationDepth >= ref.depth - 1e-14 * c.size);
             return;
         }
         const Real de = std::abs(g.penetrationDepth - ref.depth) / c.size;
@@ -103,7 +104,8 @@ int sweep(int perLevel, const std::string& csvPath, const std::string& levels) {
     const int perClass = (perLevel + as::NumClasses - 1) / as::NumClasses;
     std::filesystem::create_directories(std::filesystem::path(csvPath).parent_path());
     std::ofstream csv(csvPath);
-    csv << "level,class,configurations,max_depth_error,max_normal_error_rad,normals_compared,rejected_by_bound,"
+    csv << "level,class,configurations,max_depth_error,max_normal_error_rad,normals_compared,rejected_by_"
+           "bound,"
            "failures,unconverged\n";
     std::printf("%5s %-12s %8s %10s %10s %8s %8s %8s %11s\n", "level", "class", "configs", "depth_err",
                 "normal_err", "compared", "rejected", "failures", "unconverged");
@@ -121,8 +123,8 @@ int sweep(int perLevel, const std::string& csvPath, const std::string& levels) {
                     *c.A, poseOf(c.posA, c.oriA), *c.B, poseOf(c.posB, c.oriB), nullptr, g);
                 e.add(c, g, k);
             }
-            std::printf("%5d %-12s %8d %10.2e %10.2e %8d %8d %8d %11d\n", level, as::className(cls), e.n, e.maxDe,
-                        e.maxNe, e.compared, e.rejected, e.failures, e.unconverged);
+            std::printf("%5d %-12s %8d %10.2e %10.2e %8d %8d %8d %11d\n", level, as::className(cls), e.n,
+                        e.maxDe, e.maxNe, e.compared, e.rejected, e.failures, e.unconverged);
             std::fflush(stdout);
             csv << level << ',' << as::className(cls) << ',' << e.n << ',' << e.maxDe << ',' << e.maxNe << ','
                 << e.compared << ',' << e.rejected << ',' << e.failures << ',' << e.unconverged << '\n';
@@ -136,8 +138,8 @@ int sweep(int perLevel, const std::string& csvPath, const std::string& levels) {
 
 int main(int argc, char** argv) {
     if (argc > 1 && std::strcmp(argv[1], "--sweep") == 0)
-        return sweep(argc > 2 ? std::stoi(argv[2]) : 100000, argc > 3 ? argv[3] : "build/bench/angular_sweep.csv",
-                     argc > 4 ? argv[4] : "0123");
+        return sweep(argc > 2 ? std::stoi(argv[2]) : 100000,
+                     argc > 3 ? argv[3] : "build/bench/angular_sweep.csv", argc > 4 ? argv[4] : "0123");
     const int perClass = argc > 1 ? std::stoi(argv[1]) : 200;
     const std::string csvPath = argc > 2 ? argv[2] : "build/bench/angular_pairs.csv";
     std::filesystem::create_directories(std::filesystem::path(csvPath).parent_path());
@@ -150,8 +152,10 @@ int main(int argc, char** argv) {
         std::normal_distribution<double> g;
         for (int i = 0; i < 500; ++i) {
             const Vector3r p1(g(rng), g(rng), g(rng));
-            const Vector3r p2 = p1 + Vector3r(g(rng), g(rng), g(rng)).normalized() * (1.2 - 0.01 * (1 + i % 10));
-            const Pose a = poseOf(p1, Eigen::Quaterniond::Identity()), b = poseOf(p2, Eigen::Quaterniond::Identity());
+            const Vector3r p2 =
+                p1 + Vector3r(g(rng), g(rng), g(rng)).normalized() * (1.2 - 0.01 * (1 + i % 10));
+            const Pose a = poseOf(p1, Eigen::Quaterniond::Identity()),
+                       b = poseOf(p2, Eigen::Quaterniond::Identity());
             sphereNs.push_back(nsPerCall([&] {
                 ScGeom out;
                 Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom::go(ball, a, ball, b, nullptr, Ig2Params{}, out);
@@ -163,12 +167,13 @@ int main(int argc, char** argv) {
 
     std::ofstream csv(csvPath);
     csv << "level,class,configurations,cold_ns,warm_ns,cold_per_sphere,warm_per_sphere,smooth_cold_ns,"
-           "smooth_warm_ns,cold_per_smooth_cold,warm_per_smooth_warm,mean_iterations_cold,mean_iterations_warm,"
+           "smooth_warm_ns,cold_per_smooth_cold,warm_per_smooth_warm,mean_iterations_cold,mean_iterations_"
+           "warm,"
            "max_depth_error,max_normal_error_rad,errors_checked,failures,unconverged\n";
     std::printf("sphere-sphere: %.1f ns per contact\n", sphere);
-    std::printf("%5s %-12s %7s %8s %8s %7s %7s %9s %9s %7s %7s %6s %6s %9s %9s %6s %4s %4s\n", "level", "class",
-                "configs", "cold_ns", "warm_ns", "c/sph", "w/sph", "smooth_c", "smooth_w", "c/smth", "w/smth",
-                "it_c", "it_w", "depth_err", "norm_err", "checked", "fail", "unc");
+    std::printf("%5s %-12s %7s %8s %8s %7s %7s %9s %9s %7s %7s %6s %6s %9s %9s %6s %4s %4s\n", "level",
+                "class", "configs", "cold_ns", "warm_ns", "c/sph", "w/sph", "smooth_c", "smooth_w", "c/smth",
+                "w/smth", "it_c", "it_w", "depth_err", "norm_err", "checked", "fail", "unc");
     const char* names[] = {"separated", "touching", "penetrating"};
     for (int level = 0; level <= 3; ++level) {
         std::mt19937_64 prng(500 + level);
@@ -184,22 +189,23 @@ int main(int argc, char** argv) {
                 const as::Config c0 = as::draw(cls, rng, pool);
                 AngularContactWarm w0;
                 ScGeom g0;
-                Ig2_AngularPolyEllipsoid_AngularPolyEllipsoid_ScGeom::go(*c0.A, poseOf(c0.posA, c0.oriA), *c0.B,
-                                                                         poseOf(c0.posB, c0.oriB), &w0, g0);
+                Ig2_AngularPolyEllipsoid_AngularPolyEllipsoid_ScGeom::go(
+                    *c0.A, poseOf(c0.posA, c0.oriA), *c0.B, poseOf(c0.posB, c0.oriB), &w0, g0);
                 as::Config c = c0;
                 c.posB += Vector3r(1e-5, -1e-5, 0.5e-5) * c.size;
                 c.oriB = c0.oriB * Eigen::Quaterniond(Eigen::AngleAxisd(1e-5, Vector3r::UnitY()));
                 const Pose pa = poseOf(c.posA, c.oriA), pb = poseOf(c.posB, c.oriB);
                 ScGeom gc, gw;
-                const bool contact = Ig2_AngularPolyEllipsoid_AngularPolyEllipsoid_ScGeom::go(*c.A, pa, *c.B, pb,
-                                                                                              nullptr, gc);
+                const bool contact =
+                    Ig2_AngularPolyEllipsoid_AngularPolyEllipsoid_ScGeom::go(*c.A, pa, *c.B, pb, nullptr, gc);
                 AngularContactWarm wTmp = w0;
                 Ig2_AngularPolyEllipsoid_AngularPolyEllipsoid_ScGeom::go(*c.A, pa, *c.B, pb, &wTmp, gw);
                 itCold += gc.iterations;
                 itWarm += gw.iterations;
                 cold.push_back(nsPerCall([&] {
                     ScGeom out;
-                    Ig2_AngularPolyEllipsoid_AngularPolyEllipsoid_ScGeom::go(*c.A, pa, *c.B, pb, nullptr, out);
+                    Ig2_AngularPolyEllipsoid_AngularPolyEllipsoid_ScGeom::go(*c.A, pa, *c.B, pb, nullptr,
+                                                                             out);
                     sink = out.penetrationDepth;
                 }));
                 warm.push_back(nsPerCall([&] {
@@ -210,8 +216,8 @@ int main(int argc, char** argv) {
                 }));
                 const PolyEllipsoid sa(c.A->semiAxes()), sb(c.B->semiAxes());
                 ScGeom s0;
-                Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom::go(sa, poseOf(c0.posA, c0.oriA), sb, poseOf(c0.posB, c0.oriB),
-                                                           nullptr, Ig2Params{}, s0);
+                Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom::go(
+                    sa, poseOf(c0.posA, c0.oriA), sb, poseOf(c0.posB, c0.oriB), nullptr, Ig2Params{}, s0);
                 const Vector3r sWarm = s0.normal;
                 smoothCold.push_back(nsPerCall([&] {
                     ScGeom out;
@@ -225,15 +231,17 @@ int main(int argc, char** argv) {
                 }));
                 if (level < 3 || i % 4 == 0) e.add(c, gc, contact);
             }
-            const double mc = median(cold), mw = median(warm), sc = median(smoothCold), sw = median(smoothWarm);
-            std::printf("%5d %-12s %7d %8.0f %8.0f %7.1f %7.1f %9.0f %9.0f %7.2f %7.2f %6.2f %6.2f %9.2e %9.2e %6d "
-                        "%4d %4d\n",
-                        level, names[k], perClass, mc, mw, mc / sphere, mw / sphere, sc, sw, mc / sc, mw / sw,
-                        double(itCold) / perClass, double(itWarm) / perClass, e.maxDe, e.maxNe, e.n, e.failures,
-                        e.unconverged);
+            const double mc = median(cold), mw = median(warm), sc = median(smoothCold),
+                         sw = median(smoothWarm);
+            std::printf(
+                "%5d %-12s %7d %8.0f %8.0f %7.1f %7.1f %9.0f %9.0f %7.2f %7.2f %6.2f %6.2f %9.2e %9.2e %6d "
+                "%4d %4d\n",
+                level, names[k], perClass, mc, mw, mc / sphere, mw / sphere, sc, sw, mc / sc, mw / sw,
+                double(itCold) / perClass, double(itWarm) / perClass, e.maxDe, e.maxNe, e.n, e.failures,
+                e.unconverged);
             std::fflush(stdout);
-            csv << level << ',' << names[k] << ',' << perClass << ',' << mc << ',' << mw << ',' << mc / sphere << ','
-                << mw / sphere << ',' << sc << ',' << sw << ',' << mc / sc << ',' << mw / sw << ','
+            csv << level << ',' << names[k] << ',' << perClass << ',' << mc << ',' << mw << ',' << mc / sphere
+                << ',' << mw / sphere << ',' << sc << ',' << sw << ',' << mc / sc << ',' << mw / sw << ','
                 << double(itCold) / perClass << ',' << double(itWarm) / perClass << ',' << e.maxDe << ','
                 << e.maxNe << ',' << e.n << ',' << e.failures << ',' << e.unconverged << '\n';
         }
