@@ -18,9 +18,10 @@ OMP_NUM_THREADS=1 unless it is set already, before it loads YADE, so that YADE's
 run on one thread as under the yade launcher without -j (on all cores they made NewtonIntegrator
 500x slower on a loaded 2-core machine; OpenMP reads the variable once, when YADE loads it). Set
 OMP_NUM_THREADS before the import to choose another count. Inside ``yade`` nothing is set.
-``Engine()`` lowers sys.setswitchinterval (see its docstring). Importing the package also wraps the
-methods of YADE's ``BodyContainer`` that erase, insert, clear, replace or clump bodies (erase,
-insertAtId, clear, replace, clump, appendClumped, addToClump, releaseFromClump, replaceByClumps,
+``Engine()`` lowers sys.setswitchinterval (see its docstring). The package puts one name in
+builtins, ``__polyellipsoid_step__``: the engine's PyRunner calls it at each step. Importing the
+package also wraps the methods of YADE's ``BodyContainer`` that erase, insert, clear, replace or
+clump bodies (erase, insertAtId, clear, replace, clump, appendClumped, addToClump, releaseFromClump, replaceByClumps,
 deleteClumpMember, deleteClumpBody), for every scene of the process: each calls YADE's own method,
 then counts the change, so that the engine rebinds at its next step (keeping its contacts) at the cost
 of an O(1) check per step. Erasures made by YADE's C++ engines are not seen this way (see

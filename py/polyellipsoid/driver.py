@@ -21,7 +21,7 @@ from ._polyellipsoid import runSteps
 __all__ = ['run']
 
 # The arguments of the runSteps call in progress. Not locals of the frame that calls runSteps: a
-# PyRunner with updateGlobals (YADE's default, the engine's too) run by O.step() copies the locals of
+# PyRunner with updateGlobals (YADE's default; the engine's has it off) run by O.step() copies the locals of
 # the innermost Python frame into __main__'s globals at every call, and a frame with no locals
 # copies nothing (a script's own loop of O.step() at module level copies its globals onto
 # themselves; in a function it would spread its locals into the script's globals).

@@ -30,6 +30,7 @@ calls O.save; after ``O.load(path)`` the engine resumes from it as if never stop
 with plain O.save after the engine ran has a stale or no engine state, and the engine refuses it
 with a clear error rather than silently starting over.
 """
+import builtins
 import json
 import math
 import random
@@ -41,6 +42,16 @@ from ._polyellipsoid import EngineCore
 from . import registry
 
 _TAG = 'polyellipsoid.engine'
+# One pyOmega for the module's per-step paths: it reaches the current scene at every use (after
+# O.reset and O.load too), and making one costs more than all of a step's other checks together.
+_O = wrapper.Omega()
+# The PyRunner's command. A new engine, and a checkpoint's (pe.save writes this one), imports the
+# package itself, so that a scene loaded in a process that has not imported it yet runs as well.
+# Once running, the engine's PyRunner switches to the short form (a name the package puts in
+# builtins): YADE compiles the command string at every step, and the import statement and its
+# attribute look-ups were most of what the PyRunner costs beyond the engine's own work.
+_COMMAND = "__import__('polyellipsoid').engine._step(%r)"
+_FAST_COMMAND = "__polyellipsoid_step__(%r)"
 _engines = {}  # label -> _Handle, in this process
 _sheets = {}  # label -> membrane.SheetMembrane, the engine's own membrane (membrane.elasticMembrane)
 
@@ -182,8 +193,10 @@ def Engine(label='polyEllipsoidEngine', verletFraction=0.1, tolerance=1e-12, nor
         raise ValueError('label = %r must be a Python identifier' % (label,))
     _engines.pop(label, None)
     _pendingParams[label] = params
-    return wrapper.PyRunner(command="__import__('polyellipsoid').engine._step(%r)" % label,
-                            iterPeriod=1, initRun=True, label=label)
+    # updateGlobals off: with it (YADE's default) every call copies the locals of the innermost
+    # Python frame into __main__'s globals, which the engine's command needs none of.
+    return wrapper.PyRunner(command=_COMMAND % label, iterPeriod=1, initRun=True, label=label,
+                            updateGlobals=False)
 
 
 _pendingParams = {}
@@ -213,6 +226,7 @@ class _Handle:
         self.nBodies = -1
         self.nextIter = None
         self.token = None
+        self.tokenKey = _TAG + '.' + label + '.token'
         self.shapes = None  # id -> PolyEllipsoid of the bodies bound last (None: not bound yet)
         self.seconds = 0.  # wall time of the engine's steps, exchange with YADE included [s]
         self.sub = wrapper.Subdomain()
@@ -373,7 +387,7 @@ class _Handle:
             raise
 
     def step(self):
-        O = wrapper.Omega()
+        O = _O
         bodies = O.bodies
         # O(1): len grows with every append; the watched methods count erasures and the rest; YADE's
         # useRedirection turns true at a scene's first erasure, whoever made it.
@@ -388,6 +402,7 @@ class _Handle:
             self.core.step(states, O.dt, O.forces, c.hSize, c.velGrad, c.prevHSize)
         else:
             self.core.step(states, O.dt, O.forces, None, None, None)
+        del states  # freeing its 13 floats a body is part of the exchange: timed with it
         self.seconds += time.perf_counter() - t0
 
 
@@ -401,11 +416,13 @@ def _positionsOf(ids):
 def _stale(h):
     if h.core is None:
         return False
-    O = wrapper.Omega()
-    key = _TAG + '.' + h.label + '.token'
-    # has_key, never `in O.tags.keys()`: keys() copies every tag, a checkpoint's engine state of
+    O = _O
+    # One look-up, never `in O.tags.keys()`: keys() copies every tag, a checkpoint's engine state of
     # megabytes included, and this runs every step.
-    if not O.tags.has_key(key) or O.tags[key] != h.token:
+    try:
+        if O.tags[h.tokenKey] != h.token:
+            return True
+    except KeyError:
         return True
     # The engine ran at step nextIter - 1: later engines of that same step (O.iter still
     # nextIter - 1) and the next step are this scene; any other step means a loaded checkpoint.
@@ -417,7 +434,21 @@ def _step(label):
     if h is None or _stale(h):
         h = _restore(label)
         _engines[label] = h
+        _setCommands(_FAST_COMMAND, label)
     h.step()
+
+
+builtins.__polyellipsoid_step__ = _step
+
+
+def _setCommands(form, label=None):
+    """Gives the engines' PyRunners in O.engines (all, or the one of that label) the command of
+    that form (_COMMAND or _FAST_COMMAND)."""
+    for e in _O.engines:
+        if isinstance(e, wrapper.PyRunner) and e.label in _engines and (label is None or e.label == label):
+            for f in (_COMMAND, _FAST_COMMAND):
+                if e.command == f % e.label:
+                    e.command = form % e.label
 
 
 def _restore(label):
@@ -497,7 +528,11 @@ def save(path):
         O.tags[_TAG + '.' + label + '.state'] = 'iter %d\n' % O.iter + h.core.stateToText()
         # The shapes of the bodies the engine holds (the scene's map may name bodies erased since).
         registry.tagShapes(O, h.shapes)
-    O.save(path)
+    _setCommands(_COMMAND)  # the file's engines import the package themselves
+    try:
+        O.save(path)
+    finally:
+        _setCommands(_FAST_COMMAND)
 
 
 def setMembranePressure(pfacetIds, pressure, axisPoint=(0, 0, 0), axisDirection=(0, 0, 1),

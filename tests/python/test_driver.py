@@ -158,3 +158,32 @@ def test_arguments_are_checked():
     with pytest.raises(RuntimeError, match='within a run'):
         pe.run(3, lambda: pe.run(1))
     assert O.iter == 1
+
+
+def test_the_engine_runs_on_its_short_command_and_a_checkpoint_on_the_importing_one(tmp_path):
+    """Running, the engine's PyRunner calls the name the package put in builtins (YADE compiles the
+    command at every step) without updateGlobals; pe.save writes the command that imports the
+    package, so the checkpoint runs in a process that never imported it, on the same bits."""
+    import subprocess
+    ninePebbles()
+    runner = O.engines[1]
+    assert runner.updateGlobals is False
+    pe.run(300)
+    assert runner.command == "__polyellipsoid_step__('polyEllipsoidEngine')"
+    path = str(tmp_path / 'nine.yade.gz')
+    pe.save(path)
+    assert runner.command == "__polyellipsoid_step__('polyEllipsoidEngine')"
+    pe.run(200)
+    here = states()
+    script = ("import sys; sys.path.append('/usr/lib/x86_64-linux-gnu/yade-double/py'); import yade\n"
+              "from yade import wrapper as W\nO = W.Omega()\nO.load(%r)\n"
+              "assert 'polyellipsoid' not in sys.modules\n"
+              "assert O.engines[1].command.startswith('__import__'), O.engines[1].command\n"
+              "O.run(200, True)\nassert O.engines[1].command.startswith('__polyellipsoid_step__')\n"
+              "print(repr([(repr(b.state.pos), repr(b.state.ori), repr(b.state.vel), repr(b.state.angVel)) "
+              "for b in O.bodies] + [(repr(O.forces.f(b.id)), repr(O.forces.t(b.id))) for b in O.bodies]))\n" % path)
+    env = dict(os.environ, PYTHONPATH=os.path.join(os.path.dirname(__file__), '..', '..', 'py'),
+               OMP_NUM_THREADS='1')
+    out = subprocess.run(['/usr/bin/python3', '-c', script], env=env, capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert out.stdout.strip().splitlines()[-1] == repr(here)
