@@ -54,10 +54,11 @@ bench-sheet: build
 	@$(BUILD)/bench_sheet $(BUILD)/bench/sheet.csv
 
 # The main job, its spheres twin and the same in YADE's gridpfacet membrane, phase by phase (engine,
-# exchange, each YADE engine, the script), with the targets' ratios; about 4 minutes.
+# exchange, each YADE engine, the script), with the targets' ratios, and the script as it was when
+# they were set (built from git once, 4 minutes); about 5 minutes.
 bench-main: build
-	@$(PY) scripts/bench/bench_main.py --out $(BUILD)/bench
-# `make paper`'s run (1,700 pebbles, cyclic) in the sheet and in gridpfacet; about 15 minutes.
+	@$(PY) scripts/bench/bench_main.py --filed --out $(BUILD)/bench
+# `make paper`'s run (1,700 pebbles, cyclic) in the sheet and in gridpfacet; about 18 minutes.
 bench-paper: build
 	@$(PY) scripts/bench/bench_main.py --paper --out $(BUILD)/bench-paper
 

@@ -4,7 +4,10 @@ pebbles in YADE's own membrane, the script's former default, as the reference) r
 its own process, with O.timingEnabled and the engine's counters. The last lines give the targets:
 the pebbles' cost per step in the run over the spheres' (>= 1.5), and the pebbles' wall time over
 gridpfacet's (<= 0.35). ``--paper``: the same for `make paper`'s run (1,700 pebbles, cyclic; the
-default membrane and gridpfacet only).
+default membrane and gridpfacet only). ``--filed``: also the script as it stood when the issue that
+set these targets was filed (main at commit FILED_COMMIT, "today's script" of its text: 101 s then),
+built from git in build/bench/filed-<commit> and run as it was, timed as a whole: the wall time's
+target against it (its gridpfacet reference has become faster with the engine since).
 
 Phases (seconds of wall time, and microseconds per step):
 - the engine's PyRunner, split into its compiled work by phase (pe.counters(): posesSeconds,
@@ -28,7 +31,7 @@ README's nine-pebble scene and on the membrane scene at three points of the defa
 steps: compaction; after 10,000: consolidation; after the shear of the quick run: shear), without the
 script's controller (the platens and membrane go on as the script left them).
 
-Run: /usr/bin/python3 scripts/bench/bench_main.py [--quick] [--paper] [--no-reference] [--drivers]
+Run: /usr/bin/python3 scripts/bench/bench_main.py [--quick] [--paper] [--no-reference] [--filed] [--drivers]
      [--out build/bench] [-- name=value ...  (passed to triaxialMembrane.py)]
 Writes build/bench/main.csv and main.png (and drivers.csv with --drivers), the runs' output in
 build/bench/main-pebbles, main-spheres and main-gridpfacet; prints the tables.
@@ -53,6 +56,8 @@ QUICK = ['nParticles=60', 'axialStrain=0.01']
 MAX_STEPS = ['maxSteps=60000']
 # `make paper`'s run: the paper's size and load, to the script's own maxSteps.
 PAPER = ['nParticles=1700', 'loading=cyclic']
+# Main when issue 21 (a membrane that costs less than its sample) was filed.
+FILED_COMMIT = 'd828a8c'
 COMPILED = ('posesSeconds', 'broadPhaseSeconds', 'pairsSeconds', 'sumsSeconds')
 CSV_COLUMNS = ['run', 'phase', 'seconds', 'usPerStep']
 
@@ -123,6 +128,33 @@ def measure(name, scriptArgs, where, out):
     m['name'] = name
     print('%s: %d steps in %.0f s' % (name, m['steps'], time.time() - t0), flush=True)
     return m
+
+
+def filedRun(scriptArgs, out):
+    """Builds main as of FILED_COMMIT (its Python module only) from this repository's git and runs
+    its membrane script with `scriptArgs`; returns {'name': 'filed', 'wall': s, 'steps': n}."""
+    ref = os.path.abspath(os.path.join(out, 'filed-' + FILED_COMMIT))
+    if not os.path.exists(os.path.join(ref, 'py', 'polyellipsoid', '_polyellipsoid.so')):
+        os.makedirs(ref, exist_ok=True)
+        tar = subprocess.run(['git', '-C', ROOT, 'archive', FILED_COMMIT], check=True, capture_output=True).stdout
+        subprocess.run(['tar', '-x', '-C', ref], input=tar, check=True)
+        subprocess.run(['cmake', '-S', ref, '-B', os.path.join(ref, 'build'), '-G', 'Ninja',
+                        '-DCMAKE_BUILD_TYPE=Release'], check=True, stdout=subprocess.DEVNULL)
+        subprocess.run(['ninja', '-C', os.path.join(ref, 'build'), '_polyellipsoid'], check=True,
+                       stdout=subprocess.DEVNULL)
+    outDir = os.path.join(os.path.abspath(out), 'main-filed')
+    args = [a for a in scriptArgs if not a.startswith('maxSteps=')] + ['outDir=%r' % outDir, 'overwrite=1']
+    t0 = time.perf_counter()
+    subprocess.run([sys.executable, os.path.join(ref, 'scripts', 'triaxialMembrane.py')] + args, check=True,
+                   stdout=subprocess.DEVNULL, cwd=ref)
+    wall = time.perf_counter() - t0
+    steps = 0
+    with open(os.path.join(outDir, 'summary.txt')) as f:
+        for line in f:
+            if line.startswith('steps '):
+                steps = int(line.split()[1].rstrip(','))
+    print('filed (%s): %d steps in %.0f s' % (FILED_COMMIT, steps, wall), flush=True)
+    return dict(name='filed', wall=wall, steps=steps)
 
 
 def phases(m):
@@ -201,6 +233,10 @@ def targets(runs):
                      'per step %.2f' % (by['pebbles']['wall'], by['gridpfacet']['wall'],
                                         by['pebbles']['wall'] / by['gridpfacet']['wall'],
                                         perStep['pebbles'] / perStep['gridpfacet']))
+    if 'filed' in by:
+        lines.append('wall time: pebbles in the sheet %.1f s, the script when the targets were set (%s) %.1f s: '
+                     '%.2f (target <= 0.35)' % (by['pebbles']['wall'], FILED_COMMIT, by['filed']['wall'],
+                                               by['pebbles']['wall'] / by['filed']['wall']))
     return '\n'.join(lines)
 
 
@@ -379,6 +415,8 @@ def main():
     ap.add_argument('--paper', action='store_true',
                     help="the paper's size instead (%s): the default membrane against gridpfacet, no spheres"
                     % ' '.join(PAPER))
+    ap.add_argument('--filed', action='store_true',
+                    help='also the membrane script as of commit %s, when the targets were set' % FILED_COMMIT)
     ap.add_argument('--out', default=os.path.join('build', 'bench'))
     ap.add_argument('scriptArgs', nargs='*', help='name=value for triaxialMembrane.py (after --)')
     a = ap.parse_args()
@@ -391,12 +429,13 @@ def main():
                 runs.append(measure('spheres', base + ['spheres=1'], where, a.out))
             if a.paper or not a.no_reference:
                 runs.append(measure('gridpfacet', base + ['membrane=gridpfacet'], where, a.out))
+            filed = [filedRun(base, a.out)] if a.filed else []
             print()
             print(table(runs))
             for m in runs:
                 print('%s: measured parts (engines, afterStep, outside the run) %.1f s of %.1f s wall (%.1f %%)' % (
                     m['name'], accounted(m), m['wall'], 100 * accounted(m) / m['wall']))
-            print(targets(runs))
+            print(targets(runs + filed))
             path = os.path.join(a.out, 'main.csv')
             writeCsv(runs, path)
             try:
