@@ -73,13 +73,15 @@ bench-engine: build
 # Longer checks than make test allows (~10 min on an idle machine): the settled sphere-limit
 # deposition against YADE; needles, discs and half-domes deposited together, then hit by a needle at
 # 10 m/s; a static periodic packing's stress against the applied one; 1000 pebbles settled in a box
-# (wall reactions = weight); 1e5 steps of an agitated dense packing.
+# (wall reactions = weight); 1e5 steps of an agitated dense packing; an angular particle resting on a
+# face on a wall for 1e5 steps.
 stress: build
 	@$(PY) scripts/checks/sphereDeposition.py
 	@$(PY) scripts/checks/extremeShapes.py
 	@$(PY) scripts/checks/periodicStaticStress.py
 	@$(PY) scripts/checks/deposition1000.py
 	@$(PY) scripts/checks/densePacking1e5.py
+	@$(PY) scripts/checks/angularResting.py
 
 # Rewrites the C++ files as the committed .clang-format says (make test fails where one differs).
 format: deps

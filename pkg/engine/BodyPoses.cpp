@@ -7,12 +7,12 @@
 namespace pe {
 
 Pose poseOf(const EngineBodies& bodies, int s) {
-    const ShapeEntry& e = bodies.shapes[bodies.shape[s]];
+    const MassProperties& m = bodies.massOf(s);
     const BodyState& st = bodies.state[s];
     Pose p;
-    p.ori = (st.ori * e.mass.principalOrientation.conjugate()).normalized();
+    p.ori = (st.ori * m.principalOrientation.conjugate()).normalized();
     p.centroid = st.pos;
-    p.centre = st.pos - p.ori * e.mass.centroid;
+    p.centre = st.pos - p.ori * m.centroid;
     return p;
 }
 
@@ -27,6 +27,10 @@ Real reachOf(const EngineBodies& bodies, int s) {
     case BodyKind::PolyEllipsoid: {
         const ShapeEntry& e = bodies.shapes[bodies.shape[s]];
         return e.isSphere ? 0 : e.mass.centroid.norm() + e.shape.maxSemiAxis();
+    }
+    case BodyKind::AngularPolyEllipsoid: {
+        const AngularShapeEntry& e = bodies.angularShapes[bodies.shape[s]];
+        return e.mass.centroid.norm() + e.maxSemiAxis;
     }
     case BodyKind::Box:
         return bodies.extents[s].norm();
@@ -106,6 +110,14 @@ void BodyPoses::place(const EngineBodies& bodies, int s, long& bad) {
         } else {
             b = Bo1_PolyEllipsoid_Aabb::go(e.shape, pose_[s].centre, pose_[s].ori);
         }
+        break;
+    }
+    case BodyKind::AngularPolyEllipsoid: {
+        pose_[s] = poseOf(bodies, s);
+        // Exact: the extremes of the turned vertices.
+        const Eigen::AlignedBox3d a = bodies.angularShapes[bodies.shape[s]].shape.aabb(pose_[s].ori);
+        b.min = pose_[s].centre + a.min();
+        b.max = pose_[s].centre + a.max();
         break;
     }
     case BodyKind::Sphere:

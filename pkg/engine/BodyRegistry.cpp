@@ -28,8 +28,19 @@ int BodyRegistry::addMaterial(const FrictMat& m) {
     return int(bodies_.materials.size()) - 1;
 }
 
+namespace {
+void throwMixed(int smoothId, int angularId) {
+    throw std::invalid_argument("angular poly-ellipsoid " + std::to_string(angularId) +
+                                " and smooth poly-ellipsoid " + std::to_string(smoothId) +
+                                " in one engine: contacts between angular and smooth particles are not "
+                                "implemented (make both angular, or both smooth)");
+}
+} // namespace
+
 int BodyRegistry::addPolyEllipsoid(int id, const PolyEllipsoid& shape, int material, Real mass) {
     checkMaterialIndex(material, bodies_);
+    if (firstAngularId_ >= 0) throwMixed(id, firstAngularId_);
+    if (firstSmoothId_ < 0) firstSmoothId_ = id;
     // Bodies of equal semi-axes share one library entry.
     const auto found = shapeIndex_.try_emplace(shape.semiAxes(), int(bodies_.shapes.size()));
     const int idx = found.first->second;
@@ -39,6 +50,25 @@ int BodyRegistry::addPolyEllipsoid(int id, const PolyEllipsoid& shape, int mater
     bodies_.mass[s] = mass;
     const ShapeEntry& e = bodies_.shapes[idx];
     bodies_.radius[s] = e.isSphere ? shape.maxSemiAxis() : std::cbrt(e.mass.volume * 3 / (4 * M_PI));
+    return s;
+}
+
+int BodyRegistry::addAngularPolyEllipsoid(int id, const AngularPolyEllipsoid& shape, int material,
+                                          Real mass) {
+    checkMaterialIndex(material, bodies_);
+    if (firstSmoothId_ >= 0) throwMixed(firstSmoothId_, id);
+    if (!(std::isfinite(mass) && mass >= 0))
+        throw std::invalid_argument("angular poly-ellipsoid " + std::to_string(id) +
+                                    ": mass = " + std::to_string(mass) + " must be >= 0");
+    if (firstAngularId_ < 0) firstAngularId_ = id;
+    const auto found =
+        angularIndex_.try_emplace({shape.semiAxes(), shape.level()}, int(bodies_.angularShapes.size()));
+    const int idx = found.first->second;
+    if (found.second) bodies_.angularShapes.emplace_back(shape);
+    const int s = bodies_.add(id, BodyKind::AngularPolyEllipsoid, material);
+    bodies_.shape[s] = idx;
+    bodies_.mass[s] = mass;
+    bodies_.radius[s] = std::cbrt(bodies_.angularShapes[idx].mass.volume * 3 / (4 * M_PI));
     return s;
 }
 
@@ -164,8 +194,7 @@ int BodyRegistry::addPFacet(int id, const std::array<int, 3>& nodes, Real radius
 Real BodyRegistry::smallestSize() const {
     Real r = std::numeric_limits<Real>::infinity();
     for (int s = 0; s < bodies_.size(); ++s) {
-        if (bodies_.kind[s] == BodyKind::PolyEllipsoid)
-            r = std::min(r, bodies_.shapes[bodies_.shape[s]].shape.minSemiAxis());
+        if (isParticle(bodies_.kind[s])) r = std::min(r, bodies_.minSemiAxisOf(s));
     }
     return r;
 }
@@ -177,7 +206,7 @@ void BodyRegistry::sortRoles() {
     inBroad_.assign(n, 1);
     for (int s = 0; s < n; ++s) {
         const BodyKind k = bodies_.kind[s];
-        if (k == BodyKind::PolyEllipsoid) particles_.push_back(s);
+        if (isParticle(k)) particles_.push_back(s);
         if (k == BodyKind::Facet) hasFacets_ = true;
         if (k == BodyKind::Wall) walls_.push_back(s);
         // Boundaries are passive: their mutual pairs are YADE's business, not even listed.

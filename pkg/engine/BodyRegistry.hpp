@@ -7,18 +7,20 @@
 #include "engine/EngineBodies.hpp"
 #include "engine/MemoryUse.hpp"
 #include "law/FrictMat.hpp"
+#include "shape/AngularPolyEllipsoid.hpp"
 #include "shape/PolyEllipsoid.hpp"
 
 #include <array>
 #include <cstddef>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace pe {
 
-// Everything but a poly-ellipsoid: a body only poly-ellipsoids are paired with.
+// Everything but a particle (smooth or angular poly-ellipsoid): a body only particles are paired with.
 inline bool isBoundary(BodyKind k) {
-    return k != BodyKind::PolyEllipsoid;
+    return !isParticle(k);
 }
 
 class BodyRegistry {
@@ -26,6 +28,9 @@ class BodyRegistry {
     // PolyEllipsoidEngine's add* (its header documents them): each returns the body's slot.
     int addMaterial(const FrictMat& m);
     int addPolyEllipsoid(int id, const PolyEllipsoid& shape, int material, Real mass);
+    // An angular poly-ellipsoid. Smooth and angular particles in one engine are refused (whichever
+    // comes second throws, naming both ids): no exact contact of the two is implemented.
+    int addAngularPolyEllipsoid(int id, const AngularPolyEllipsoid& shape, int material, Real mass);
     int addSphere(int id, Real radius, int material, Real mass);
     int addBox(int id, const Vector3r& extents, int material);
     int addFacet(int id, const std::array<Vector3r, 3>& vertices, Real radius, int material);
@@ -60,6 +65,14 @@ class BodyRegistry {
         std::size_t operator()(const std::array<Real, 6>& a) const;
     };
     std::unordered_map<std::array<Real, 6>, int, SemiAxesHash> shapeIndex_;
+    // (semi-axes, level) -> index into bodies_.angularShapes, likewise.
+    struct AngularKeyHash {
+        std::size_t operator()(const std::pair<std::array<Real, 6>, int>& k) const {
+            return SemiAxesHash()(k.first) ^ std::size_t(k.second);
+        }
+    };
+    std::unordered_map<std::pair<std::array<Real, 6>, int>, int, AngularKeyHash> angularIndex_;
+    int firstSmoothId_ = -1, firstAngularId_ = -1; // YADE ids, -1: none yet
     EngineBodies bodies_;
     std::vector<char> inBroad_;
     std::vector<int> particles_, walls_;

@@ -1,15 +1,21 @@
 #include "engine/ContactModel.hpp"
 
 #include "engine/Membrane.hpp"
+#include "geom/Ig2_AngularPolyEllipsoid_AngularPolyEllipsoid_ScGeom.hpp"
+#include "geom/Ig2_Box_AngularPolyEllipsoid_ScGeom.hpp"
 #include "geom/Ig2_Box_PolyEllipsoid_ScGeom.hpp"
+#include "geom/Ig2_Facet_AngularPolyEllipsoid_ScGeom.hpp"
 #include "geom/Ig2_Facet_PolyEllipsoid_ScGeom.hpp"
+#include "geom/Ig2_Sphere_AngularPolyEllipsoid_ScGeom.hpp"
 #include "geom/Ig2_Sphere_PolyEllipsoid_ScGeom.hpp"
+#include "geom/Ig2_Wall_AngularPolyEllipsoid_ScGeom.hpp"
 #include "geom/Ig2_Wall_PolyEllipsoid_ScGeom.hpp"
 #include "law/Ip2_FrictMat_FrictMat_FrictPhys.hpp"
 #include "law/Ip2_FrictMat_FrictMat_MindlinPhys.hpp"
 #include "law/Law2_ScGeom_MindlinPhys_Mindlin.hpp"
 #include "law/ReferenceRadii.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -31,12 +37,14 @@ void mirrorForces(const MindlinPhys& m, FrictPhys& p) {
 // between the bodies (a bounding sphere's distance, or the gap along a separating direction), and
 // they cannot touch before their points have moved that far between them. Only PE-PE and facet
 // pairs: their separated results leave nothing that a contact's bits depend on (a new PE-PE contact
-// is solved from a cold start, a facet's warm normal only ends a separated call sooner); walls,
-// boxes and spheres are cheap already. The margin covers the rounding of the sums of travel.
+// is solved from a cold start, a facet's warm normal only ends a separated call sooner; an angular
+// particle's new contacts are all solved cold); walls, boxes and spheres are cheap already. The
+// angular functors' gaps are such bounds too: bounding spheres, the circumscribing smooth particles
+// along a direction, or GJK's distance. The margin covers the rounding of the sums of travel.
 Real sleepUntil(const EnginePair& c, const ScGeom& geom, const EngineBodies& bodies, Real moved) {
     const BodyKind k1 = bodies.kind[c.b1];
     if (c.real || !geom.converged || !(geom.penetrationDepth < 0) ||
-        !(k1 == BodyKind::PolyEllipsoid || k1 == BodyKind::Facet))
+        !(isParticle(k1) || k1 == BodyKind::Facet))
         return -1;
     const Real gap = -geom.penetrationDepth;
     return moved + gap * (1 - 1e-6) - 1e-9 * moved;
@@ -101,11 +109,13 @@ ContactCounts ContactModel::evaluate(PairList& list, const ContactScene& scene, 
             ScGeom geom;
             geom.normal = p.normal;
             FacetFeature feature;
-            if (geometry(p, geom, feature, scene)) {
+            std::array<std::int16_t, 2> warmVertex;
+            if (geometry(p, geom, feature, warmVertex, scene)) {
                 live[i] = PairList::kNeedsContact;
                 continue;
             }
             p.normal = geom.normal;
+            p.warmVertex = warmVertex;
             p.hasNormal = geom.normal.allFinite() && geom.normal.squaredNorm() > 0.5;
             p.skipUntil = sleep ? sleepUntil(p, geom, scene.bodies, moved) : -1;
             live[i] = -1;
@@ -148,7 +158,7 @@ ContactCounts ContactModel::evaluate(PairList& list, const ContactScene& scene, 
 }
 
 bool ContactModel::geometry(const EnginePair& p, ScGeom& geom, FacetFeature& feature,
-                            const ContactScene& scene) const {
+                            std::array<std::int16_t, 2>& warmVertex, const ContactScene& scene) const {
     const EngineBodies& bodies = scene.bodies;
     const std::vector<Pose>& pose = scene.poses.poses();
     const BodyKind k1 = bodies.kind[p.b1];
@@ -158,6 +168,9 @@ bool ContactModel::geometry(const EnginePair& p, ScGeom& geom, FacetFeature& fea
         p2.centre += shift;
         p2.centroid += shift;
     }
+    warmVertex = {-1, -1};
+    if (bodies.kind[p.b2] == BodyKind::AngularPolyEllipsoid)
+        return angularGeometry(p, p2, geom, feature, warmVertex, scene);
     const PolyEllipsoid& s2 = bodies.shapes[bodies.shape[p.b2]].shape;
     // A copy: the functor overwrites geom while it reads the warm start.
     const Vector3r warmCopy = geom.normal;
@@ -195,9 +208,88 @@ bool ContactModel::geometry(const EnginePair& p, ScGeom& geom, FacetFeature& fea
                                                       &feature, true, warm);
         break;
     case BodyKind::Node:
-        break; // never paired: not in the broad phase
+    case BodyKind::AngularPolyEllipsoid: // never with a smooth particle (BodyRegistry refuses the mix)
+        break;                           // never paired: not in the broad phase
     }
     // Functors report touching at depth 0 too; a contact needs overlap, as YADE's Law2 (un < 0 erases).
+    return touching && geom.converged && geom.penetrationDepth >= 0;
+}
+
+namespace {
+// The triangle's feature that an angular particle's contact touches: the triangle's support set
+// along the normal (its vertices deepest into the particle, to tol [length]): all three the face,
+// two an edge, one a vertex. That is the smooth functor's meaning (the feature whose normal cone holds
+// the normal), which the mesh rule (MeshContacts) reads.
+FacetFeature touchedFeature(const Facet& f, const Vector3r& n) {
+    const Real d[3] = {n.dot(f.v[0]), n.dot(f.v[1]), n.dot(f.v[2])};
+    const Real size =
+        std::max({(f.v[1] - f.v[0]).norm(), (f.v[2] - f.v[1]).norm(), (f.v[0] - f.v[2]).norm()});
+    const Real top = std::max({d[0], d[1], d[2]}), tol = 1e-9 * size;
+    const bool at[3] = {d[0] >= top - tol, d[1] >= top - tol, d[2] >= top - tol};
+    FacetFeature out;
+    const int count = at[0] + at[1] + at[2];
+    if (count == 3) return out;
+    if (count == 2) {
+        out.type = FacetFeature::Edge;
+        out.index = !at[0] ? 1 : !at[1] ? 2 : 0; // edge k: v[k] to v[(k + 1) % 3]
+        return out;
+    }
+    out.type = FacetFeature::Vertex;
+    out.index = at[0] ? 0 : at[1] ? 1 : 2;
+    return out;
+}
+} // namespace
+
+bool ContactModel::angularGeometry(const EnginePair& p, const Pose& p2, ScGeom& geom, FacetFeature& feature,
+                                   std::array<std::int16_t, 2>& warmVertex, const ContactScene& scene) const {
+    const EngineBodies& bodies = scene.bodies;
+    const BodyKind k1 = bodies.kind[p.b1];
+    const AngularPolyEllipsoid& s2 = bodies.angularShapes[bodies.shape[p.b2]].shape;
+    const BodyState& st1 = bodies.state[p.b1];
+    // The pair's warm start: its last normal and support vertices (none: a cold start).
+    AngularContactWarm warm;
+    warm.valid = p.hasNormal;
+    if (p.hasNormal) {
+        warm.normal = p.normal;
+        warm.vertex = {p.warmVertex[0], p.warmVertex[1]};
+    }
+    bool touching = false;
+    switch (k1) {
+    case BodyKind::AngularPolyEllipsoid: {
+        const AngularPolyEllipsoid& s1 = bodies.angularShapes[bodies.shape[p.b1]].shape;
+        touching = Ig2_AngularPolyEllipsoid_AngularPolyEllipsoid_ScGeom::go(s1, scene.poses.poses()[p.b1], s2,
+                                                                            p2, &warm, geom);
+        break;
+    }
+    case BodyKind::Sphere:
+        touching = Ig2_Sphere_AngularPolyEllipsoid_ScGeom::go(Sphere{st1.pos, bodies.radius[p.b1]}, s2, p2,
+                                                              &warm, geom);
+        break;
+    case BodyKind::Wall: {
+        const int ax = bodies.wallAxis[p.b1];
+        const Wall wall{ax, st1.pos[ax], bodies.wallSense[p.b1]};
+        int lowest = p.hasNormal ? p.warmVertex[0] : -1;
+        touching = Ig2_Wall_AngularPolyEllipsoid_ScGeom::go(wall, s2, p2, geom, &lowest);
+        geom.branch1 = geom.contactPoint - st1.pos;
+        warm.valid = false;
+        warmVertex = {std::int16_t(lowest), -1};
+        break;
+    }
+    case BodyKind::Box:
+        touching = Ig2_Box_AngularPolyEllipsoid_ScGeom::go(Box{st1.pos, bodies.extents[p.b1], st1.ori}, s2,
+                                                           p2, &warm, geom);
+        break;
+    case BodyKind::Facet: {
+        const Facet& f = scene.poses.facets()[p.b1];
+        touching = Ig2_Facet_AngularPolyEllipsoid_ScGeom::go(f, st1.pos, s2, p2, &warm, geom);
+        if (touching) feature = touchedFeature(f, geom.normal);
+        break;
+    }
+    case BodyKind::PolyEllipsoid: // refused with angular particles (BodyRegistry)
+    case BodyKind::Node:
+        break;
+    }
+    if (warm.valid) warmVertex = {std::int16_t(warm.vertex[0]), std::int16_t(warm.vertex[1])};
     return touching && geom.converged && geom.penetrationDepth >= 0;
 }
 
@@ -233,6 +325,7 @@ void ContactModel::hertzRadii(const EnginePair& p, const EngineContact& c, const
     case BodyKind::Wall:
     case BodyKind::Box:
     case BodyKind::Node:
+    case BodyKind::AngularPolyEllipsoid: // (no Mindlin contact with an angular particle)
         r1 = inf;
         break;
     }
@@ -245,6 +338,7 @@ void ContactModel::makePhysics(const EnginePair& p, EngineContact& c, ContactLaw
     ReferenceRadii rr{};
     switch (bodies.kind[p.b1]) {
     case BodyKind::PolyEllipsoid:
+    case BodyKind::AngularPolyEllipsoid:
     case BodyKind::Sphere:
         rr = refRadiiSphereSphere(bodies.radius[p.b1], r2);
         break;
@@ -293,10 +387,13 @@ void ContactModel::evaluate(EnginePair& p, EngineContact& c, ContactLawState* ls
     const EngineBodies& bodies = scene.bodies;
     p.created = false;
     const BodyKind k1 = bodies.kind[p.b1];
-    const bool solvedCold =
-        !p.real && p.hasNormal && (k1 == BodyKind::PolyEllipsoid || k1 == BodyKind::Sphere);
+    // (an angular particle's functors all start from the warm normal or vertices)
+    const bool solvedCold = !p.real && p.hasNormal &&
+                            (k1 == BodyKind::PolyEllipsoid || k1 == BodyKind::Sphere ||
+                             bodies.kind[p.b2] == BodyKind::AngularPolyEllipsoid);
+    std::array<std::int16_t, 2> warmVertex = {-1, -1};
     // (a warm result that is solved again cold is read for nothing but whether it touched)
-    bool touching = warmTouching && solvedCold ? true : geometry(p, c.geom, c.feature, scene);
+    bool touching = warmTouching && solvedCold ? true : geometry(p, c.geom, c.feature, warmVertex, scene);
     // A new contact is solved again from a cold start, so that its geometry does not depend on
     // whether the pair was followed (warm) while apart, which hangs on when the broad phase last
     // rebuilt: that keeps a run resumed from a checkpoint on the very bits of the straight run. Only
@@ -305,10 +402,11 @@ void ContactModel::evaluate(EnginePair& p, EngineContact& c, ContactLawState* ls
     // a membrane's facet contacts that the mesh rule hands to a neighbour would be every step.
     if (touching && solvedCold) {
         p.hasNormal = false;
-        touching = geometry(p, c.geom, c.feature, scene);
+        touching = geometry(p, c.geom, c.feature, warmVertex, scene);
     }
     p.hasNormal = c.geom.normal.allFinite() && c.geom.normal.squaredNorm() > 0.5;
     p.normal = c.geom.normal;
+    p.warmVertex = warmVertex;
     if (!touching) {
         if (p.real && params_.neverErase) {
             c.phys.normalForce = c.phys.shearForce = Vector3r::Zero();

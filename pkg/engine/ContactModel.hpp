@@ -21,6 +21,8 @@
 #include "law/Law2_ScGeom_FrictPhys_CundallStrack.hpp"
 #include "law/ShearKinematics.hpp"
 
+#include <array>
+#include <cstdint>
 #include <vector>
 
 namespace pe {
@@ -60,9 +62,14 @@ class ContactModel {
     // (which, for a pair that is then solved again cold, need not be done twice).
     void evaluate(EnginePair& p, EngineContact& c, ContactLawState* ls, const ContactScene& scene, Real dt,
                   ContactForces& forces, bool warmTouching = false) const;
-    // The narrow phase into geom (feature: a facet's feature touched): true if the pair overlaps
-    // (converged, depth >= 0).
-    bool geometry(const EnginePair& p, ScGeom& geom, FacetFeature& feature, const ContactScene& scene) const;
+    // The narrow phase into geom (feature: a facet's feature touched; warmVertex: an angular pair's
+    // support vertices, for the pair to keep when its caller does): true if the pair overlaps
+    // (converged, depth >= 0). Reads the pair's warm start, writes nothing of the pair.
+    bool geometry(const EnginePair& p, ScGeom& geom, FacetFeature& feature,
+                  std::array<std::int16_t, 2>& warmVertex, const ContactScene& scene) const;
+    // The same for a pair whose body 2 is an angular particle.
+    bool angularGeometry(const EnginePair& p, const Pose& p2, ScGeom& geom, FacetFeature& feature,
+                         std::array<std::int16_t, 2>& warmVertex, const ContactScene& scene) const;
     // A new contact's physics from the materials (and the law state's, when the law keeps one).
     void makePhysics(const EnginePair& p, EngineContact& c, ContactLawState* ls,
                      const ContactScene& scene) const;

@@ -15,6 +15,8 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
+#include <cstdint>
 
 namespace pe {
 
@@ -33,6 +35,10 @@ struct EnginePair {
     bool hasNormal = false;  // normal holds a warm start from an earlier step
     bool sphereLike = false; // both bodies spheres: YADE's sphere kinematics and torque arms
     bool created = false;    // became a contact this step
+    // An angular particle's pair: the support vertices (body 1's along the normal, body 2's against
+    // it; a wall pair: the particle's lowest in [0]) the polytope solvers start from with the normal;
+    // -1: none. (Vertex counts fit: OctahedronMesh's largest level has 1026.)
+    std::array<std::int16_t, 2> warmVertex = {-1, -1};
     // A pair proved apart by a gap g sleeps while its two bodies' travel since then (BodyPoses::travel,
     // summed) stays below the gap: it is evaluated again once travel1 + travel2 reaches skipUntil
     // (travel at the proof plus the gap, less a rounding margin). -1: evaluated every step.

@@ -2,6 +2,7 @@
 #include "engine/PolyEllipsoidEngine.hpp"
 #include "engine/StateText.hpp"
 
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -11,8 +12,9 @@ namespace pe {
 
 namespace {
 const char* const MAGIC = "polyellipsoid-engine-state";
-// 1: CundallStrack only; 2: a "law" record, and per pair the state of the optional laws.
-const int VERSION = 2;
+// 1: CundallStrack only; 2: a "law" record, and per pair the state of the optional laws; 3: per pair
+// the warm support vertices of an angular particle's pair (EnginePair::warmVertex).
+const int VERSION = 3;
 
 using statetext::put;
 } // namespace
@@ -39,7 +41,8 @@ std::string PolyEllipsoidEngine::stateToText() const {
         const EnginePair& c = pairs[i];
         if (!(c.real || c.hasNormal)) continue;
         o << c.b1 << " " << c.b2 << " " << c.cellDist[0] << " " << c.cellDist[1] << " " << c.cellDist[2]
-          << " " << int(c.real) << " " << int(c.hasNormal);
+          << " " << int(c.real) << " " << int(c.hasNormal) << " " << c.warmVertex[0] << " "
+          << c.warmVertex[1];
         put(o, c.normal);
         const FrictPhys& p = c.real ? contactOf(i).phys : fresh.phys;
         const ContactLawState& law = !c.real ? freshLaw : params_.hasLawState() ? lawStateOf(i) : freshLaw;
@@ -74,8 +77,8 @@ void PolyEllipsoidEngine::stateFromText(const std::string& text) {
     statetext::Reader r(text, "engine state");
     if (r.word() != MAGIC) r.fail("not an engine state (no '" + std::string(MAGIC) + "' header)");
     const long version = r.integer();
-    if (version != 1 && version != VERSION)
-        r.fail("version " + std::to_string(version) + ", this engine reads 1 and " + std::to_string(VERSION));
+    if (version < 1 || version > VERSION)
+        r.fail("version " + std::to_string(version) + ", this engine reads 1 to " + std::to_string(VERSION));
     r.expect("steps");
     const long steps = r.integer();
     std::string law = contactLawName(ContactLaw::CundallStrack);
@@ -124,6 +127,13 @@ void PolyEllipsoidEngine::stateFromText(const std::string& text) {
             c.cellDist[k] = int(r.integer());
         c.real = r.integer() != 0;
         c.hasNormal = r.integer() != 0;
+        if (version >= 3) {
+            for (int k = 0; k < 2; ++k) {
+                const long v = r.integer();
+                if (v < -1 || v > 32767) r.fail("bad warm vertex " + std::to_string(v));
+                c.warmVertex[k] = std::int16_t(v);
+            }
+        }
         c.normal = contact.geom.normal = r.vec();
         FrictPhys& p = contact.phys;
         for (Real* x : {&p.kn, &p.ks, &p.tangensOfFrictionAngle, &p.cn, &p.cs, &p.radius1, &p.radius2})

@@ -114,8 +114,12 @@ void PairList::merge(const std::vector<CandidatePair>& candidates, const EngineB
         c.b2 = id.b2;
         c.cellDist = id.cellDist;
         const BodyKind k1 = kind[c.b1], k2 = kind[c.b2];
-        const bool s1 = k1 != BodyKind::PolyEllipsoid || bodies.shapes[bodies.shape[c.b1]].isSphere;
-        const bool s2 = k2 != BodyKind::PolyEllipsoid || bodies.shapes[bodies.shape[c.b2]].isSphere;
+        // (an angular particle is never sphere-like, whatever its semi-axes)
+        const auto sphereLike = [&](int b, BodyKind k) {
+            return k == BodyKind::PolyEllipsoid ? bodies.shapes[bodies.shape[b]].isSphere
+                                                : k != BodyKind::AngularPolyEllipsoid;
+        };
+        const bool s1 = sphereLike(c.b1, k1), s2 = sphereLike(c.b2, k2);
         c.sphereLike = s1 && s2;
     }
     pairs_.resize(m);

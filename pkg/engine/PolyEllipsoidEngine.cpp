@@ -100,7 +100,7 @@ void PolyEllipsoidEngine::step(Real dt) {
     const ContactScene scene{bodies, poses_, cell(), velGrad_, prevHSize_};
     ContactCounts counts = model_.evaluate(pairList_, scene, dt, pairSum_, pairLive_, pool);
     std::vector<EnginePair>& pairs = pairList_.pairs();
-    const std::vector<EngineContact>& contacts = pairList_.contacts();
+    std::vector<EngineContact>& contacts = pairList_.contacts();
     if (registry_.hasFacets())
         mesh_.select(pairs, contacts, bodies, poses_.facets(), pairSum_, pairLive_, counts);
     counters_.pairsTested += m;

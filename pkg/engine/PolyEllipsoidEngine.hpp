@@ -76,6 +76,17 @@ class PolyEllipsoidEngine {
     int addPolyEllipsoid(int id, const PolyEllipsoid& shape, int material, Real mass) {
         return registry_.addPolyEllipsoid(id, shape, material, mass);
     }
+    // An angular poly-ellipsoid (mass [mass]). Refused (std::invalid_argument naming the body) under
+    // the Mindlin law, whose Hertz stiffness needs the curvature a flat face has not, and in an engine
+    // that holds smooth poly-ellipsoids too (BodyRegistry::addAngularPolyEllipsoid).
+    int addAngularPolyEllipsoid(int id, const AngularPolyEllipsoid& shape, int material, Real mass) {
+        if (params_.law == ContactLaw::Mindlin)
+            throw std::invalid_argument(
+                "angular poly-ellipsoid " + std::to_string(id) +
+                ": law 'Mindlin' is not defined for angular particles (Hertz needs the surfaces' "
+                "curvature, a flat face has none): use law 'CundallStrack'");
+        return registry_.addAngularPolyEllipsoid(id, shape, material, mass);
+    }
     int addSphere(int id, Real radius, int material, Real mass) {
         return registry_.addSphere(id, radius, material, mass);
     }
@@ -142,6 +153,8 @@ class PolyEllipsoidEngine {
     const std::vector<int>& loadedSlots() const { return sums_.loaded(); }
 
     const EngineBodies& bodies() const { return registry_.bodies(); }
+    // The last step's poses, tight boxes and triangles (BodyPoses), per slot.
+    const BodyPoses& poses() const { return poses_; }
     const std::vector<EnginePair>& pairs() const { return pairList_.pairs(); }
     // Pair i's contact record: geometry, stiffnesses, shear history (pairs()[i].contact >= 0, as it
     // is whenever pairs()[i].real; std::out_of_range otherwise).

@@ -18,8 +18,8 @@ Matrix3r loveWeberStress(const PolyEllipsoidEngine& e, Real volume) {
         if (!c.real) continue;
         const Vector3r& f2 = e.pairForces(i).force2;
         const ScGeom& g = e.contactOf(i).geom;
-        if (kind[c.b1] == BodyKind::PolyEllipsoid) s -= f2 * g.branch1.transpose();
-        if (kind[c.b2] == BodyKind::PolyEllipsoid) s += f2 * g.branch2.transpose();
+        if (isParticle(kind[c.b1])) s -= f2 * g.branch1.transpose();
+        if (isParticle(kind[c.b2])) s += f2 * g.branch2.transpose();
     }
     return s / volume;
 }
@@ -30,7 +30,7 @@ Matrix3r fabricTensor(const PolyEllipsoidEngine& e, int* count) {
     const auto& kind = e.bodies().kind;
     for (std::size_t i = 0; i < e.pairs().size(); ++i) {
         const EnginePair& c = e.pairs()[i];
-        if (!c.real || kind[c.b1] != BodyKind::PolyEllipsoid) continue;
+        if (!c.real || !isParticle(kind[c.b1])) continue;
         const Vector3r& normal = e.contactOf(i).geom.normal;
         F += normal * normal.transpose();
         ++n;
@@ -44,7 +44,7 @@ Real coordinationNumber(const PolyEllipsoidEngine& e, bool withBoundaries, bool 
     std::vector<int> n(b.size(), 0);
     for (const EnginePair& c : e.pairs()) {
         if (!c.real) continue;
-        const bool p1 = b.kind[c.b1] == BodyKind::PolyEllipsoid, p2 = b.kind[c.b2] == BodyKind::PolyEllipsoid;
+        const bool p1 = isParticle(b.kind[c.b1]), p2 = isParticle(b.kind[c.b2]);
         if (p1 && p2) {
             ++n[c.b1];
             ++n[c.b2];
@@ -54,7 +54,7 @@ Real coordinationNumber(const PolyEllipsoidEngine& e, bool withBoundaries, bool 
     }
     long sum = 0, N = 0, N0 = 0, N1 = 0;
     for (int s = 0; s < b.size(); ++s) {
-        if (b.kind[s] != BodyKind::PolyEllipsoid) continue;
+        if (!isParticle(b.kind[s])) continue;
         sum += n[s];
         ++N;
         N0 += n[s] == 0;

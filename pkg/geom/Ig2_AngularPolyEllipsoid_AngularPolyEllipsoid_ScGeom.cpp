@@ -45,6 +45,7 @@ bool Ig2_AngularPolyEllipsoid_AngularPolyEllipsoid_ScGeom::go(const AngularPolyE
     out.normal = r.normal;
     out.penetrationDepth = r.depth;
     out.contactPoint = r.contactPoint;
+    out.patchArea = r.rule == ContactPointRule::PatchCentroid ? r.patchArea : 0;
     out.branch1 = out.contactPoint - p1.centroid;
     out.branch2 = out.contactPoint - p2.centroid;
     return r.depth > 0;

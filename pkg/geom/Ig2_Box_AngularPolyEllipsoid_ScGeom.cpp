@@ -27,6 +27,7 @@ bool Ig2_Box_AngularPolyEllipsoid_ScGeom::go(const Box& box, const AngularPolyEl
     out.normal = r.normal;
     out.penetrationDepth = r.depth;
     out.contactPoint = r.contactPoint;
+    out.patchArea = r.rule == ContactPointRule::PatchCentroid ? r.patchArea : 0;
     out.branch1 = out.contactPoint - box.center;
     out.branch2 = out.contactPoint - pose.centroid;
     return r.depth > 0;

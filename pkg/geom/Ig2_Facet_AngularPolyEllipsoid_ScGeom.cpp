@@ -42,6 +42,7 @@ bool Ig2_Facet_AngularPolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3
         patch = boundarySectionCentroid(b, ib, n, c, a.vertices(), 3);
     }
     out.contactPoint = patch.valid ? patch.point : Vector3r((r.witness1 + facet.radius * n + r.witness2) / 2);
+    out.patchArea = patch.valid ? patch.area : 0;
     out.branch1 = out.contactPoint - facetBodyPos;
     out.branch2 = out.contactPoint - pose.centroid;
     return out.penetrationDepth > 0;

@@ -27,6 +27,7 @@ bool Ig2_Sphere_AngularPolyEllipsoid_ScGeom::go(const Sphere& sphere, const Angu
     out.normal = r.normal;
     out.penetrationDepth = r.depth + sphere.radius;
     out.contactPoint = (sphere.center + sphere.radius * r.normal + r.witness2) / 2;
+    out.patchArea = 0;
     out.branch1 = out.contactPoint - sphere.center;
     out.branch2 = out.contactPoint - pose.centroid;
     return out.penetrationDepth > 0;

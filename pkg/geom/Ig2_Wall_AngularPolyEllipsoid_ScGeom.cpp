@@ -30,6 +30,8 @@ bool Ig2_Wall_AngularPolyEllipsoid_ScGeom::go(const Wall& wall, const AngularPol
     const PatchCentroid patch =
         depth > 0 ? boundarySectionCentroid(p, ib, n, c, nullptr, 0) : PatchCentroid{};
     geom.contactPoint = patch.valid ? patch.point : Vector3r(xb + (c - n.dot(xb)) * n);
+    geom.patchArea = patch.valid ? patch.area : 0;
+    geom.patchArea = patch.valid ? patch.area : 0;
     Vector3r origin = Vector3r::Zero();
     origin[ax] = wall.position;
     geom.branch1 = geom.contactPoint - origin;

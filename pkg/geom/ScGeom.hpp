@@ -23,6 +23,10 @@ struct ScGeom {
     Vector3r branch2 = Vector3r::Zero();      // contactPoint - centroid2 [length]
     bool converged = true;                    // false: the solver did not reach its tolerance
     int iterations = 0;                       // solver iterations spent (0 for closed forms)
+    // An angular particle's contact at the centroid of its overlap patch (PolytopeContactPatch.hpp):
+    // the patch's area [length^2]; 0 where the point is another rule's (smooth particles, spheres, a
+    // patch of no area).
+    Real patchArea = 0;
     // Principal curvature radii of both surfaces at their touching points [length], filled only when
     // asked for (a Hertzian law needs them); +inf for a flat face.
     Real radii1[2] = {0, 0};

@@ -2,9 +2,9 @@
 // octahedron mesh (shape/AngularPolyEllipsoid.hpp), with its exact mass properties.
 #include "python/Checks.hpp"
 #include "python/Exports.hpp"
-#include "shape/AngularMassProperties.hpp"
-#include "shape/AngularPolyEllipsoid.hpp"
+#include "python/PyAngularPolyEllipsoid.hpp"
 
+#include <algorithm>
 #include <boost/python.hpp>
 #include <cmath>
 #include <memory>
@@ -16,14 +16,6 @@ namespace pe::py {
 
 namespace {
 
-// The shape with its mass properties and area computed once (they never change).
-struct PyAngularPolyEllipsoid {
-    AngularPolyEllipsoid shape;
-    MassProperties mass;
-    Real area;
-    explicit PyAngularPolyEllipsoid(const AngularPolyEllipsoid& s)
-        : shape(s), mass(massProperties(s)), area(surfaceArea(s)) {}
-};
 using Self = PyAngularPolyEllipsoid;
 
 std::shared_ptr<Self> make(const bp::object& axes, int level) {
@@ -58,6 +50,27 @@ Eigen::Quaterniond principalOrientation(const Self& p) {
 }
 Real area(const Self& p) {
     return p.area;
+}
+Real equivalentRadius(const Self& p) {
+    return std::cbrt(p.mass.volume * 3 / (4 * M_PI));
+}
+Real maxSemiAxis(const Self& p) {
+    const auto& a = p.shape.semiAxes();
+    return *std::max_element(a.begin(), a.end());
+}
+Real minSemiAxis(const Self& p) {
+    const auto& a = p.shape.semiAxes();
+    return *std::min_element(a.begin(), a.end());
+}
+// The polyhedron as PolyEllipsoid.mesh gives a surface: (vertices, triangles); resolution is the
+// smooth shape's and means nothing here (the polyhedron is its own mesh).
+bp::tuple mesh(const Self& p, int resolution) {
+    bp::list v, t;
+    for (int i = 0; i < p.shape.vertexCount(); ++i)
+        v.append(p.shape.vertex(i));
+    for (const auto& f : p.shape.mesh().faces())
+        t.append(bp::make_tuple(f[0], f[1], f[2]));
+    return bp::make_tuple(v, t);
 }
 bp::list vertices(const Self& p) {
     bp::list v;
@@ -123,6 +136,14 @@ void exportAngularShape() {
         .add_property("principalOrientation", &principalOrientation,
                       "Quaternion q from principal frame to shape frame: x_shape = q * x_principal.")
         .add_property("surfaceArea", &area, "Sum of the face areas [m^2].")
+        .add_property("equivalentRadius", &equivalentRadius,
+                      "Radius of the sphere of the polyhedron's volume [m].")
+        .add_property("maxSemiAxis", &maxSemiAxis,
+                      "Largest semi-axis [m] (no vertex is farther from the centre).")
+        .add_property("minSemiAxis", &minSemiAxis, "Least semi-axis [m].")
+        .def("mesh", &mesh, bp::arg("resolution") = 0,
+             "(vertices, triangles) of the polyhedron, as PolyEllipsoid.mesh (resolution is ignored: the "
+             "polyhedron is its own mesh) [m].")
         .def("vertices", &vertices, "List of the vertices (Vector3), shape frame [m].")
         .def("faces", &faces, "List of (i, j, k) vertex indices, counter-clockwise seen from outside.")
         .def("support", &support, bp::arg("n"), "A vertex maximising n.x [m].")

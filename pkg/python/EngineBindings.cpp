@@ -7,6 +7,7 @@
 #include "engine/WallClock.hpp"
 #include "python/Checks.hpp"
 #include "python/Exports.hpp"
+#include "python/PyAngularPolyEllipsoid.hpp"
 #include "python/PyPolyEllipsoid.hpp"
 
 #include <boost/python.hpp>
@@ -147,6 +148,9 @@ bp::dict memoryUse(const PyEngine& e) {
     d["bindings: id objects and read slots"] =
         long(e.idObjects.capacity() * sizeof(bp::object) + e.idObjects.size() * 32 + bytesOf(e.stateSlots));
     return d;
+}
+int addAngularPE(PyEngine& e, int id, const PyAngularPolyEllipsoid& s, int mat, Real mass) {
+    return e.engine.addAngularPolyEllipsoid(id, s.shape, mat, mass);
 }
 int addSphere(PyEngine& e, int id, Real r, int mat, Real mass) {
     return e.engine.addSphere(id, r, mat, mass);
@@ -400,7 +404,7 @@ Real unbalanced(const PyEngine& e, const bp::object& forces, const bp::object& i
     for (int k = 0; k < n; ++k) {
         const int id = bp::extract<int>(ids[k])();
         const int s = 0 <= id && id < int(slotOf.size()) ? slotOf[id] : -1;
-        if (s < 0 || b.kind[s] != BodyKind::PolyEllipsoid)
+        if (s < 0 || !isParticle(b.kind[s]))
             throw std::invalid_argument("unbalancedForce: body " + std::to_string(id) +
                                         " is not a poly-ellipsoid of the engine");
         resultants.push_back(bp::extract<Vector3r>(f(id))() + b.mass[s] * gravity);
@@ -469,6 +473,10 @@ void exportEngine() {
         .def("reserve", &reserve, bp::arg("n"), "Room for n bodies in all, before they are added.")
         .def("memoryUse", &memoryUse,
              "{structure: bytes} held by the engine's containers (capacity times element size).")
+        .def("addAngularPolyEllipsoid", &addAngularPE,
+             (bp::arg("id"), bp::arg("shape"), bp::arg("material"), bp::arg("mass")),
+             "An angular poly-ellipsoid (AngularPolyEllipsoid); refused under law Mindlin and beside "
+             "smooth poly-ellipsoids (ValueError naming the bodies).")
         .def("addSphere", &addSphere,
              (bp::arg("id"), bp::arg("radius"), bp::arg("material"), bp::arg("mass")))
         .def("addBox", &addBox, (bp::arg("id"), bp::arg("extents"), bp::arg("material")))

@@ -2,7 +2,7 @@
 import math
 
 from ._yade import Vector3, Quaternion, wrapper
-from ._polyellipsoid import PolyEllipsoid
+from ._polyellipsoid import PolyEllipsoid, AngularPolyEllipsoid
 from . import registry
 
 
@@ -54,7 +54,9 @@ def _material(material):
 def body(shape, material=-1, pos=Vector3(0, 0, 0), ori=Quaternion((1, 0, 0), 0), color=None):
     """A YADE Body for a poly-ellipsoid, ready for ``O.bodies.append``.
 
-    :param shape: a PolyEllipsoid (semi-axes in m).
+    :param shape: a PolyEllipsoid, or an AngularPolyEllipsoid (the polyhedron inscribed in one: its
+        own exact volume, centroid and inertia; the engine computes its contacts as a polytope's)
+        (semi-axes in m).
     :param material: a FrictMat, its id in O.materials, or its label (default: the last one).
     :param pos: where the shape frame's origin (the geometric centre) is, global [m].
     :param ori: rotation from the shape frame to global axes (Quaternion).
@@ -73,8 +75,8 @@ def body(shape, material=-1, pos=Vector3(0, 0, 0), ori=Quaternion((1, 0, 0), 0),
     >>> round(b.state.mass / (2650 * 4 / 3 * 3.141592653589793 * 1e-9), 12)
     1.0
     """
-    if not isinstance(shape, PolyEllipsoid):
-        raise ValueError('shape = %r is not a PolyEllipsoid' % (shape,))
+    if not isinstance(shape, (PolyEllipsoid, AngularPolyEllipsoid)):
+        raise ValueError('shape = %r is not a PolyEllipsoid or an AngularPolyEllipsoid' % (shape,))
     mat = _material(material)
     pos = _checkVector(pos, 'pos')
     ori = _checkQuaternion(ori, 'ori')
@@ -102,7 +104,8 @@ def body(shape, material=-1, pos=Vector3(0, 0, 0), ori=Quaternion((1, 0, 0), 0),
 
 
 def shapeOf(b):
-    """The PolyEllipsoid of a body made by ``body()`` (a Body or its id in O.bodies), else None.
+    """The shape (PolyEllipsoid or AngularPolyEllipsoid) of a body made by ``body()`` (a Body or its id
+    in O.bodies), else None.
 
     A body made in this process is known by identity; one of a scene loaded from a file (whose Python
     objects are new ones) by its id, from the shapes the scene carries in O.tags.
@@ -123,16 +126,26 @@ def shapeOf(b):
     if 0 <= i < len(bodies) and bodies[i] is not None:
         axes = registry.taggedAxes(O).get(i)
         if axes is not None:
-            return PolyEllipsoid(axes)
+            return registry.shapeFromKey(axes)
     return None
 
 
 def isPolyEllipsoid(b):
-    """True when the body (or its O.bodies id) was made by ``body()``.
+    """True when the body (or its O.bodies id) was made by ``body()`` (from either shape; ``isAngular``
+    tells the angular ones).
 
     >>> [b.id for b in O.bodies if isPolyEllipsoid(b)]
     """
     return shapeOf(b) is not None
+
+
+def isAngular(b):
+    """True when the body (or its O.bodies id) was made by ``body()`` from an AngularPolyEllipsoid.
+
+    >>> [b.id for b in O.bodies if isAngular(b)]
+    """
+    s = shapeOf(b)
+    return s is not None and registry.isAngular(s)
 
 
 def shapePose(b, shape=None):

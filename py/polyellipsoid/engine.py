@@ -128,6 +128,14 @@ def Engine(label='polyEllipsoidEngine', verletFraction=0.1, tolerance=1e-12, nor
       radii, taken when the contact is made; walls, boxes and facets are flat). poisson enters E* and
       G* and must be < 1. For equal semi-axes this is YADE's run of spheres.
 
+    Angular poly-ellipsoids (``body(AngularPolyEllipsoid(...))``) take the same contacts with
+    everything but smooth poly-ellipsoids (angular-angular, sphere, wall, box, facet, PFacet, the
+    engine's sheet), computed as polytopes (GJK/EPA minimum translation distance, the contact point at
+    the centre of the overlap patch), under the CundallStrack law only. The engine refuses at its
+    bind, with a ValueError naming the bodies: an angular particle under ``law='Mindlin'`` (Hertz needs
+    the curvature a flat face has not), and a scene with both angular and smooth poly-ellipsoids
+    (their contact is not implemented exactly).
+
     Rolling and twisting resistance (either law; YADE's Mindlin includeMoment): moments built up
     incrementally with stiffnesses ``krot``, ``ktwist``; ``rollingFriction`` caps the bending moment at
     rollingFriction * (r1 + r2) / 2 * |normal force| (r_i the reference radii; YADE's Ip2 ``eta``).
@@ -229,7 +237,6 @@ class _Handle:
             for i in gone:
                 known.pop(i, None)
         else:
-            from ._polyellipsoid import PolyEllipsoid
             axes = registry.taggedAxes(O)
             if not axes:  # a checkpoint of before the scene-wide map: its engine's own
                 axes = registry.taggedAxes(O, _TAG + '.' + self.label + '.shapes')
@@ -237,7 +244,7 @@ class _Handle:
             known = {}
             for i, a in axes.items():
                 if a not in made:
-                    made[a] = PolyEllipsoid(a)
+                    made[a] = registry.shapeFromKey(a)
                 known[i] = made[a]
         known.update(registry.inScene(O.bodies))
         return known
@@ -284,6 +291,10 @@ class _Handle:
                 # A Sphere subclass in YADE, but a cylinder: not supported on its own; as an edge
                 # of PFacets it is part of their swept surface already.
                 continue
+            elif s is not None and registry.isAngular(s):
+                flush()
+                core.addAngularPolyEllipsoid(i, s, _material(core, mats, b.material, i), b.state.mass)
+                shapes[i] = s
             elif s is not None:
                 k = libIndex.get(id(s))
                 if k is None:
@@ -538,12 +549,11 @@ def setMembranePressure(pfacetIds, pressure, axisPoint=(0, 0, 0), axisDirection=
 
 
 def sceneShapes():
-    """{id: PolyEllipsoid} of every poly-ellipsoid in O.bodies, including those loaded from a
-    checkpoint (which the engine knows, the body registry not)."""
-    from ._polyellipsoid import PolyEllipsoid
+    """{id: PolyEllipsoid or AngularPolyEllipsoid} of every poly-ellipsoid in O.bodies, including those
+    loaded from a checkpoint (which the engine knows, the body registry not)."""
     O = wrapper.Omega()
     n = len(O.bodies)
-    out = {i: PolyEllipsoid(a) for i, a in registry.taggedAxes(O).items() if i < n and O.bodies[i] is not None}
+    out = {i: registry.shapeFromKey(a) for i, a in registry.taggedAxes(O).items() if i < n and O.bodies[i] is not None}
     for h in _engines.values():
         if h.core is not None and not _stale(h):
             out.update({i: s for i, s in h.shapes.items() if i < n and O.bodies[i] is not None})

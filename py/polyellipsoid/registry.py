@@ -9,7 +9,8 @@ YADE's Body cannot carry foreign data, so the package knows a body's shape two w
   writes whenever it binds to a changed body set. Compact, for scenes of a million bodies: the
   distinct semi-axes once, the ids as runs of consecutive ids, and per id the index of its semi-axes
   (JSON ``{"axes": [[a+, a-, b+, b-, c+, c-], ...], "runs": [[firstId, count], ...], "shape": [k, ...]}``,
-  ~3 bytes a body); the first form, ``{"id": [six semi-axes], ...}``, is still read. It travels with the scene (O.save, O.load,
+  ~3 bytes a body; an angular particle's entry has a seventh number, its level:
+  ``[a+, a-, b+, b-, c+, c-, level]``); the first form, ``{"id": [six semi-axes], ...}``, is still read. It travels with the scene (O.save, O.load,
   ``polyellipsoid.save``), so a loaded scene's bodies, which are new Python objects on every access,
   are found by id. Methods of O.bodies that put a new body at an old id (insertAtId, clear, replace)
   take that id out of the map (``engine`` watches them).
@@ -52,8 +53,29 @@ def inScene(bodies):
     return out
 
 
+def shapeKey(shape):
+    """The tuple a shape is tagged by: its six semi-axes [m], and for an AngularPolyEllipsoid its level."""
+    key = tuple(shape.semiAxes)
+    return key + (shape.level,) if isAngular(shape) else key
+
+
+def isAngular(shape):
+    """True for an AngularPolyEllipsoid (a shape, not a body)."""
+    from ._polyellipsoid import AngularPolyEllipsoid
+    return isinstance(shape, AngularPolyEllipsoid)
+
+
+def shapeFromKey(key):
+    """The shape a tagged tuple stands for (shapeKey's inverse): PolyEllipsoid or AngularPolyEllipsoid."""
+    from ._polyellipsoid import PolyEllipsoid, AngularPolyEllipsoid
+    if len(key) == 7:
+        return AngularPolyEllipsoid(key[:6], int(key[6]))
+    return PolyEllipsoid(key)
+
+
 def taggedAxes(O, key=SHAPES_TAG):
-    """{id: semi-axes tuple [m]} of the map in O.tags[key] ({} without one); ValueError if corrupt."""
+    """{id: semi-axes tuple [m] (with the level last for an angular particle)} of the map in O.tags[key]
+    ({} without one); ValueError if corrupt."""
     if not O.tags.has_key(key):
         return {}
     try:
@@ -61,8 +83,8 @@ def taggedAxes(O, key=SHAPES_TAG):
         if 'axes' not in m:  # the first form, {"id": [six semi-axes]}
             return {int(i): tuple(float(x) for x in a) for i, a in m.items()}
         axes = [tuple(float(x) for x in a) for a in m['axes']]
-        if any(len(a) != 6 for a in axes):
-            raise ValueError('semi-axes of another length than 6')
+        if any(len(a) not in (6, 7) for a in axes):
+            raise ValueError('semi-axes of another length than 6 (7 with a level)')
         ids = [i for first, count in m['runs'] for i in range(int(first), int(first) + int(count))]
         if len(ids) != len(m['shape']):
             raise ValueError('%d ids, %d shape indices' % (len(ids), len(m['shape'])))
@@ -88,8 +110,8 @@ def _writeAxes(O, axesById):
 
 
 def tagShapes(O, shapes):
-    """Writes {id: PolyEllipsoid} as the scene's map in O.tags (replacing it)."""
-    _writeAxes(O, {i: tuple(s.semiAxes) for i, s in shapes.items()})
+    """Writes {id: PolyEllipsoid or AngularPolyEllipsoid} as the scene's map in O.tags (replacing it)."""
+    _writeAxes(O, {i: shapeKey(s) for i, s in shapes.items()})
 
 
 def untag(O, ids=None):
