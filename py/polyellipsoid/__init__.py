@@ -35,9 +35,9 @@ from ._polyellipsoid import PolyEllipsoid  # noqa: F401
 # The paper's angular variant (its Figure 7): body() takes it, the engine computes its contacts.
 from ._polyellipsoid import AngularPolyEllipsoid  # noqa: F401
 from ._polyellipsoid import contact, contactWall, contactBox, contactSphere, contactFacet  # noqa: F401
-from .body import body, shapePose, shapeOf, isPolyEllipsoid, isAngular, setAngularVelocity  # noqa: F401
+from .body import body, shapePose, shapeOf, isPolyEllipsoid, isAngular, setAngularVelocity, toPolyhedra  # noqa: F401
 
-__all__ = ['PolyEllipsoid', 'AngularPolyEllipsoid', 'contact', 'contactWall', 'contactBox', 'contactSphere', 'contactFacet', 'body', 'shapePose', 'shapeOf', 'isPolyEllipsoid', 'isAngular', 'setAngularVelocity']
+__all__ = ['PolyEllipsoid', 'AngularPolyEllipsoid', 'contact', 'contactWall', 'contactBox', 'contactSphere', 'contactFacet', 'body', 'shapePose', 'shapeOf', 'isPolyEllipsoid', 'isAngular', 'setAngularVelocity', 'toPolyhedra']
 from .engine import Engine, save, counters, criticalTimeStep, getStress, fabricTensor, avgNumInteractions  # noqa: E402,F401
 from .engine import unbalancedForce, contacts, CONTACT_COLUMNS, norms, setMembranePressure, setThreads  # noqa: E402,F401
 from .engine import refresh  # noqa: E402,F401

@@ -180,3 +180,35 @@ def setAngularVelocity(b, angVel):
     wp = R.transpose() * w
     st.angVel = w
     st.angMom = R * Vector3(st.inertia[0] * wp[0], st.inertia[1] * wp[1], st.inertia[2] * wp[2])
+
+
+def toPolyhedra(shape, material, pos=Vector3(0, 0, 0), ori=Quaternion((1, 0, 0), 0), level=None):
+    """The same particle as a native YADE Polyhedra body (yade.polyhedra_utils.polyhedra), for
+    comparison with YADE's own polyhedral contacts: the vertices of ``shape`` (an
+    AngularPolyEllipsoid, or a PolyEllipsoid with ``level``: its inscribed polyhedron of that level)
+    placed as ``body()`` places it.
+
+    :param material: a PolyhedraMat (YADE's Polyhedra contacts need one) [its density in kg/m^3].
+    :param pos: where the shape frame's origin (the geometric centre) is, global [m].
+    :param ori: rotation from the shape frame to global axes.
+    :param level: the mesh level 0..4 when ``shape`` is a PolyEllipsoid (ValueError otherwise).
+
+    YADE computes the polyhedron's mass, centroid and inertia itself (its State then agrees with
+    ``body()``'s to rounding: the same polyhedron).
+
+    >>> b = toPolyhedra(AngularPolyEllipsoid((1e-3,) * 6, 2), PolyhedraMat(density=2650))
+    """
+    if isinstance(shape, PolyEllipsoid):
+        if level is None:
+            raise ValueError('toPolyhedra: a PolyEllipsoid needs level = 0..4 (its inscribed polyhedron)')
+        shape = AngularPolyEllipsoid(shape.semiAxes, level)
+    elif not isinstance(shape, AngularPolyEllipsoid):
+        raise ValueError('shape = %r is not an AngularPolyEllipsoid or a PolyEllipsoid' % (shape,))
+    elif level is not None and level != shape.level:
+        raise ValueError('level = %r differs from the shape\'s level %d' % (level, shape.level))
+    if not isinstance(material, wrapper.PolyhedraMat):
+        raise ValueError('material = %r must be a PolyhedraMat' % (material,))
+    pos = _checkVector(pos, 'pos')
+    ori = _checkQuaternion(ori, 'ori')
+    from yade import polyhedra_utils
+    return polyhedra_utils.polyhedra(material, v=[pos + ori * v for v in shape.vertices()])

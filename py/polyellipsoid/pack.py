@@ -14,7 +14,7 @@ import math
 import random
 
 from ._yade import Vector3, Quaternion
-from ._polyellipsoid import PolyEllipsoid, contact
+from ._polyellipsoid import PolyEllipsoid, AngularPolyEllipsoid, contact
 from .body import body
 
 __all__ = ['pebbleShapes', 'fitShape', 'ShapeLibrary', 'sizesFromGradation', 'gradation',
@@ -323,8 +323,14 @@ def randomOrientation(rng):
     return q
 
 
+def _checkAngularity(angularity):
+    if not (isinstance(angularity, int) and not isinstance(angularity, bool) and 0 <= angularity <= 4):
+        raise ValueError('angularity = %r must be an integer level 0..4 (0: smooth particles)' % (angularity,))
+    return angularity
+
+
 def randomPacking(shapes, sizes, box, seed=0, material=-1, cylinder=None, maxAttempts=2000,
-                  returnPlacement=False, shapeIds=None):
+                  returnPlacement=False, shapeIds=None, angularity=0):
     """Place particles at random without overlap inside a box, largest first; YADE bodies.
 
     :param shapes: a ShapeLibrary (each particle draws a shape, equally likely) or a list of
@@ -338,6 +344,10 @@ def randomPacking(shapes, sizes, box, seed=0, material=-1, cylinder=None, maxAtt
     :param returnPlacement: also return [(shape, pos, ori)] (shape frame pose).
     :param shapeIds: a list that receives each returned particle's shape id, in order: its id in the
         ShapeLibrary, or its index in the list of shapes (e.g. for vtk.writeSurfaces' shapeIds).
+    :param angularity: 0 (default): smooth poly-ellipsoids; 1..4: each particle is the
+        AngularPolyEllipsoid of that mesh level inscribed in its shape, scaled so that the polyhedron
+        has the equivalent diameter asked for (placed without overlap of the circumscribing smooth
+        shapes, which holds the polyhedra apart too).
 
     Overlaps are rejected with a grid of bounding spheres (the largest semi-axis bounds the shape
     around its geometric centre), then the exact AABBs, then the exact contact test (a pair whose
@@ -346,6 +356,7 @@ def randomPacking(shapes, sizes, box, seed=0, material=-1, cylinder=None, maxAtt
     >>> bodies = randomPacking(pebbleShapes(10), [2e-3] * 10, ((0, 0, 0), (.02, .02, .02)))
     >>> ids = O.bodies.append(bodies)
     """
+    angularity = _checkAngularity(angularity)
     rng = random.Random(seed)
     lo, hi = Vector3(box[0]), Vector3(box[1])
     if not all(hi[k] > lo[k] for k in range(3)):
@@ -362,7 +373,15 @@ def randomPacking(shapes, sizes, box, seed=0, material=-1, cylinder=None, maxAtt
             return i % len(shapes), shapes[i % len(shapes)]
     order = sorted(range(len(sizes)), key=lambda i: -sizes[i])
     picked = [pick(i) for i in range(len(sizes))]
-    chosen = [scaledShape(sh, sizes[i]) for i, (_, sh) in enumerate(picked)]
+    if angularity:
+        # the smooth shape whose inscribed polyhedron has the equivalent diameter asked for
+        chosen = []
+        for i, (_, sh) in enumerate(picked):
+            unit = scaledShape(sh, sizes[i])
+            k = unit.equivalentRadius / AngularPolyEllipsoid(unit.semiAxes, angularity).equivalentRadius
+            chosen.append(PolyEllipsoid(tuple(k * a for a in unit.semiAxes)))
+    else:
+        chosen = [scaledShape(sh, sizes[i]) for i, (_, sh) in enumerate(picked)]
     if shapeIds is not None:
         shapeIds.extend(k for k, _ in picked)
     if not chosen:
@@ -421,6 +440,8 @@ def randomPacking(shapes, sizes, box, seed=0, material=-1, cylinder=None, maxAtt
             n = sum(1 for x in placed if x is not None)
             raise ValueError('randomPacking: placed %d of %d particles; no room found for a particle of '
                              'diameter %g after %d attempts (enlarge the box)' % (n, len(sizes), sizes[i], maxAttempts))
+    if angularity:
+        placed = [(AngularPolyEllipsoid(s.semiAxes, angularity), p, q, a, b) for s, p, q, a, b in placed]
     bodies = [body(s, material, pos=p, ori=q) for s, p, q, _, _ in placed]
     if returnPlacement:
         return bodies, [(s, p, q) for s, p, q, _, _ in placed]

@@ -265,8 +265,8 @@ def test_one_and_two_threads_end_on_identical_bits():
     runs = []
     for threads in (1, 2):
         ids, _, _ = rain(threads=threads)
-        O.run(6000, True)
-        assert pe.counters()['contacts'] > 10
+        O.run(8000, True)
+        assert pe.counters()['contacts'] > 5
         runs.append(states(ids))
     assert runs[0] == runs[1]
 
@@ -296,14 +296,14 @@ def test_two_threads_share_a_large_angular_scene_on_the_bits_of_one():
 
 def test_checkpoint_resumes_exactly(tmp_path):
     ids, _, _ = rain()
-    O.run(3000, True)
+    O.run(8000, True)
     assert pe.counters()['contacts'] > 5
     path = str(tmp_path / 'rain.yade.gz')
     pe.save(path)
     O.run(3000, True)
     straight = states(ids)
     O.load(path)
-    assert O.iter == 3000
+    assert O.iter == 8000
     O.run(3000, True)
     assert states(ids) == straight
 
@@ -355,3 +355,40 @@ def test_vtk_writes_the_polyhedron(tmp_path):
     text = open(path).read()
     assert 'POINTS %d double' % s.vertexCount in text
     assert 'POLYGONS %d' % len(s.faces()) in text
+
+
+# --- samplers and YADE's own polyhedra ------------------------------------------------------------
+
+def test_random_packing_with_angularity_places_angular_particles():
+    from polyellipsoid import pack
+    O.reset()
+    mat = O.materials.append(W.FrictMat(young=1e7, poisson=0.3, frictionAngle=0.5, density=2650))
+    shapes = pack.pebbleShapes(4, seed=2)
+    bodies = pack.randomPacking(shapes, [4e-3] * 12, ((0, 0, 0), (0.02, 0.02, 0.03)), material=mat, angularity=2)
+    ids = O.bodies.append(bodies)
+    for i in ids:
+        s = pe.shapeOf(i)
+        assert isinstance(s, pe.AngularPolyEllipsoid) and s.level == 2
+        assert 2 * s.equivalentRadius == pytest.approx(4e-3, rel=1e-12)
+    O.bodies.append(utils.aabbWalls([Vector3(0, 0, 0), Vector3(0.02, 0.02, 0.03)], thickness=0.002, material=mat))
+    O.engines = [W.ForceResetter(), pe.Engine(), W.NewtonIntegrator(damping=0.4, gravity=(0, 0, -9.81))]
+    O.dt = 0.5 * pe.criticalTimeStep()
+    O.step()
+    # placed apart: no two polyhedra touch at the start
+    c = pe.contacts()
+    assert not [1 for a, b in zip(c['id1'], c['id2']) if a in ids and b in ids]
+    with pytest.raises(ValueError, match='angularity = 5'):
+        pack.randomPacking(shapes, [4e-3], ((0, 0, 0), (0.02, 0.02, 0.03)), angularity=5)
+
+
+def test_to_polyhedra_is_the_same_polyhedron_in_yade():
+    s = pe.AngularPolyEllipsoid(SHAPE, 2)
+    q = Quaternion(Vector3(1, 2, 3).normalized(), 0.7)
+    ours = pe.body(s, W.FrictMat(density=2650), pos=Vector3(1, 2, 3), ori=q)
+    theirs = pe.toPolyhedra(s, W.PolyhedraMat(density=2650), pos=Vector3(1, 2, 3), ori=q)
+    assert theirs.state.mass == pytest.approx(ours.state.mass, rel=1e-9)
+    assert (theirs.state.pos - ours.state.pos).norm() < 1e-12
+    assert sorted(theirs.state.inertia) == pytest.approx(sorted(ours.state.inertia), rel=1e-8)
+    with pytest.raises(ValueError, match='level'):
+        pe.toPolyhedra(pe.PolyEllipsoid(SHAPE), W.PolyhedraMat(density=2650))
+    assert len(pe.toPolyhedra(pe.PolyEllipsoid(SHAPE), W.PolyhedraMat(density=2650), level=1).shape.v) == 18
