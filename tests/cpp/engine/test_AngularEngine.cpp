@@ -46,10 +46,11 @@ PolyEllipsoidEngine lattice(int threads, int n = 343, int side = 7, unsigned see
     for (int k = 0; k < n; ++k) {
         const AngularPolyEllipsoid s(test::randomShape(rng, 0.5, 1.0).semiAxes(), 1);
         const int slot = e.addAngularPolyEllipsoid(k, s, mat, 1.0);
-        BodyState st = stateAt(massProperties(s),
-                               Vector3r(1.5 * (k % side), 1.5 * ((k / side) % side), 0.9 + 1.5 * (k / (side * side))) +
-                                   0.1 * Vector3r(u(rng), u(rng), u(rng)),
-                               test::randomRotation(rng));
+        BodyState st =
+            stateAt(massProperties(s),
+                    Vector3r(1.5 * (k % side), 1.5 * ((k / side) % side), 0.9 + 1.5 * (k / (side * side))) +
+                        0.1 * Vector3r(u(rng), u(rng), u(rng)),
+                    test::randomRotation(rng));
         st.vel = Vector3r(u(rng), u(rng), u(rng));
         st.angVel = Vector3r(u(rng), u(rng), u(rng));
         e.setState(slot, st);
@@ -168,8 +169,8 @@ TEST(AngularEngine, ParticleRestingOnAFaceOnAWallStaysAtRestFor1e5Steps) {
     const int p = e.addAngularPolyEllipsoid(0, s, mat, m);
     const int w = e.addWall(1, 2, 1, mat);
     e.setState(w, BodyState());
-    BodyState st =
-        stateAt(mp, Vector3r(0, 0, 1.2), Eigen::Quaterniond(Eigen::AngleAxisd(0.9, Vector3r(1, -2, 0.5).normalized())));
+    BodyState st = stateAt(mp, Vector3r(0, 0, 1.2),
+                           Eigen::Quaterniond(Eigen::AngleAxisd(0.9, Vector3r(1, -2, 0.5).normalized())));
     const Vector3r g(0, 0, -9.81);
     const Real dt = 0.2 * std::sqrt(m / (material().young * std::cbrt(mp.volume * 3 / (4 * M_PI))));
     Vector3r L = Vector3r::Zero(); // angular momentum, global
@@ -193,7 +194,8 @@ TEST(AngularEngine, ParticleRestingOnAFaceOnAWallStaysAtRestFor1e5Steps) {
         const Matrix3r R = st.ori.toRotationMatrix();
         st.angVel = R * (R.transpose() * L).cwiseQuotient(I);
         const Real a = st.angVel.norm() * dt;
-        if (a > 0) st.ori = (Eigen::Quaterniond(Eigen::AngleAxisd(a, st.angVel.normalized())) * st.ori).normalized();
+        if (a > 0)
+            st.ori = (Eigen::Quaterniond(Eigen::AngleAxisd(a, st.angVel.normalized())) * st.ori).normalized();
         if (k >= settle) {
             drift = std::max(drift, (st.pos - x0).head<2>().norm());
             turn = std::max(turn, q0.angularDistance(st.ori));
