@@ -10,6 +10,10 @@
 #include <cmath>
 #include <gtest/gtest.h>
 
+#include <sstream>
+#include <string>
+#include <vector>
+
 using namespace pe;
 
 namespace {
@@ -165,22 +169,51 @@ TEST(EngineLaws, MindlinWithRollingCheckpointResumesExactlyAndOtherLawsAreRefuse
     EXPECT_THROW(d.stateFromText(pebbles(plain).stateToText()), std::invalid_argument);
 }
 
-TEST(EngineLaws, VersionOneCheckpointsStillLoadIntoTheDefaultLaw) {
-    EngineParams p;
-    p.threads = 1;
-    PolyEllipsoidEngine a = pebbles(p), b = pebbles(p);
-    a.step(1e-4);
-    std::string text = a.stateToText();
-    // What version 1 wrote: no law record.
-    const std::size_t law = text.find("law CundallStrack rolling 0\n");
-    ASSERT_NE(law, std::string::npos);
-    text.erase(law, std::string("law CundallStrack rolling 0\n").size());
-    text.replace(text.find(" 2\n"), 3, " 1\n");
-    b.stateFromText(text);
-    a.step(1e-4);
-    b.step(1e-4);
-    for (int s = 0; s < a.bodies().size(); ++s)
-        ASSERT_EQ(a.force(s), b.force(s)) << s;
+namespace {
+// An engine state as an older version wrote it: without the pairs' warm vertices (version 3's),
+// and for version 1 without the law record.
+std::string olderState(const std::string& now, int version) {
+    std::istringstream in(now);
+    std::ostringstream out;
+    std::string line;
+    bool inPairs = false;
+    while (std::getline(in, line)) {
+        if (line.rfind("polyellipsoid-engine-state ", 0) == 0)
+            line = "polyellipsoid-engine-state " + std::to_string(version);
+        if (version == 1 && line.rfind("law ", 0) == 0) continue;
+        if (line == "end") inPairs = false;
+        if (inPairs) { // drop the 8th and 9th fields: the warm vertices after real and hasNormal
+            std::istringstream f(line);
+            std::vector<std::string> w;
+            for (std::string x; f >> x;)
+                w.push_back(x);
+            w.erase(w.begin() + 7, w.begin() + 9);
+            line.clear();
+            for (const std::string& x : w)
+                line += (line.empty() ? "" : " ") + x;
+        }
+        if (line.rfind("pairs ", 0) == 0) inPairs = true;
+        out << line << "\n";
+    }
+    return out.str();
+}
+} // namespace
+
+TEST(EngineLaws, VersionOneAndTwoCheckpointsStillLoadIntoTheDefaultLaw) {
+    for (int version : {1, 2}) {
+        EngineParams p;
+        p.threads = 1;
+        PolyEllipsoidEngine a = pebbles(p), b = pebbles(p);
+        a.step(1e-4);
+        const std::string text = olderState(a.stateToText(), version);
+        ASSERT_EQ(text.find("law CundallStrack") == std::string::npos, version == 1);
+        b.stateFromText(text);
+        a.step(1e-4);
+        b.step(1e-4);
+        ASSERT_GT(a.counters().contacts, 0);
+        for (int s = 0; s < a.bodies().size(); ++s)
+            ASSERT_EQ(a.force(s), b.force(s)) << s << ", version " << version;
+    }
 }
 
 TEST(EngineLaws, DefaultLawCarriesNoLawStateAndParametersAreChecked) {
