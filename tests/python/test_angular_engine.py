@@ -401,3 +401,54 @@ def test_to_polyhedra_is_the_same_polyhedron_in_yade():
     with pytest.raises(ValueError, match='level'):
         pe.toPolyhedra(pe.PolyEllipsoid(SHAPE), W.PolyhedraMat(density=2650))
     assert len(pe.toPolyhedra(pe.PolyEllipsoid(SHAPE), W.PolyhedraMat(density=2650), level=1).shape.v) == 18
+
+
+def test_angular_pebbles_thrown_against_the_elastic_sheet():
+    """The engine's own membrane: its triangles are facets to the angular particles too."""
+    from polyellipsoid import membrane
+    O.reset()
+    O.engines = [W.ForceResetter(), pe.Engine(), W.NewtonIntegrator(damping=0.3)]
+    sheetMat = W.FrictMat(young=1e7, poisson=0.3, frictionAngle=0., density=0., label='sheet')
+    walls = W.FrictMat(young=1e7, poisson=0.3, frictionAngle=0., density=0., label='walls')
+    O.materials.append(sheetMat)
+    O.materials.append(walls)
+    H = 0.02
+    bottom = O.bodies.append(utils.wall(0., axis=2, sense=1, material=walls))
+    top = O.bodies.append(utils.wall(H, axis=2, sense=-1, material=walls))
+    m = membrane.elasticMembrane((0, 0, 0), 0.01, H, 12, 4e-4, 100., 1e-4, sheetMat, bottom, top)
+    mat = W.FrictMat(young=1e7, poisson=0.3, frictionAngle=0.5, density=2650, label='grain')
+    O.materials.append(mat)
+    shape = pe.AngularPolyEllipsoid((2e-3, 1.5e-3, 1.8e-3, 1.4e-3, 1.2e-3, 1.3e-3), 2)
+    ids = []
+    for k in range(6):
+        a = 2 * math.pi * k / 6
+        b = O.bodies.append(pe.body(shape, mat, pos=Vector3(0.006 * math.cos(a), 0.006 * math.sin(a), 0.005 + 0.002 * k)))
+        O.bodies[b].state.vel = Vector3(math.cos(a) - 0.8 * math.sin(a), math.sin(a) + 0.8 * math.cos(a), 0.3)
+        ids.append(b)
+    m.release()
+    m.setPressure(1e3)
+    O.dt = min(1e-6, 0.5 * min(pe.criticalTimeStep(), m.criticalTimeStep()))
+    onSheet = set()
+    for k in range(20):
+        pe.run(150)
+        c = pe.contacts()
+        onSheet |= {int(a) for a, b in zip(c['id1'], c['id2']) if a >= 2 ** 20 and b in ids}
+    assert len(onSheet) >= 6, onSheet   # the pebbles met the sheet's triangles
+    assert pe.counters()['nonConverged'] == 0
+    for i in ids:
+        st = O.bodies[i].state
+        assert all(math.isfinite(x) for x in tuple(st.pos) + tuple(st.vel))
+        assert math.hypot(st.pos[0], st.pos[1]) < 0.0125   # held in by the membrane
+
+
+def test_a_rebind_that_changes_nothing_changes_no_bit():
+    got = []
+    for rebind in (False, True):
+        ids, _, _ = rain()
+        O.run(8000, True)
+        if rebind:
+            pe.refresh()   # a new core, the contacts (warm vertices too) adopted in memory
+        O.run(2000, True)
+        assert pe.counters()['contacts'] > 5
+        got.append(states(ids))
+    assert got[0] == got[1]
