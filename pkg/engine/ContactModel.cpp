@@ -253,12 +253,14 @@ bool ContactModel::angularGeometry(const EnginePair& p, const Pose& p2, ScGeom& 
         warm.normal = p.normal;
         warm.vertex = {p.warmVertex[0], p.warmVertex[1]};
     }
+    PolytopeMtdParams prm;
+    prm.contactPoint = params_.angularContactPoint;
     bool touching = false;
     switch (k1) {
     case BodyKind::AngularPolyEllipsoid: {
         const AngularPolyEllipsoid& s1 = bodies.angularShapes[bodies.shape[p.b1]].shape;
         touching = Ig2_AngularPolyEllipsoid_AngularPolyEllipsoid_ScGeom::go(s1, scene.poses.poses()[p.b1], s2,
-                                                                            p2, &warm, geom);
+                                                                            p2, &warm, prm, geom);
         break;
     }
     case BodyKind::Sphere:
@@ -269,7 +271,7 @@ bool ContactModel::angularGeometry(const EnginePair& p, const Pose& p2, ScGeom& 
         const int ax = bodies.wallAxis[p.b1];
         const Wall wall{ax, st1.pos[ax], bodies.wallSense[p.b1]};
         int lowest = p.hasNormal ? p.warmVertex[0] : -1;
-        touching = Ig2_Wall_AngularPolyEllipsoid_ScGeom::go(wall, s2, p2, geom, &lowest);
+        touching = Ig2_Wall_AngularPolyEllipsoid_ScGeom::go(wall, s2, p2, geom, &lowest, prm.contactPoint);
         geom.branch1 = geom.contactPoint - st1.pos;
         warm.valid = false;
         warmVertex = {std::int16_t(lowest), -1};
@@ -277,11 +279,11 @@ bool ContactModel::angularGeometry(const EnginePair& p, const Pose& p2, ScGeom& 
     }
     case BodyKind::Box:
         touching = Ig2_Box_AngularPolyEllipsoid_ScGeom::go(Box{st1.pos, bodies.extents[p.b1], st1.ori}, s2,
-                                                           p2, &warm, geom);
+                                                           p2, &warm, prm, geom);
         break;
     case BodyKind::Facet: {
         const Facet& f = scene.poses.facets()[p.b1];
-        touching = Ig2_Facet_AngularPolyEllipsoid_ScGeom::go(f, st1.pos, s2, p2, &warm, geom);
+        touching = Ig2_Facet_AngularPolyEllipsoid_ScGeom::go(f, st1.pos, s2, p2, &warm, prm, geom);
         if (touching) feature = touchedFeature(f, geom.normal);
         break;
     }

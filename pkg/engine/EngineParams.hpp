@@ -3,6 +3,7 @@
 // damping, rolling resistance) and its thread count, with the checks that refuse a bad choice by
 // name when the engine is made.
 #include "base/Types.hpp"
+#include "geom/ConvexPolytopeMtd.hpp"
 #include "geom/Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom.hpp"
 
 namespace pe {
@@ -37,6 +38,9 @@ struct EngineParams {
     bool hasRolling() const { return krot > 0 || ktwist > 0; }
     // Whether contacts carry a ContactLawState.
     bool hasLawState() const { return law != ContactLaw::CundallStrack || hasRolling(); }
+    // Angular particles' contact point (PolytopeMtdParams::contactPoint): the overlap patch's centroid
+    // (the default: a resting face's centre) or the witness points' midpoint (energy-conserving).
+    ContactPointRule angularContactPoint = ContactPointRule::PatchCentroid;
     // Threads for the loops over bodies and pairs; 0 = OpenMP's default (YADE's -j, OMP_NUM_THREADS).
     int threads = 0;
 };

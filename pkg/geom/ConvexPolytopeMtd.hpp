@@ -47,10 +47,16 @@
 
 namespace pe {
 
+enum class ContactPointRule { PatchCentroid, WitnessMidpoint };
+
 struct PolytopeMtdParams {
     Real tolerance = 1e-13; // on depth and distance, relative to the smaller polytope's radius
     int maxGjkIterations = 128;
     int maxEpaIterations = 128;
+    // The contact point of an overlap: the patch centroid (above), or the midpoint of the witness
+    // points, where the gradient of the depth acts (the force then does no work over a cycle; a face
+    // resting on a face gets one of its corners).
+    ContactPointRule contactPoint = ContactPointRule::PatchCentroid;
 };
 
 // What the next call on the same pair starts from (the previous step's answer).
@@ -59,8 +65,6 @@ struct PolytopeMtdWarm {
     Vector3r normal = Vector3r::UnitX();  // last normal, body 1 to body 2
     std::array<int, 2> vertex = {-1, -1}; // last support vertices of A (along normal) and B (against)
 };
-
-enum class ContactPointRule { PatchCentroid, WitnessMidpoint };
 
 struct PolytopeMtd {
     bool touching = false;                    // depth >= 0
@@ -114,7 +118,7 @@ PolytopeMtd convexPolytopeMtd(const P1& a, const P2& b, const PolytopeMtdParams&
         detail::solveMtd(cso, a.centre(), b.centre(), std::min(a.radius(), b.radius()), prm, warm);
     r.contactPoint = (r.witness1 + r.witness2) / 2;
     r.rule = ContactPointRule::WitnessMidpoint;
-    if (r.converged && r.depth > 0) {
+    if (prm.contactPoint == ContactPointRule::PatchCentroid && r.converged && r.depth > 0) {
         const PatchCentroid p = contactPatchCentroid(a, b, r.normal, r.warm.vertex[0], r.warm.vertex[1]);
         if (p.valid) {
             r.contactPoint = p.point;

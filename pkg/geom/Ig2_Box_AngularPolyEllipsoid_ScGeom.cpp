@@ -6,7 +6,8 @@
 namespace pe {
 
 bool Ig2_Box_AngularPolyEllipsoid_ScGeom::go(const Box& box, const AngularPolyEllipsoid& shape,
-                                             const Pose& pose, AngularContactWarm* warm, ScGeom& out) {
+                                             const Pose& pose, AngularContactWarm* warm,
+                                             const PolytopeMtdParams& prm, ScGeom& out) {
     const PosedBox a(box);
     const PosedAngularPolyEllipsoid b(shape, pose.centre, pose.ori);
     out.converged = true;
@@ -19,7 +20,7 @@ bool Ig2_Box_AngularPolyEllipsoid_ScGeom::go(const Box& box, const AngularPolyEl
         out.penetrationDepth = rSum - dist;
         return false;
     }
-    const PolytopeMtd r = convexPolytopeMtd(a, b, PolytopeMtdParams{}, warm && warm->valid ? warm : nullptr);
+    const PolytopeMtd r = convexPolytopeMtd(a, b, prm, warm && warm->valid ? warm : nullptr);
     out.iterations = r.iterations;
     out.converged = r.converged;
     if (warm) *warm = r.warm;

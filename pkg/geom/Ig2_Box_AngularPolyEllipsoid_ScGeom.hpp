@@ -10,7 +10,11 @@ namespace pe {
 struct Ig2_Box_AngularPolyEllipsoid_ScGeom {
     // As the angular pair's go; branch1 is measured from the box's centre.
     static bool go(const Box& box, const AngularPolyEllipsoid& shape, const Pose& pose,
-                   AngularContactWarm* warm, ScGeom& out);
+                   AngularContactWarm* warm, const PolytopeMtdParams& prm, ScGeom& out);
+    static bool go(const Box& box, const AngularPolyEllipsoid& shape, const Pose& pose,
+                   AngularContactWarm* warm, ScGeom& out) {
+        return go(box, shape, pose, warm, PolytopeMtdParams{}, out);
+    }
 };
 
 } // namespace pe

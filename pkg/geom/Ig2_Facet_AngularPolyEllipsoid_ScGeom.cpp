@@ -10,7 +10,8 @@ namespace pe {
 
 bool Ig2_Facet_AngularPolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3r& facetBodyPos,
                                                const AngularPolyEllipsoid& shape, const Pose& pose,
-                                               AngularContactWarm* warm, ScGeom& out) {
+                                               AngularContactWarm* warm, const PolytopeMtdParams& prm,
+                                               ScGeom& out) {
     const PosedAngularPolyEllipsoid b(shape, pose.centre, pose.ori);
     const PosedTriangle a(facet.v, b.radius());
     out.converged = true;
@@ -27,7 +28,7 @@ bool Ig2_Facet_AngularPolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3
         out.penetrationDepth = rSum - dist;
         return false;
     }
-    const PolytopeMtd r = convexPolytopeMtd(a, b, PolytopeMtdParams{}, warm && warm->valid ? warm : nullptr);
+    const PolytopeMtd r = convexPolytopeMtd(a, b, prm, warm && warm->valid ? warm : nullptr);
     out.iterations = r.iterations;
     out.converged = r.converged;
     if (warm) *warm = r.warm;
@@ -36,7 +37,7 @@ bool Ig2_Facet_AngularPolyEllipsoid_ScGeom::go(const Facet& facet, const Vector3
     out.normal = n;
     out.penetrationDepth = r.depth + facet.radius;
     PatchCentroid patch;
-    if (out.penetrationDepth > 0) {
+    if (out.penetrationDepth > 0 && prm.contactPoint == ContactPointRule::PatchCentroid) {
         const int ia = r.warm.vertex[0], ib = r.warm.vertex[1];
         const Real c = (n.dot(a.vertex(ia)) + facet.radius + n.dot(b.vertex(ib))) / 2;
         patch = boundarySectionCentroid(b, ib, n, c, a.vertices(), 3);

@@ -22,8 +22,13 @@ namespace pe {
 struct Ig2_Facet_AngularPolyEllipsoid_ScGeom {
     // As the angular pair's go; facetBodyPos (the facet body's position) is where branch1 is measured
     // from. The triangle must not be degenerate (unchecked here).
+    // prm.contactPoint WitnessMidpoint: the witnesses' midpoint, moved by r/2 along n, always.
     static bool go(const Facet& facet, const Vector3r& facetBodyPos, const AngularPolyEllipsoid& shape,
-                   const Pose& pose, AngularContactWarm* warm, ScGeom& out);
+                   const Pose& pose, AngularContactWarm* warm, const PolytopeMtdParams& prm, ScGeom& out);
+    static bool go(const Facet& facet, const Vector3r& facetBodyPos, const AngularPolyEllipsoid& shape,
+                   const Pose& pose, AngularContactWarm* warm, ScGeom& out) {
+        return go(facet, facetBodyPos, shape, pose, warm, PolytopeMtdParams{}, out);
+    }
 };
 
 } // namespace pe

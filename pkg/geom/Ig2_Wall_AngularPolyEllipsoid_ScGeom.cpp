@@ -6,7 +6,8 @@
 namespace pe {
 
 bool Ig2_Wall_AngularPolyEllipsoid_ScGeom::go(const Wall& wall, const AngularPolyEllipsoid& shape,
-                                              const Pose& pose, ScGeom& geom, int* warmVertex) {
+                                              const Pose& pose, ScGeom& geom, int* warmVertex,
+                                              ContactPointRule rule) {
     const int ax = wall.axis;
     const PosedAngularPolyEllipsoid p(shape, pose.centre, pose.ori);
     const Vector3r e = Vector3r::Unit(ax);
@@ -27,8 +28,9 @@ bool Ig2_Wall_AngularPolyEllipsoid_ScGeom::go(const Wall& wall, const AngularPol
     // The mid-plane n . x = c, halfway between the wall's plane and the lowest vertex.
     const Real c = sign * wall.position - depth / 2;
     const Vector3r xb = p.vertex(ib);
-    const PatchCentroid patch =
-        depth > 0 ? boundarySectionCentroid(p, ib, n, c, nullptr, 0) : PatchCentroid{};
+    const PatchCentroid patch = depth > 0 && rule == ContactPointRule::PatchCentroid
+                                    ? boundarySectionCentroid(p, ib, n, c, nullptr, 0)
+                                    : PatchCentroid{};
     geom.contactPoint = patch.valid ? patch.point : Vector3r(xb + (c - n.dot(xb)) * n);
     geom.patchArea = patch.valid ? patch.area : 0;
     geom.patchArea = patch.valid ? patch.area : 0;

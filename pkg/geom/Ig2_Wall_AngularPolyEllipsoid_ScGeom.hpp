@@ -9,6 +9,7 @@
 // (continuous under tilts; the lowest vertex would jump between the face's corners). Where the section
 // has no area (depth at rounding level, or separated) the lowest vertex projected on that plane.
 // branch1 is measured from position e_axis, as the smooth functor.
+#include "geom/ConvexPolytopeMtd.hpp"
 #include "geom/ScGeom.hpp"
 #include "shape/AngularPolyEllipsoid.hpp"
 #include "shape/Boundaries.hpp"
@@ -19,8 +20,10 @@ struct Ig2_Wall_AngularPolyEllipsoid_ScGeom {
     // Fills geom in every case (penetrationDepth < 0 when separated); true when depth >= 0. warmVertex
     // (may be nullptr): the last lowest vertex, read and updated. wall.axis must be 0..2 and wall.sense
     // -1, 0 or 1 (unchecked here).
+    // rule WitnessMidpoint: the lowest vertex projected on the mid-plane, always (where the gradient
+    // of the depth acts).
     static bool go(const Wall& wall, const AngularPolyEllipsoid& shape, const Pose& pose, ScGeom& geom,
-                   int* warmVertex = nullptr);
+                   int* warmVertex = nullptr, ContactPointRule rule = ContactPointRule::PatchCentroid);
 };
 
 } // namespace pe

@@ -54,7 +54,7 @@ struct PyEngine {
 std::shared_ptr<PyEngine> makeEngine(Real verletFraction, Real tolerance, Real normalDamping,
                                      Real shearDamping, bool neverErase, int threads, const std::string& law,
                                      Real betan, Real betas, Real krot, Real ktwist, Real rollingFriction,
-                                     bool sleepingPairs) {
+                                     bool sleepingPairs, const std::string& angularContactPoint) {
     EngineParams p;
     p.verletFraction = checkFinite(verletFraction, "verletFraction");
     p.ig2.tolerance = checkFinite(tolerance, "tolerance");
@@ -76,6 +76,13 @@ std::shared_ptr<PyEngine> makeEngine(Real verletFraction, Real tolerance, Real n
     p.krot = checkFinite(krot, "krot");
     p.ktwist = checkFinite(ktwist, "ktwist");
     p.rollingFriction = checkFinite(rollingFriction, "rollingFriction");
+    if (angularContactPoint == "patch")
+        p.angularContactPoint = ContactPointRule::PatchCentroid;
+    else if (angularContactPoint == "witness")
+        p.angularContactPoint = ContactPointRule::WitnessMidpoint;
+    else
+        throw std::invalid_argument("angularContactPoint = '" + angularContactPoint +
+                                    "' must be 'patch' or 'witness'");
     return std::make_shared<PyEngine>(p); // the engine checks the ranges
 }
 
@@ -461,7 +468,8 @@ void exportEngine() {
                                    bp::arg("neverErase") = false, bp::arg("threads") = 0,
                                    bp::arg("law") = std::string("CundallStrack"), bp::arg("betan") = 0.0,
                                    bp::arg("betas") = 0.0, bp::arg("krot") = 0.0, bp::arg("ktwist") = 0.0,
-                                   bp::arg("rollingFriction") = 0.0, bp::arg("sleepingPairs") = true)))
+                                   bp::arg("rollingFriction") = 0.0, bp::arg("sleepingPairs") = true,
+                                   bp::arg("angularContactPoint") = std::string("patch"))))
         .def("addMaterial", &addMaterial, (bp::arg("young"), bp::arg("poisson"), bp::arg("frictionAngle")))
         .def("addPolyEllipsoid", &addPE,
              (bp::arg("id"), bp::arg("shape"), bp::arg("material"), bp::arg("mass")))

@@ -114,7 +114,7 @@ _watchBodyContainer()
 
 def Engine(label='polyEllipsoidEngine', verletFraction=0.1, tolerance=1e-12, normalDamping=0.,
            shearDamping=0., neverErase=False, threads=0, law='CundallStrack', betan=0., betas=None,
-           krot=0., ktwist=0., rollingFriction=0., sleepingPairs=True):
+           krot=0., ktwist=0., rollingFriction=0., sleepingPairs=True, angularContactPoint='patch'):
     """A YADE engine (a PyRunner) that computes every contact of the poly-ellipsoids in the scene.
 
     Contact laws, with YADE's numbers (materials: FrictMat young [Pa], poisson, frictionAngle [rad]):
@@ -163,6 +163,11 @@ def Engine(label='polyEllipsoidEngine', verletFraction=0.1, tolerance=1e-12, nor
         path, rotation included; open space only, not in a periodic cell). Exact: the same contacts
         to the bit as solving every pair every step (False), at a fraction of the cost for the many
         pairs near a membrane or in a loose packing.
+    :param angularContactPoint: where an angular particle's contact force acts: 'patch' (default),
+        the centroid of the overlap patch (a resting face's centre; not energy-conserving: an elastic
+        collision of level-2 particles keeps its kinetic energy to ~3 % whatever dt), or 'witness',
+        the midpoint of the solver's witness points, where the gradient of the depth acts (the
+        energy error then shrinks with dt; a face resting on a face gets one of its corners).
 
     Process-wide: it lowers Python's thread switch interval (sys.setswitchinterval) to 1e-5 s if it
     is longer, for the rest of the process. YADE runs its engines in a worker thread while the
@@ -180,9 +185,10 @@ def Engine(label='polyEllipsoidEngine', verletFraction=0.1, tolerance=1e-12, nor
                   neverErase=bool(neverErase), threads=int(threads))
     # Only what differs from the default law is recorded, so a default engine's O.tags are as before.
     extra = dict(law=law, betan=float(betan), betas=float(betan if betas is None else betas), krot=float(krot),
-                 ktwist=float(ktwist), rollingFriction=float(rollingFriction), sleepingPairs=bool(sleepingPairs))
+                 ktwist=float(ktwist), rollingFriction=float(rollingFriction), sleepingPairs=bool(sleepingPairs),
+                 angularContactPoint=angularContactPoint)
     defaults = dict(law='CundallStrack', betan=0., betas=0., krot=0., ktwist=0., rollingFriction=0.,
-                    sleepingPairs=True)
+                    sleepingPairs=True, angularContactPoint='patch')
     params.update({k: v for k, v in extra.items() if v != defaults[k]})
     EngineCore(**params)  # checks every value now, with an error that names it
     sys.setswitchinterval(min(sys.getswitchinterval(), 1e-5))

@@ -320,7 +320,7 @@ def test_sleeping_pairs_change_no_bit():
 
 # --- energy ------------------------------------------------------------------------------------
 
-def collide(dtFraction, phase, level=2):
+def collide(dtFraction, phase, level=2, point='patch'):
     """Elastic frictionless collision of two angular particles, no damping: relative change of the
     kinetic energy from before to after contact; phase in [0, 1) shifts the first touch in a step."""
     O.reset()
@@ -332,12 +332,20 @@ def collide(dtFraction, phase, level=2):
     b = O.bodies.append(pe.body(s, mat, pos=Vector3(x, 0.002, 0.001), ori=Quaternion(Vector3(-1, 0, 2).normalized(), 1.1)))
     O.bodies[a].state.vel = Vector3(0.5, 0, 0)
     O.bodies[b].state.vel = Vector3(-0.5, 0, 0)
-    O.engines = [W.ForceResetter(), pe.Engine(), W.NewtonIntegrator(damping=0)]
+    O.engines = [W.ForceResetter(), pe.Engine(angularContactPoint=point), W.NewtonIntegrator(damping=0)]
     E0 = kinetic([a, b])
     O.run(int(0.004 / O.dt), True)
     c = pe.counters()
     assert c['newContacts'] >= 1 and c['contacts'] == 0 and c['nonConverged'] == 0, c
     return abs(kinetic([a, b]) - E0) / E0
+
+
+def test_elastic_collision_at_the_witness_points_conserves_energy_better_as_dt_shrinks():
+    """Engine(angularContactPoint='witness'): the force acts where the gradient of the depth's
+    energy does, so only the integrator's error is left."""
+    phases = [k / 4 for k in range(4)]
+    errs = [np.mean([collide(f, p, point='witness') for p in phases]) for f in (0.1, 0.025)]
+    assert errs[0] < 2e-3 and errs[1] < 0.4 * errs[0], errs
 
 
 def test_elastic_collision_keeps_kinetic_energy_to_a_few_per_cent():
@@ -349,7 +357,7 @@ def test_elastic_collision_keeps_kinetic_energy_to_a_few_per_cent():
     'the angular functors put the force at the centroid of the overlap patch, not at the witness '
     '(support) points, where the gradient of 1/2 kn depth^2 acts: the normal force does work over '
     'a collision, ~3 % at any dt (dt 0.1 and 0.025 of criticalTimeStep: 3.2 % and 3.3 %); with the '
-    'witnesses\' midpoint the error is 1.1e-3 and 2.7e-4'))
+    'witnesses\' midpoint (angularContactPoint=\'witness\') the error is 1.1e-3 and 2.7e-4'))
 def test_elastic_collision_conserves_energy_better_as_dt_shrinks():
     phases = [k / 4 for k in range(4)]
     errs = [np.mean([collide(f, p) for p in phases]) for f in (0.1, 0.025)]
