@@ -374,6 +374,17 @@ def test_vtk_writes_the_polyhedron(tmp_path):
     assert 'POLYGONS %d' % len(s.faces()) in text
 
 
+def test_vtk_surfaces_of_a_scene_hold_the_angular_bodies(tmp_path):
+    O.reset()
+    mat = O.materials.append(W.FrictMat(young=1e7, poisson=0.3, frictionAngle=0.5, density=2650))
+    s = pe.AngularPolyEllipsoid(SHAPE, 2)
+    O.bodies.append(pe.body(s, mat, pos=(0, 0, 0.02)))
+    O.bodies.append(pe.body(s, mat, pos=(0.03, 0, 0.02)))
+    text = open(vtk.writeSurfaces(str(tmp_path / 's.vtk'))).read()
+    assert 'POINTS %d double' % (2 * s.vertexCount) in text
+    assert 'POLYGONS %d' % (2 * len(s.faces())) in text
+
+
 # --- samplers and YADE's own polyhedra ------------------------------------------------------------
 
 def test_random_packing_with_angularity_places_angular_particles():
