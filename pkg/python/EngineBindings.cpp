@@ -7,6 +7,7 @@
 #include "engine/WallClock.hpp"
 #include "python/Checks.hpp"
 #include "python/Exports.hpp"
+#include "python/PyAngularPolyEllipsoid.hpp"
 #include "python/PyPolyEllipsoid.hpp"
 
 #include <boost/python.hpp>
@@ -53,7 +54,7 @@ struct PyEngine {
 std::shared_ptr<PyEngine> makeEngine(Real verletFraction, Real tolerance, Real normalDamping,
                                      Real shearDamping, bool neverErase, int threads, const std::string& law,
                                      Real betan, Real betas, Real krot, Real ktwist, Real rollingFriction,
-                                     bool sleepingPairs) {
+                                     bool sleepingPairs, const std::string& angularContactPoint) {
     EngineParams p;
     p.verletFraction = checkFinite(verletFraction, "verletFraction");
     p.ig2.tolerance = checkFinite(tolerance, "tolerance");
@@ -75,6 +76,13 @@ std::shared_ptr<PyEngine> makeEngine(Real verletFraction, Real tolerance, Real n
     p.krot = checkFinite(krot, "krot");
     p.ktwist = checkFinite(ktwist, "ktwist");
     p.rollingFriction = checkFinite(rollingFriction, "rollingFriction");
+    if (angularContactPoint == "patch")
+        p.angularContactPoint = ContactPointRule::PatchCentroid;
+    else if (angularContactPoint == "witness")
+        p.angularContactPoint = ContactPointRule::WitnessMidpoint;
+    else
+        throw std::invalid_argument("angularContactPoint = '" + angularContactPoint +
+                                    "' must be 'patch' or 'witness'");
     return std::make_shared<PyEngine>(p); // the engine checks the ranges
 }
 
@@ -147,6 +155,9 @@ bp::dict memoryUse(const PyEngine& e) {
     d["bindings: id objects and read slots"] =
         long(e.idObjects.capacity() * sizeof(bp::object) + e.idObjects.size() * 32 + bytesOf(e.stateSlots));
     return d;
+}
+int addAngularPE(PyEngine& e, int id, const PyAngularPolyEllipsoid& s, int mat, Real mass) {
+    return e.engine.addAngularPolyEllipsoid(id, s.shape, mat, mass);
 }
 int addSphere(PyEngine& e, int id, Real r, int mat, Real mass) {
     return e.engine.addSphere(id, r, mat, mass);
@@ -400,7 +411,7 @@ Real unbalanced(const PyEngine& e, const bp::object& forces, const bp::object& i
     for (int k = 0; k < n; ++k) {
         const int id = bp::extract<int>(ids[k])();
         const int s = 0 <= id && id < int(slotOf.size()) ? slotOf[id] : -1;
-        if (s < 0 || b.kind[s] != BodyKind::PolyEllipsoid)
+        if (s < 0 || !isParticle(b.kind[s]))
             throw std::invalid_argument("unbalancedForce: body " + std::to_string(id) +
                                         " is not a poly-ellipsoid of the engine");
         resultants.push_back(bp::extract<Vector3r>(f(id))() + b.mass[s] * gravity);
@@ -457,7 +468,8 @@ void exportEngine() {
                                    bp::arg("neverErase") = false, bp::arg("threads") = 0,
                                    bp::arg("law") = std::string("CundallStrack"), bp::arg("betan") = 0.0,
                                    bp::arg("betas") = 0.0, bp::arg("krot") = 0.0, bp::arg("ktwist") = 0.0,
-                                   bp::arg("rollingFriction") = 0.0, bp::arg("sleepingPairs") = true)))
+                                   bp::arg("rollingFriction") = 0.0, bp::arg("sleepingPairs") = true,
+                                   bp::arg("angularContactPoint") = std::string("patch"))))
         .def("addMaterial", &addMaterial, (bp::arg("young"), bp::arg("poisson"), bp::arg("frictionAngle")))
         .def("addPolyEllipsoid", &addPE,
              (bp::arg("id"), bp::arg("shape"), bp::arg("material"), bp::arg("mass")))
@@ -469,6 +481,10 @@ void exportEngine() {
         .def("reserve", &reserve, bp::arg("n"), "Room for n bodies in all, before they are added.")
         .def("memoryUse", &memoryUse,
              "{structure: bytes} held by the engine's containers (capacity times element size).")
+        .def("addAngularPolyEllipsoid", &addAngularPE,
+             (bp::arg("id"), bp::arg("shape"), bp::arg("material"), bp::arg("mass")),
+             "An angular poly-ellipsoid (AngularPolyEllipsoid); refused under law Mindlin and beside "
+             "smooth poly-ellipsoids (ValueError naming the bodies).")
         .def("addSphere", &addSphere,
              (bp::arg("id"), bp::arg("radius"), bp::arg("material"), bp::arg("mass")))
         .def("addBox", &addBox, (bp::arg("id"), bp::arg("extents"), bp::arg("material")))

@@ -2,7 +2,7 @@
 import math
 
 from ._yade import Vector3, Quaternion, wrapper
-from ._polyellipsoid import PolyEllipsoid
+from ._polyellipsoid import PolyEllipsoid, AngularPolyEllipsoid
 from . import registry
 
 
@@ -54,7 +54,9 @@ def _material(material):
 def body(shape, material=-1, pos=Vector3(0, 0, 0), ori=Quaternion((1, 0, 0), 0), color=None):
     """A YADE Body for a poly-ellipsoid, ready for ``O.bodies.append``.
 
-    :param shape: a PolyEllipsoid (semi-axes in m).
+    :param shape: a PolyEllipsoid, or an AngularPolyEllipsoid (the polyhedron inscribed in one: its
+        own exact volume, centroid and inertia; the engine computes its contacts as a polytope's)
+        (semi-axes in m).
     :param material: a FrictMat, its id in O.materials, or its label (default: the last one).
     :param pos: where the shape frame's origin (the geometric centre) is, global [m].
     :param ori: rotation from the shape frame to global axes (Quaternion).
@@ -73,8 +75,8 @@ def body(shape, material=-1, pos=Vector3(0, 0, 0), ori=Quaternion((1, 0, 0), 0),
     >>> round(b.state.mass / (2650 * 4 / 3 * 3.141592653589793 * 1e-9), 12)
     1.0
     """
-    if not isinstance(shape, PolyEllipsoid):
-        raise ValueError('shape = %r is not a PolyEllipsoid' % (shape,))
+    if not isinstance(shape, (PolyEllipsoid, AngularPolyEllipsoid)):
+        raise ValueError('shape = %r is not a PolyEllipsoid or an AngularPolyEllipsoid' % (shape,))
     mat = _material(material)
     pos = _checkVector(pos, 'pos')
     ori = _checkQuaternion(ori, 'ori')
@@ -102,7 +104,8 @@ def body(shape, material=-1, pos=Vector3(0, 0, 0), ori=Quaternion((1, 0, 0), 0),
 
 
 def shapeOf(b):
-    """The PolyEllipsoid of a body made by ``body()`` (a Body or its id in O.bodies), else None.
+    """The shape (PolyEllipsoid or AngularPolyEllipsoid) of a body made by ``body()`` (a Body or its id
+    in O.bodies), else None.
 
     A body made in this process is known by identity; one of a scene loaded from a file (whose Python
     objects are new ones) by its id, from the shapes the scene carries in O.tags.
@@ -123,16 +126,26 @@ def shapeOf(b):
     if 0 <= i < len(bodies) and bodies[i] is not None:
         axes = registry.taggedAxes(O).get(i)
         if axes is not None:
-            return PolyEllipsoid(axes)
+            return registry.shapeFromKey(axes)
     return None
 
 
 def isPolyEllipsoid(b):
-    """True when the body (or its O.bodies id) was made by ``body()``.
+    """True when the body (or its O.bodies id) was made by ``body()`` (from either shape; ``isAngular``
+    tells the angular ones).
 
     >>> [b.id for b in O.bodies if isPolyEllipsoid(b)]
     """
     return shapeOf(b) is not None
+
+
+def isAngular(b):
+    """True when the body (or its O.bodies id) was made by ``body()`` from an AngularPolyEllipsoid.
+
+    >>> [b.id for b in O.bodies if isAngular(b)]
+    """
+    s = shapeOf(b)
+    return s is not None and registry.isAngular(s)
 
 
 def shapePose(b, shape=None):
@@ -167,3 +180,35 @@ def setAngularVelocity(b, angVel):
     wp = R.transpose() * w
     st.angVel = w
     st.angMom = R * Vector3(st.inertia[0] * wp[0], st.inertia[1] * wp[1], st.inertia[2] * wp[2])
+
+
+def toPolyhedra(shape, material, pos=Vector3(0, 0, 0), ori=Quaternion((1, 0, 0), 0), level=None):
+    """The same particle as a native YADE Polyhedra body (yade.polyhedra_utils.polyhedra), for
+    comparison with YADE's own polyhedral contacts: the vertices of ``shape`` (an
+    AngularPolyEllipsoid, or a PolyEllipsoid with ``level``: its inscribed polyhedron of that level)
+    placed as ``body()`` places it.
+
+    :param material: a PolyhedraMat (YADE's Polyhedra contacts need one) [its density in kg/m^3].
+    :param pos: where the shape frame's origin (the geometric centre) is, global [m].
+    :param ori: rotation from the shape frame to global axes.
+    :param level: the mesh level 0..4 when ``shape`` is a PolyEllipsoid (ValueError otherwise).
+
+    YADE computes the polyhedron's mass, centroid and inertia itself (its State then agrees with
+    ``body()``'s to rounding: the same polyhedron).
+
+    >>> b = toPolyhedra(AngularPolyEllipsoid((1e-3,) * 6, 2), PolyhedraMat(density=2650))
+    """
+    if isinstance(shape, PolyEllipsoid):
+        if level is None:
+            raise ValueError('toPolyhedra: a PolyEllipsoid needs level = 0..4 (its inscribed polyhedron)')
+        shape = AngularPolyEllipsoid(shape.semiAxes, level)
+    elif not isinstance(shape, AngularPolyEllipsoid):
+        raise ValueError('shape = %r is not an AngularPolyEllipsoid or a PolyEllipsoid' % (shape,))
+    elif level is not None and level != shape.level:
+        raise ValueError('level = %r differs from the shape\'s level %d' % (level, shape.level))
+    if not isinstance(material, wrapper.PolyhedraMat):
+        raise ValueError('material = %r must be a PolyhedraMat' % (material,))
+    pos = _checkVector(pos, 'pos')
+    ori = _checkQuaternion(ori, 'ori')
+    from yade import polyhedra_utils
+    return polyhedra_utils.polyhedra(material, v=[pos + ori * v for v in shape.vertices()])

@@ -125,7 +125,7 @@ _watchBodyContainer()
 
 def Engine(label='polyEllipsoidEngine', verletFraction=0.1, tolerance=1e-12, normalDamping=0.,
            shearDamping=0., neverErase=False, threads=0, law='CundallStrack', betan=0., betas=None,
-           krot=0., ktwist=0., rollingFriction=0., sleepingPairs=True):
+           krot=0., ktwist=0., rollingFriction=0., sleepingPairs=True, angularContactPoint='patch'):
     """A YADE engine (a PyRunner) that computes every contact of the poly-ellipsoids in the scene.
 
     Contact laws, with YADE's numbers (materials: FrictMat young [Pa], poisson, frictionAngle [rad]):
@@ -138,6 +138,14 @@ def Engine(label='polyEllipsoidEngine', verletFraction=0.1, tolerance=1e-12, nor
       curvature radii where the surfaces touch (geometric mean of each surface's two principal
       radii, taken when the contact is made; walls, boxes and facets are flat). poisson enters E* and
       G* and must be < 1. For equal semi-axes this is YADE's run of spheres.
+
+    Angular poly-ellipsoids (``body(AngularPolyEllipsoid(...))``) take the same contacts with
+    everything but smooth poly-ellipsoids (angular-angular, sphere, wall, box, facet, PFacet, the
+    engine's sheet), computed as polytopes (GJK/EPA minimum translation distance, the contact point at
+    the centre of the overlap patch), under the CundallStrack law only. The engine refuses at its
+    bind, with a ValueError naming the bodies: an angular particle under ``law='Mindlin'`` (Hertz needs
+    the curvature a flat face has not), and a scene with both angular and smooth poly-ellipsoids
+    (their contact is not implemented exactly).
 
     Rolling and twisting resistance (either law; YADE's Mindlin includeMoment): moments built up
     incrementally with stiffnesses ``krot``, ``ktwist``; ``rollingFriction`` caps the bending moment at
@@ -166,6 +174,11 @@ def Engine(label='polyEllipsoidEngine', verletFraction=0.1, tolerance=1e-12, nor
         path, rotation included; open space only, not in a periodic cell). Exact: the same contacts
         to the bit as solving every pair every step (False), at a fraction of the cost for the many
         pairs near a membrane or in a loose packing.
+    :param angularContactPoint: where an angular particle's contact force acts: 'patch' (default),
+        the centroid of the overlap patch (a resting face's centre; not energy-conserving: an elastic
+        collision of level-2 particles keeps its kinetic energy to ~3 % whatever dt), or 'witness',
+        the midpoint of the solver's witness points, where the gradient of the depth acts (the
+        energy error then shrinks with dt; a face resting on a face gets one of its corners).
 
     Process-wide: it lowers Python's thread switch interval (sys.setswitchinterval) to 1e-5 s if it
     is longer, for the rest of the process. YADE runs its engines in a worker thread while the
@@ -183,9 +196,10 @@ def Engine(label='polyEllipsoidEngine', verletFraction=0.1, tolerance=1e-12, nor
                   neverErase=bool(neverErase), threads=int(threads))
     # Only what differs from the default law is recorded, so a default engine's O.tags are as before.
     extra = dict(law=law, betan=float(betan), betas=float(betan if betas is None else betas), krot=float(krot),
-                 ktwist=float(ktwist), rollingFriction=float(rollingFriction), sleepingPairs=bool(sleepingPairs))
+                 ktwist=float(ktwist), rollingFriction=float(rollingFriction), sleepingPairs=bool(sleepingPairs),
+                 angularContactPoint=angularContactPoint)
     defaults = dict(law='CundallStrack', betan=0., betas=0., krot=0., ktwist=0., rollingFriction=0.,
-                    sleepingPairs=True)
+                    sleepingPairs=True, angularContactPoint='patch')
     params.update({k: v for k, v in extra.items() if v != defaults[k]})
     EngineCore(**params)  # checks every value now, with an error that names it
     sys.setswitchinterval(min(sys.getswitchinterval(), 1e-5))
@@ -243,7 +257,6 @@ class _Handle:
             for i in gone:
                 known.pop(i, None)
         else:
-            from ._polyellipsoid import PolyEllipsoid
             axes = registry.taggedAxes(O)
             if not axes:  # a checkpoint of before the scene-wide map: its engine's own
                 axes = registry.taggedAxes(O, _TAG + '.' + self.label + '.shapes')
@@ -251,7 +264,7 @@ class _Handle:
             known = {}
             for i, a in axes.items():
                 if a not in made:
-                    made[a] = PolyEllipsoid(a)
+                    made[a] = registry.shapeFromKey(a)
                 known[i] = made[a]
         known.update(registry.inScene(O.bodies))
         return known
@@ -298,6 +311,10 @@ class _Handle:
                 # A Sphere subclass in YADE, but a cylinder: not supported on its own; as an edge
                 # of PFacets it is part of their swept surface already.
                 continue
+            elif s is not None and registry.isAngular(s):
+                flush()
+                core.addAngularPolyEllipsoid(i, s, _material(core, mats, b.material, i), b.state.mass)
+                shapes[i] = s
             elif s is not None:
                 k = libIndex.get(id(s))
                 if k is None:
@@ -573,12 +590,11 @@ def setMembranePressure(pfacetIds, pressure, axisPoint=(0, 0, 0), axisDirection=
 
 
 def sceneShapes():
-    """{id: PolyEllipsoid} of every poly-ellipsoid in O.bodies, including those loaded from a
-    checkpoint (which the engine knows, the body registry not)."""
-    from ._polyellipsoid import PolyEllipsoid
+    """{id: PolyEllipsoid or AngularPolyEllipsoid} of every poly-ellipsoid in O.bodies, including those
+    loaded from a checkpoint (which the engine knows, the body registry not)."""
     O = wrapper.Omega()
     n = len(O.bodies)
-    out = {i: PolyEllipsoid(a) for i, a in registry.taggedAxes(O).items() if i < n and O.bodies[i] is not None}
+    out = {i: registry.shapeFromKey(a) for i, a in registry.taggedAxes(O).items() if i < n and O.bodies[i] is not None}
     for h in _engines.values():
         if h.core is not None and not _stale(h):
             out.update({i: s for i, s in h.shapes.items() if i < n and O.bodies[i] is not None})
