@@ -123,16 +123,22 @@ def test_after_step_every_and_its_stop():
 def test_ctrl_c_ends_the_run_after_a_whole_step():
     if threading.current_thread() is not threading.main_thread():
         pytest.skip('signals reach the main thread only')
-    ninePebbles()
-    pe.run(1)
-    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
-    timer.start()
-    with pytest.raises(KeyboardInterrupt, match='interrupted after step'):
-        pe.run(10 ** 8)
-    timer.join()
-    k = O.iter
-    got = states()
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    # A process started in the background by a shell without job control inherits SIGINT ignored,
+    # and Python then leaves it so: pe.run takes over Ctrl-C only from Python's default handler.
+    before = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        ninePebbles()
+        pe.run(1)
+        timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+        timer.start()
+        with pytest.raises(KeyboardInterrupt, match='interrupted after step'):
+            pe.run(10 ** 8)
+        timer.join()
+        k = O.iter
+        got = states()
+        assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    finally:
+        signal.signal(signal.SIGINT, before)
     ninePebbles()
     O.run(k, True)
     assert states() == got   # no step was cut short
