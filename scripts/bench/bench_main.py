@@ -427,7 +427,7 @@ def main():
             runs = [measure('pebbles', base, where, a.out)]
             if not a.paper:
                 runs.append(measure('spheres', base + ['spheres=1'], where, a.out))
-            if a.paper or not a.no_reference:
+            if not a.no_reference:
                 runs.append(measure('gridpfacet', base + ['membrane=gridpfacet'], where, a.out))
             filed = [filedRun(base, a.out)] if a.filed else []
             print()
