@@ -224,7 +224,7 @@ def targets(runs):
     gridpfacet's (at most 0.35)."""
     by = {m['name']: m for m in runs}
     lines = []
-    perStep = {k: m['loop'] / max(1, m['steps']) for k, m in by.items()}
+    perStep = {k: m['loop'] / max(1, m['steps']) for k, m in by.items() if 'loop' in m}
     if 'spheres' in by:
         lines.append('per step in the run: pebbles %.0f us, spheres %.0f us: %.2fx (target >= 1.5)' % (
             1e6 * perStep['pebbles'], 1e6 * perStep['spheres'], perStep['pebbles'] / perStep['spheres']))
