@@ -58,9 +58,9 @@ bench-sheet: build
 # they were set (built from git once, 4 minutes); about 5 minutes.
 bench-main: build
 	@$(PY) scripts/bench/bench_main.py --filed --out $(BUILD)/bench
-# `make paper`'s run (1,700 pebbles, cyclic) in the sheet and in gridpfacet; about 18 minutes.
+# `make paper`'s run (1,700 pebbles, cyclic) in the sheet and as d828a8c ran it; about 15 minutes.
 bench-paper: build
-	@$(PY) scripts/bench/bench_main.py --paper --out $(BUILD)/bench-paper
+	@$(PY) scripts/bench/bench_main.py --paper --filed --no-reference --out $(BUILD)/bench-paper
 
 # 1e4, 1e5 and 1e6 pebbles beside YADE spheres: set-up, us per particle-step, memory per particle.
 # About 15 minutes for 1e4 and 1e5 (make bench-scale SIZES=1e4,1e5); hours with 1e6, peak ~8 GB.
