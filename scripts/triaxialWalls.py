@@ -3,7 +3,9 @@
 A loose random packing of pebbles (polyellipsoid.pack) in a box of six walls (utils.aabbWalls) is
 consolidated isotropically to sigma3 by YADE's TriaxialStressController at low friction
 (compactionFriction), then the friction is set to ``friction`` and the sample is compressed along y at
-a constant strain rate with sigma3 kept on the lateral walls, until ``axialStrain``.
+a constant strain rate with sigma3 kept on the lateral walls, until ``axialStrain``. With
+``angularity`` = L (1..4) every pebble of the same sample is the AngularPolyEllipsoid of level L
+inscribed in its smooth shape, at the same position and orientation.
 
 Run:  yade -n -x scripts/triaxialWalls.py                 (defaults)
       yade-batch scripts/triaxialWalls.table scripts/triaxialWalls.py
@@ -45,6 +47,7 @@ P = triaxrun.params(
     dMin=3e-3, dMax=6e-3,    # gradation: equivalent diameters from dMin to dMax [m], log-uniform by mass
     shapeSpread=0.2,         # log-normal spread of the pebble semi-axes [-]
     spheres=0,               # 1: volume-equivalent spheres (six equal semi-axes) instead of pebbles
+    angularity=0,            # 0: smooth pebbles; 1..4: each pebble is the AngularPolyEllipsoid of this level [-]
     solidFraction0=0.3,      # solid fraction of the initial loose packing [-]
     damping=0.3,             # NewtonIntegrator damping [-]
     dtFactor=0.5,            # O.dt = dtFactor * polyellipsoid.criticalTimeStep() [-]
@@ -61,6 +64,10 @@ P = triaxrun.params(
 
 O = wrapper.Omega()
 t0 = time.time()
+# before anything is written: a bad level must not leave an outDir that a corrected run would refuse
+if not (isinstance(P.angularity, int) and not isinstance(P.angularity, bool) and 0 <= P.angularity <= 4):
+    raise ValueError('triaxialWalls: angularity = %r must be an integer level 0..4 (0: smooth pebbles)'
+                     % (P.angularity,))
 
 out = P.outDir
 COLUMNS = triaxrun.COLUMNS
@@ -84,7 +91,15 @@ L = (solidVolume / P.solidFraction0) ** (1. / 3)
 lo, hi = Vector3(0, 0, 0), Vector3(L, L, L)
 walls = utils.aabbWalls([lo, hi], thickness=0, material=wallMat)
 wallIds = O.bodies.append(walls)
-grainIds = O.bodies.append(pack.randomPacking(library, sizes, (lo, hi), seed=P.seed, material=grains))
+if P.angularity:
+    # The smooth sample's placement with each shape swapped for its inscribed polyhedron: the same
+    # semi-axes, positions and orientations, so the two levels differ in angularity alone (the
+    # polyhedra have less volume than the smooth shapes: the angular sample starts looser).
+    _, placement = pack.randomPacking(library, sizes, (lo, hi), seed=P.seed, material=grains, returnPlacement=True)
+    angular = [pe.AngularPolyEllipsoid(s.semiAxes, P.angularity) for s, _, _ in placement]
+    grainIds = O.bodies.append([pe.body(a, grains, pos=p, ori=q) for a, (_, p, q) in zip(angular, placement)])
+else:
+    grainIds = O.bodies.append(pack.randomPacking(library, sizes, (lo, hi), seed=P.seed, material=grains))
 
 # --- engines ------------------------------------------------------------------------------------
 triax = wrapper.TriaxialStressController(
@@ -246,7 +261,8 @@ rec.close()
 
 # --- results ------------------------------------------------------------------------------------
 triaxrun.plotLoading(csvPath, os.path.join(out, 'loading.png'),
-                     'poly-ellipsoid triaxial, %d pebbles, sigma3 = %g kPa' % (len(grainIds), P.sigma3 / 1e3))
+                     'poly-ellipsoid triaxial, %d pebbles%s, sigma3 = %g kPa'
+                     % (len(grainIds), ', angularity %d' % P.angularity if P.angularity else '', P.sigma3 / 1e3))
 vtk.writeSurfaces(os.path.join(out, 'particles.vtk'))
 
 runTime = time.time() - t0
@@ -255,6 +271,10 @@ head = ['triaxialWalls summary', 'particles %d, sigma3 %g Pa, strain rate %g 1/s
         'steps %d, dt %.4g s, run time %.1f s' % (O.iter, O.dt, runTime),
         'inertial number in shear I = strainRate d50 sqrt(density / sigma3) = %.2g'
         % (P.strainRate * sorted(sizes)[len(sizes) // 2] * math.sqrt(P.density / P.sigma3))]
+if P.angularity:
+    head.append('angularity %d: AngularPolyEllipsoid pebbles inscribed in the smooth sample (solid volume %.4f '
+                'of the smooth one)' % (P.angularity, sum(a.volume for a in angular)
+                                         / sum(s.volume for s, _, _ in placement)))
 if 'consolidated' in S:
     c = S['consolidated']
     head.append('consolidated at step %d: wall stresses %s Pa, porosity %.4f, unbalanced %.4f'

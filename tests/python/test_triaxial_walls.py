@@ -1,5 +1,6 @@
 """scripts/triaxialWalls.py end to end on a small sample: consolidation reaches sigma3 on every wall,
-no particle leaves the box, the loading-path CSV parses with its columns, a used outDir is refused."""
+no particle leaves the box, the loading-path CSV parses with its columns, a used outDir is refused;
+the same sample of angular pebbles runs, a bad angularity is refused."""
 import csv
 import math
 import os
@@ -24,9 +25,9 @@ def _table(tmp_path, outDir, extra=''):
     return dict(os.environ, YADE_BATCH='%s:2' % table, OMP_NUM_THREADS='1')
 
 
-def _run(tmp_path, outDir, extra=''):
+def _run(tmp_path, outDir, extra='', args=()):
     env = _table(tmp_path, outDir, extra)
-    return subprocess.run([sys.executable, SCRIPT], env=env, capture_output=True, text=True, timeout=150)
+    return subprocess.run([sys.executable, SCRIPT] + list(args), env=env, capture_output=True, text=True, timeout=150)
 
 
 @pytest.fixture(scope='module')
@@ -127,6 +128,28 @@ def test_used_out_dir_is_refused(small_run):
     r = _run(tmp, out)
     assert r.returncode != 0 and 'overwrite' in (r.stdout + r.stderr)
     assert (out / 'loading.csv').read_text() == before
+
+
+def test_angular_pebbles_of_the_same_sample_run_to_a_finite_peak(tmp_path):
+    out = tmp_path / 'angular'
+    r = _run(tmp_path, out, args=['angularity=2', 'axialStrain=0.01'])
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    summary = (out / 'summary.txt').read_text()
+    line = next(l for l in summary.splitlines() if l.startswith('angularity 2: '))
+    # the level-2 polyhedra inscribed in the smooth shapes hold about 91 % of their volume
+    ratio = float(line.split('solid volume ')[1].split()[0])
+    assert 0.85 < ratio < 0.95, line
+    phi = float(next(l for l in summary.splitlines() if l.startswith('peak friction angle ')).split()[3])
+    assert math.isfinite(phi) and 20 < phi < 60, summary
+    assert 'nonConverged\': 0,' in summary
+
+
+@pytest.mark.parametrize('level', ['5', '2.5', '-1'])
+def test_bad_angularity_is_refused_before_anything_is_written(tmp_path, level):
+    out = tmp_path / 'bad'
+    r = _run(tmp_path, out, args=['angularity=' + level])
+    assert r.returncode != 0 and 'ValueError' in r.stderr and 'angularity = %s ' % level in r.stderr, r.stderr[-2000:]
+    assert not out.exists()
 
 
 def test_set_friction_keeps_contacts_and_caps_shear(tmp_path):
