@@ -20,12 +20,6 @@ bool hasEdge(const Facet& f, const Vector3r& a, const Vector3r& b, Real tol) {
     return false;
 }
 
-bool shareEdge(const Facet& f, const Facet& g, Real tol) {
-    for (int k = 0; k < 3; ++k)
-        if (hasEdge(g, f.v[k], f.v[(k + 1) % 3], tol)) return true;
-    return false;
-}
-
 Vector3r facetNormal(const Facet& f) {
     return (f.v[1] - f.v[0]).cross(f.v[2] - f.v[0]).normalized();
 }

@@ -77,7 +77,9 @@ TEST(EngineSheet, OneContactAtASharedVertexAndNodeForcesKeepResultantAndMoment) 
     // No force goes to a body the host would write back beyond the YADE bodies.
     EXPECT_EQ(e.yadeSlots(), 1);
     for (int s : e.loadedSlots())
-        if (s >= e.yadeSlots()) EXPECT_EQ(e.bodies().kind[s], BodyKind::Node);
+        if (s >= e.yadeSlots()) {
+            EXPECT_EQ(e.bodies().kind[s], BodyKind::Node);
+        }
 }
 
 TEST(EngineSheet, PebbleInAPressurisedCylinderComesToRest) {

@@ -109,7 +109,7 @@ TEST(ConvexPolytopeMtd, BoxOnBoxContactPointIsPatchCentreAndStableUnderTinyTilts
         const Vector3r shift = frame == 0 ? Vector3r::Zero() : Vector3r(0.3, -0.2, 0.1);
         const Vector3r expected = shift + g * Vector3r(0.6, 0.3, 0.5 - delta / 2);
         for (const Real tilt : {0.0, 1e-9, -1e-9}) {
-            for (const Vector3r axis :
+            for (const Vector3r& axis :
                  {Vector3r(1, 0, 0), Vector3r(0, 1, 0), Vector3r(Vector3r(1, 1, 0).normalized())}) {
                 const Eigen::Quaterniond q = g * Eigen::Quaterniond(Eigen::AngleAxisd(tilt, axis));
                 const PosedPolytope a(*lower.shape, shift, g);
@@ -134,7 +134,7 @@ TEST(ConvexPolytopeMtd, RockingFromFaceToEdgeMovesContactPointContinuously) {
     const ps::TestPolytope lower = ps::makeBox(Vector3r(1, 1, 0.5)),
                            upper = ps::makeBox(Vector3r(0.5, 0.5, 0.5));
     const PosedPolytope a(*lower.shape, Vector3r::Zero(), Eigen::Quaterniond::Identity());
-    Vector3r lastPoint, lastNormal;
+    Vector3r lastPoint = Vector3r::Zero(), lastNormal = Vector3r::UnitZ();
     Real maxStep = 0, maxTurn = 0;
     const Real step = 1e-5;
     for (int k = -1000; k <= 1000; ++k) {
@@ -179,8 +179,12 @@ TEST(ConvexPolytopeMtd, DeterministicSwapAndScaleInvariant) {
         if (!rs.converged) continue;
         EXPECT_NEAR(rs.depth, r1.depth, 1e-12 * c.size) << ps::className(cls);
         const auto ref = referenceOf(c);
-        if (ref.normalComparable) EXPECT_LT(normalError(ref, -rs.normal), normalTol) << ps::className(cls);
-        if (r1.depth > 0) EXPECT_LT((rs.contactPoint - r1.contactPoint).norm(), 1e-9) << ps::className(cls);
+        if (ref.normalComparable) {
+            EXPECT_LT(normalError(ref, -rs.normal), normalTol) << ps::className(cls);
+        }
+        if (r1.depth > 0) {
+            EXPECT_LT((rs.contactPoint - r1.contactPoint).norm(), 1e-9) << ps::className(cls);
+        }
         for (const Real scale : {1e-3, 1e-1, 1e1, 1e3}) {
             const auto scaled = [scale](const ps::TestPolytope& p) {
                 std::vector<Vector3r> v;
@@ -194,11 +198,13 @@ TEST(ConvexPolytopeMtd, DeterministicSwapAndScaleInvariant) {
             if (!rk.converged) continue;
             EXPECT_NEAR(rk.depth / scale, r1.depth, depthTol * c.size)
                 << ps::className(cls) << " scale " << scale;
-            if (ref.normalComparable)
+            if (ref.normalComparable) {
                 EXPECT_LT(normalError(ref, rk.normal), normalTol) << ps::className(cls) << " scale " << scale;
-            if (r1.depth > 0)
+            }
+            if (r1.depth > 0) {
                 EXPECT_LT((rk.contactPoint / scale - r1.contactPoint).norm(), 1e-8 * c.size)
                     << ps::className(cls);
+            }
         }
         ++n;
     }
