@@ -19,7 +19,9 @@ GridConnections, PFacets, polyellipsoid.membrane.cylindricalMembrane), which kee
 through YADE's cohesive node links in YADE's InteractionLoop (about 2.5 times the wall time at the
 default size: every node and PFacet is a YADE body, read, written and integrated every step). The
 two give the same test within the spread of the sample (docs/benchmarks.md, six seeds each).
-Either way its end rings are clamped to the platens. Platens are YADE Walls.
+Either way its end rings are clamped to the platens. Platens are YADE Walls. With ``angularity`` =
+L (1..4) every pebble of the same sample is the AngularPolyEllipsoid of level L inscribed in its
+smooth shape, at the same position and orientation (polyellipsoid.triaxrun.placeSample).
 
 Run:  yade -n -x scripts/triaxialMembrane.py                          (defaults: 300 pebbles)
       /usr/bin/python3 scripts/triaxialMembrane.py loading="'cyclic'"
@@ -40,7 +42,7 @@ os.environ.setdefault('OMP_NUM_THREADS', '1')
 HERE = os.path.dirname(os.path.abspath(sys._getframe().f_code.co_filename))
 sys.path.insert(0, os.path.join(HERE, '..', 'py'))
 import polyellipsoid as pe  # noqa: E402  (imports YADE)
-from polyellipsoid import membrane, pack, triaxial, triaxrun, vtk  # noqa: E402
+from polyellipsoid import membrane, triaxial, triaxrun, vtk  # noqa: E402
 from yade import wrapper, utils  # noqa: E402
 from yade.minieigenHP import Vector3  # noqa: E402
 import numpy as np  # noqa: E402
@@ -64,6 +66,7 @@ P = triaxrun.params(
     dMin=3e-3, dMax=6e-3,    # gradation: equivalent diameters from dMin to dMax [m], log-uniform by mass
     shapeSpread=0.2,         # log-normal spread of the pebble semi-axes [-]
     spheres=0,               # 1: volume-equivalent spheres instead of pebbles
+    angularity=0,            # 0: smooth pebbles; 1..4: each pebble is the AngularPolyEllipsoid of this level [-]
     solidFraction0=0.22,     # solid fraction of the initial loose packing in the membrane [-]
     aspect=2.0,              # sample height over diameter [-]
     compactionRate=40.,      # largest linear strain rate of the homothetic compaction [1/s]
@@ -100,6 +103,7 @@ if P.membrane not in ('gridpfacet', 'sheet'):
 SHEET = P.membrane == 'sheet'
 if not 0 <= P.cycleLow < P.cycleHigh:
     sys.exit('%s: need 0 <= cycleLow < cycleHigh (got %r, %r)' % (SCRIPT, P.cycleLow, P.cycleHigh))
+triaxrun.checkAngularity(P, SCRIPT)  # before outDir is made (a ValueError)
 
 O = wrapper.Omega()
 t0 = time.time()
@@ -149,8 +153,12 @@ else:
     bottom = O.bodies.append(utils.wall(0., axis=2, sense=1, material=platenMat))
     top = O.bodies.append(utils.wall(H0, axis=2, sense=-1, material=platenMat))
 shapeOfGrain = []
-grainIds = O.bodies.append(pack.randomPacking(library, sizes, ((-R0, -R0, 0), (R0, R0, H0)), seed=P.seed,
-                                              material=grains, cylinder=(0., 0., R0), shapeIds=shapeOfGrain))
+# angularity L: the smooth sample's placement, each shape swapped for its inscribed polyhedron
+placed = triaxrun.placeSample(P, library, sizes, ((-R0, -R0, 0), (R0, R0, H0)), grains, cylinder=(0., 0., R0),
+                              shapeIds=shapeOfGrain)
+grainIds = O.bodies.append(placed.bodies)
+# the porosity's solid: the particles' own volume (the polyhedra hold less than the smooth shapes)
+grainVolume = placed.solidVolume if P.angularity else solidVolume
 shapeIds = dict(zip(grainIds, shapeOfGrain))
 ringNodes = set(mem.rings[0]) | set(mem.rings[-1])
 
@@ -214,7 +222,7 @@ def measure():
     pp, q, eta = triaxial.invariants(s1, P.sigma3)
     esc = mem.outside(grainIds, O.bodies[bottom].state.pos[2], O.bodies[top].state.pos[2])
     return dict(time=O.time, iter=O.iter, stage=S['stage'], axialStrain=ea, volumetricStrain=ev, sigma1=s1,
-                sigma3=P.sigma3, p=pp, q=q, qOverP=eta, porosity=1 - solidVolume / V,
+                sigma3=P.sigma3, p=pp, q=q, qOverP=eta, porosity=1 - grainVolume / V,
                 coordination=pe.avgNumInteractions(), unbalanced=pe.unbalancedForce(),
                 sigmaTop=sTop, sigmaBottom=sBottom, sigmaMembrane=sMem, loveWeberAxial=-lw[2, 2],
                 loveWeberRadial=-0.5 * (lw[0, 0] + lw[1, 1]), cellPressure=S['pressure'], radius=mem.innerRadius(), height=H,
@@ -476,7 +484,8 @@ snapshot()
 
 # --- results ------------------------------------------------------------------------------------
 triaxrun.plotLoading(rec.path, os.path.join(P.outDir, 'loading.png'),
-                     'poly-ellipsoids in a membrane, %d pebbles, sigma3 = %g kPa' % (len(grainIds), P.sigma3 / 1e3))
+                     'poly-ellipsoids in a membrane, %d pebbles%s, sigma3 = %g kPa'
+                     % (len(grainIds), ', angularity %d' % P.angularity if P.angularity else '', P.sigma3 / 1e3))
 head = ['%s summary' % SCRIPT,
         'particles %d, sigma3 %g Pa, loading %s, strain rate %g 1/s, friction %g deg (compaction %g deg)'
         % (len(grainIds), P.sigma3, P.loading, P.strainRate, P.friction, P.compactionFriction),
@@ -485,6 +494,9 @@ head = ['%s summary' % SCRIPT,
         + (' (YADE gridpfacet)' if not SHEET else ' (the engine\'s elastic sheet, Poisson ratio 1/3)'),
         'steps %d, dt %.4g s, run time %.1f s' % (O.iter, O.dt, time.time() - t0),
         'stages ' + ', '.join('%s to step %d (%.0f s)' % (k, v['endIter'], v['endTime']) for k, v in S['stages'].items())]
+if P.angularity:
+    head.append('angularity %d: AngularPolyEllipsoid pebbles inscribed in the smooth sample (solid volume %.4f '
+                'of the smooth one)' % (P.angularity, placed.volumeRatio))
 if 'consolidated' in S:
     c = S['consolidated']
     head.append('consolidated at step %d: platens %.1f %.1f Pa, membrane %.1f Pa (errors %.4f %.4f %.4f), '

@@ -5,7 +5,9 @@ is consolidated isotropically to sigma3 (with shearControl, at zero shear stress
 friction (compactionFriction) by polyellipsoid.periodic.PeriodicStressController
 (PeriTriaxController's control law on the engine's Love-Weber stress), then the friction is set
 to ``friction`` and the cell is compressed along y at a constant (log) strain rate with sigma3 kept
-on x and z, until the axial strain ``axialStrain``.
+on x and z, until the axial strain ``axialStrain``. With ``angularity`` = L (1..4) every pebble of
+the same sample is the AngularPolyEllipsoid of level L inscribed in its smooth shape, at the same
+position and orientation (polyellipsoid.triaxrun.placeSample).
 
 Run:  yade -n -x scripts/triaxialPeriodic.py                 (defaults)
       yade-batch scripts/triaxialPeriodic.table scripts/triaxialPeriodic.py
@@ -27,7 +29,7 @@ os.environ.setdefault('OMP_NUM_THREADS', '1')
 HERE = os.path.dirname(os.path.abspath(sys._getframe().f_code.co_filename))
 sys.path.insert(0, os.path.join(HERE, '..', 'py'))
 import polyellipsoid as pe  # noqa: E402  (imports YADE)
-from polyellipsoid import pack, periodic, triaxial, triaxrun, vtk  # noqa: E402
+from polyellipsoid import periodic, triaxial, triaxrun, vtk  # noqa: E402
 from yade import wrapper  # noqa: E402
 from yade.minieigenHP import Matrix3  # noqa: E402
 
@@ -46,6 +48,7 @@ P = triaxrun.params(
     dMin=3e-3, dMax=6e-3,    # gradation: equivalent diameters from dMin to dMax [m], log-uniform by mass
     shapeSpread=0.2,         # log-normal spread of the pebble semi-axes [-]
     spheres=0,               # 1: volume-equivalent spheres (six equal semi-axes) instead of pebbles
+    angularity=0,            # 0: smooth pebbles; 1..4: each pebble is the AngularPolyEllipsoid of this level [-]
     solidFraction0=0.3,      # solid fraction of the initial loose packing [-]
     damping=0.3,             # NewtonIntegrator damping [-]
     dtFactor=0.5,            # O.dt = dtFactor * polyellipsoid.criticalTimeStep() [-]
@@ -66,6 +69,7 @@ P = triaxrun.params(
 
 O = wrapper.Omega()
 t0 = time.time()
+triaxrun.checkAngularity(P, NAME)  # before outDir is made (a ValueError)
 out = P.outDir
 COLUMNS = triaxrun.COLUMNS
 try:
@@ -85,7 +89,11 @@ O.periodic = True
 O.cell.setBox(L, L, L)
 # randomPacking keeps every particle's box inside the cell, so no particle overlaps another's
 # periodic image either; the engine finds the contacts through the cell faces from then on.
-grainIds = O.bodies.append(pack.randomPacking(library, sizes, ((0, 0, 0), (L, L, L)), seed=P.seed, material=grains))
+# angularity L: the smooth sample's placement, each shape swapped for its inscribed polyhedron
+placed = triaxrun.placeSample(P, library, sizes, ((0, 0, 0), (L, L, L)), grains)
+grainIds = O.bodies.append(placed.bodies)
+# the porosity's solid: the particles' own volume (the polyhedra hold less than the smooth shapes)
+grainVolume = placed.solidVolume if P.angularity else solidVolume
 
 peEngine = pe.Engine(threads=int(P.threads))
 O.engines = [wrapper.ForceResetter(), peEngine, wrapper.NewtonIntegrator(damping=P.damping)]
@@ -134,7 +142,7 @@ def startShear():
     global ctrl
     recorder()
     s = pe.getStress()
-    S['consolidated'] = dict(iter=O.iter, stress=Matrix3(s), porosity=1 - solidVolume / O.cell.volume,
+    S['consolidated'] = dict(iter=O.iter, stress=Matrix3(s), porosity=1 - grainVolume / O.cell.volume,
                              unbalanced=pe.unbalancedForce())
     triaxial.setFriction(math.radians(P.friction), [grains])
     S['ref'] = Matrix3(O.cell.hSize)
@@ -158,7 +166,7 @@ def recorder():
     ea, ev = strains()
     s1, s3 = s[1], 0.5 * (s[0] + s[2])
     p, q, eta = triaxial.invariants(s1, s3)
-    rec.row([O.time, O.iter, S['stage'], ea, ev, s1, s3, p, q, eta, 1 - solidVolume / O.cell.volume,
+    rec.row([O.time, O.iter, S['stage'], ea, ev, s1, s3, p, q, eta, 1 - grainVolume / O.cell.volume,
              pe.avgNumInteractions(), pe.unbalancedForce(), s[0], s[1], s[2]])
 
 
@@ -195,8 +203,8 @@ rec.close()
 # --- results ------------------------------------------------------------------------------------
 csvPath = rec.path
 triaxrun.plotLoading(csvPath, os.path.join(out, 'loading.png'),
-                     'periodic triaxial, %d poly-ellipsoids, sigma3 = %g kPa'
-                     % (len(grainIds), P.sigma3 / 1e3))
+                     'periodic triaxial, %d poly-ellipsoids%s, sigma3 = %g kPa'
+                     % (len(grainIds), ', angularity %d' % P.angularity if P.angularity else '', P.sigma3 / 1e3))
 vtk.writeSurfaces(os.path.join(out, 'particles.vtk'))
 vtk.writeContacts(os.path.join(out, 'contacts.vtk'))
 
@@ -207,6 +215,9 @@ head = ['%s summary' % NAME,
         'steps %d, dt %.4g s, run time %.1f s' % (O.iter, O.dt, runTime),
         'inertial number in shear I = strainRate d50 sqrt(density / sigma3) = %.2g'
         % (P.strainRate * sorted(sizes)[len(sizes) // 2] * math.sqrt(P.density / P.sigma3))]
+if P.angularity:
+    head.append('angularity %d: AngularPolyEllipsoid pebbles inscribed in the smooth sample (solid volume %.4f '
+                'of the smooth one)' % (P.angularity, placed.volumeRatio))
 if 'consolidated' in S:
     c = S['consolidated']
     s = c['stress']

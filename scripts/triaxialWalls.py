@@ -27,7 +27,7 @@ os.environ.setdefault('OMP_NUM_THREADS', '1')
 HERE = os.path.dirname(os.path.abspath(sys._getframe().f_code.co_filename))
 sys.path.insert(0, os.path.join(HERE, '..', 'py'))
 import polyellipsoid as pe  # noqa: E402  (imports YADE)
-from polyellipsoid import pack, triaxial, triaxrun, vtk  # noqa: E402
+from polyellipsoid import triaxial, triaxrun, vtk  # noqa: E402
 from yade import wrapper, utils  # noqa: E402
 from yade.minieigenHP import Vector3  # noqa: E402
 import numpy as np  # noqa: E402
@@ -64,10 +64,7 @@ P = triaxrun.params(
 
 O = wrapper.Omega()
 t0 = time.time()
-# before anything is written: a bad level must not leave an outDir that a corrected run would refuse
-if not (isinstance(P.angularity, int) and not isinstance(P.angularity, bool) and 0 <= P.angularity <= 4):
-    raise ValueError('triaxialWalls: angularity = %r must be an integer level 0..4 (0: smooth pebbles)'
-                     % (P.angularity,))
+triaxrun.checkAngularity(P, 'triaxialWalls')  # before outDir is made (a ValueError)
 
 out = P.outDir
 COLUMNS = triaxrun.COLUMNS
@@ -91,15 +88,9 @@ L = (solidVolume / P.solidFraction0) ** (1. / 3)
 lo, hi = Vector3(0, 0, 0), Vector3(L, L, L)
 walls = utils.aabbWalls([lo, hi], thickness=0, material=wallMat)
 wallIds = O.bodies.append(walls)
-if P.angularity:
-    # The smooth sample's placement with each shape swapped for its inscribed polyhedron: the same
-    # semi-axes, positions and orientations, so the two levels differ in angularity alone (the
-    # polyhedra have less volume than the smooth shapes: the angular sample starts looser).
-    _, placement = pack.randomPacking(library, sizes, (lo, hi), seed=P.seed, material=grains, returnPlacement=True)
-    angular = [pe.AngularPolyEllipsoid(s.semiAxes, P.angularity) for s, _, _ in placement]
-    grainIds = O.bodies.append([pe.body(a, grains, pos=p, ori=q) for a, (_, p, q) in zip(angular, placement)])
-else:
-    grainIds = O.bodies.append(pack.randomPacking(library, sizes, (lo, hi), seed=P.seed, material=grains))
+# angularity L: the smooth sample's placement, each shape swapped for its inscribed polyhedron
+placed = triaxrun.placeSample(P, library, sizes, (lo, hi), grains)
+grainIds = O.bodies.append(placed.bodies)
 
 # --- engines ------------------------------------------------------------------------------------
 triax = wrapper.TriaxialStressController(
@@ -273,8 +264,7 @@ head = ['triaxialWalls summary', 'particles %d, sigma3 %g Pa, strain rate %g 1/s
         % (P.strainRate * sorted(sizes)[len(sizes) // 2] * math.sqrt(P.density / P.sigma3))]
 if P.angularity:
     head.append('angularity %d: AngularPolyEllipsoid pebbles inscribed in the smooth sample (solid volume %.4f '
-                'of the smooth one)' % (P.angularity, sum(a.volume for a in angular)
-                                         / sum(s.volume for s, _, _ in placement)))
+                'of the smooth one)' % (P.angularity, placed.volumeRatio))
 if 'consolidated' in S:
     c = S['consolidated']
     head.append('consolidated at step %d: wall stresses %s Pa, porosity %.4f, unbalanced %.4f'

@@ -17,6 +17,7 @@ Example::
     print(triaxrun.summary(rec.path, ['myTriax summary']))
 """
 import ast
+import collections
 import csv
 import math
 import os
@@ -26,7 +27,7 @@ import time
 from ._yade import wrapper  # noqa: F401  (loads YADE before yade.utils / yade.plot)
 from . import triaxial
 
-__all__ = ['COLUMNS', 'params', 'sample', 'OutDirInUse', 'guardOutDir', 'Recorder', 'Progress', 'readRows', 'plotLoading',
+__all__ = ['COLUMNS', 'params', 'sample', 'checkAngularity', 'placeSample', 'PlacedSample', 'OutDirInUse', 'guardOutDir', 'Recorder', 'Progress', 'readRows', 'plotLoading',
            'summary', 'dilatancyAngle']
 
 # The loading-path columns of the triaxial scripts: time [s], iter, stage, axial and volumetric
@@ -80,6 +81,70 @@ def sample(P):
         library = pack.ShapeLibrary.pebbles(300, spread=P.shapeSpread, seed=P.seed)
     sizes = pack.sizesFromGradation([P.dMin, P.dMax], [0, 100], n=int(P.nParticles), density=P.density, seed=P.seed)
     return library, sizes, sum(math.pi / 6 * d ** 3 for d in sizes)
+
+
+def checkAngularity(P, scriptName):
+    """P.angularity, checked: an integer mesh level 0..4 (0: the smooth poly-ellipsoids), else a
+    ValueError that names the script. Call it before the output folder is made, so that a bad level
+    leaves no folder that the corrected run would then refuse.
+
+    >>> level = checkAngularity(P, 'triaxialMembrane')
+    """
+    level = P.angularity
+    if not (isinstance(level, int) and not isinstance(level, bool) and 0 <= level <= 4):
+        raise ValueError('%s: angularity = %r must be an integer level 0..4 (0: smooth pebbles)' % (scriptName, level))
+    return level
+
+
+class PlacedSample(collections.namedtuple('PlacedSample', 'bodies smooth shapes')):
+    """What ``placeSample`` returns: ``bodies`` (YADE bodies, to append), ``smooth`` (each body's
+    smooth PolyEllipsoid of the placement) and ``shapes`` (each body's own shape: the smooth one, or
+    its AngularPolyEllipsoid); ``solidVolume`` is the volume of ``shapes`` [m^3] and ``volumeRatio``
+    that over the smooth shapes' volume [-] (1 for smooth particles).
+
+    >>> placed = placeSample(P, library, sizes, box, grains)
+    >>> porosity = 1 - placed.solidVolume / boxVolume
+    """
+    __slots__ = ()
+
+    @property
+    def solidVolume(self):
+        return sum(s.volume for s in self.shapes)
+
+    @property
+    def volumeRatio(self):
+        return self.solidVolume / sum(s.volume for s in self.smooth)
+
+
+def placeSample(P, library, sizes, box, material, cylinder=None, shapeIds=None):
+    """The triaxial scripts' sample as YADE bodies: ``pack.randomPacking(library, sizes, box,
+    seed=P.seed, material=material, cylinder=cylinder, shapeIds=shapeIds)`` (library and sizes from
+    ``sample(P)``, box ((lo), (hi)) [m], cylinder None or (axisX, axisY, radius) [m]); with
+    P.angularity = L (1..4, see ``checkAngularity``) each smooth particle of that same placement is
+    swapped for ``AngularPolyEllipsoid(semiAxes, L)`` at the same position and orientation.
+
+    So the levels differ in angularity alone: the seed, sizes, shapes, positions and orientations are
+    those of the smooth sample. The polyhedron is inscribed in its smooth shape (level 2: about 0.91
+    of its volume), so the angular sample starts looser and no angular pair or wall overlaps where the
+    smooth ones did not. This differs on purpose from ``randomPacking(..., angularity=L)``, which
+    enlarges each shape so that the polyhedron keeps the equivalent diameter asked for, and so places
+    another sample. Returns a PlacedSample (bodies, smooth, shapes; solidVolume [m^3], volumeRatio).
+
+    >>> library, sizes, Vs = sample(P)
+    >>> placed = placeSample(P, library, sizes, ((0, 0, 0), (L, L, L)), grains)
+    >>> grainIds = O.bodies.append(placed.bodies)
+    """
+    from . import pack
+    from ._polyellipsoid import AngularPolyEllipsoid
+    from .body import body
+    level = checkAngularity(P, 'placeSample')
+    bodies, placement = pack.randomPacking(library, sizes, box, seed=P.seed, material=material, cylinder=cylinder,
+                                           shapeIds=shapeIds, returnPlacement=True)
+    smooth = [s for s, _, _ in placement]
+    if not level:
+        return PlacedSample(bodies, smooth, smooth)
+    angular = [AngularPolyEllipsoid(s.semiAxes, level) for s in smooth]
+    return PlacedSample([body(a, material, pos=p, ori=q) for a, (_, p, q) in zip(angular, placement)], smooth, angular)
 
 
 class OutDirInUse(FileExistsError):

@@ -1,8 +1,10 @@
 """scripts/triaxialMembrane.py end to end on a small sample (its default membrane, the engine's elastic
 sheet): compaction, consolidation to sigma3 on the platens (mean) and the membrane, a short monotonic
 shear; no particle leaves the membrane or passes a platen; the CSV parses with its columns; the VTK
-files are there, the membrane's with the sheet's element stresses; a used outDir is refused."""
+files are there, the membrane's with the sheet's element stresses; a used outDir is refused; the
+same sample of angular pebbles runs in the sheet and in gridpfacet, a bad angularity is refused."""
 import csv
+import math
 import os
 import subprocess
 import sys
@@ -20,13 +22,14 @@ COLUMNS = ['time', 'iter', 'stage', 'axialStrain', 'volumetricStrain', 'sigma1',
            'loveWeberAxial', 'loveWeberRadial', 'cellPressure', 'radius', 'height', 'escaped']
 
 
-def _run(tmp_path, outDir, extra=''):
+def _run(tmp_path, outDir, extra='', args=(), timeout=400):
     table = tmp_path / 'small.table'
     table.write_text('description nParticles sigma3 strainRate axialStrain consolidationTol seed outDir maxSteps%s\n'
                      'small 40 %r 10.0 0.01 %r 2 %r 80000%s\n'
                      % (' overwrite' if extra else '', SIGMA3, TOL, str(outDir), ' ' + extra if extra else ''))
     env = dict(os.environ, YADE_BATCH='%s:2' % table, OMP_NUM_THREADS='1')
-    return subprocess.run([sys.executable, SCRIPT], env=env, capture_output=True, text=True, timeout=400)
+    return subprocess.run([sys.executable, SCRIPT] + list(args), env=env, capture_output=True, text=True,
+                          timeout=timeout)
 
 
 @pytest.fixture(scope='module')
@@ -115,3 +118,42 @@ def test_cyclic_load_runs_its_cycles_between_the_bounds(tmp_path):
     # the platen turned at the bounds: q went up to about 0.8 sigma3 and came back down to 0.2
     q = [float(x['q']) for x in rows]
     assert max(q) > 0.6 * SIGMA3 and min(q[len(q) // 3:]) < 0.4 * SIGMA3
+
+
+def _angularSummary(out, r, level=2):
+    """The summary of an angular run, checked: it ran, nothing escaped, the peak is finite."""
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    summary = (out / 'summary.txt').read_text()
+    line = next(l for l in summary.splitlines() if l.startswith('angularity %d: ' % level))
+    # the level-2 polyhedra inscribed in the smooth shapes hold about 91 % of their volume
+    ratio = float(line.split('solid volume ')[1].split()[0])
+    assert 0.85 < ratio < 0.95, line
+    assert 'consolidated at step' in summary
+    phi = float(next(l for l in summary.splitlines() if l.startswith('peak friction angle ')).split()[3])
+    assert math.isfinite(phi) and 10 < phi < 60, summary
+    assert 'particles outside the membrane or past a platen: at most 0 at any record' in summary
+    with open(out / 'loading.csv') as f:
+        rows = list(csv.DictReader(f))
+    assert all(int(float(row['escaped'])) == 0 for row in rows)
+    # the porosity is the polyhedra's: 1 - their volume over the membrane's at the first record
+    assert all(0 < float(row['porosity']) < 1 for row in rows)
+    return summary
+
+
+@pytest.mark.parametrize('membrane', ['sheet', 'gridpfacet'])
+def test_angular_pebbles_of_the_same_sample_reach_a_finite_peak(tmp_path, membrane):
+    out = tmp_path / 'angular'
+    # a faster compaction and a looser consolidation than the smooth run's: a level-2 step costs
+    # several smooth ones, and the test asks only that the angular sample is held and sheared
+    r = _run(tmp_path, out, args=['angularity=2', 'axialStrain=0.005', 'compactionRate=100.', 'consolidationTol=0.05',
+                                  'unbalancedTol=0.1', 'membrane=%r' % membrane])
+    summary = _angularSummary(out, r)
+    assert ('PFacets' in summary) == (membrane == 'gridpfacet')
+
+
+@pytest.mark.parametrize('level', ['5', '2.5', '-1'])
+def test_bad_angularity_is_refused_before_anything_is_written(tmp_path, level):
+    out = tmp_path / 'bad'
+    r = _run(tmp_path, out, args=['angularity=' + level], timeout=60)
+    assert r.returncode != 0 and 'ValueError' in r.stderr and 'angularity = %s ' % level in r.stderr, r.stderr[-2000:]
+    assert not out.exists()

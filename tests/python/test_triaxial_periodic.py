@@ -1,6 +1,7 @@
 """scripts/triaxialPeriodic.py end to end on a small sample, and polyellipsoid.periodic's
 controller: consolidation reaches sigma3 on all three axes of polyellipsoid.getStress(), the axial
-axis follows the requested strain rate, the lateral axes keep sigma3, the CSV and the VTK parse."""
+axis follows the requested strain rate, the lateral axes keep sigma3, the CSV and the VTK parse; the
+same sample of angular pebbles runs in the periodic cell, a bad angularity is refused."""
 import csv
 import math
 import os
@@ -140,3 +141,49 @@ def test_controller_refuses_bad_input_and_non_periodic_scene():
     with pytest.raises(ValueError, match='growDamping'):
         periodic.PeriodicStressController((-1e5,) * 3, growDamping=1)
     O.reset()
+
+
+def _runArgs(args, timeout):
+    env = dict(os.environ, OMP_NUM_THREADS='1')
+    env.pop('YADE_BATCH', None)
+    return subprocess.run([sys.executable, SCRIPT] + args, env=env, capture_output=True, text=True, timeout=timeout)
+
+
+def test_angular_pebbles_of_the_same_sample_run_in_the_periodic_cell(tmp_path):
+    out = tmp_path / 'angular'
+    # a faster, looser consolidation than the smooth run's: a level-2 step costs several smooth ones
+    args = [a for a in _args(out) if a.split('=')[0] not in ('axialStrain', 'consolidationTol')]
+    r = _runArgs(args + ['angularity=2', 'axialStrain=0.005', 'consolidationTol=0.02', 'unbalancedTol=0.1',
+                         'maxStrainRate=30.'], timeout=400)
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    summary = (out / 'summary.txt').read_text()
+    line = next(l for l in summary.splitlines() if l.startswith('angularity 2: '))
+    # the level-2 polyhedra inscribed in the smooth shapes hold about 91 % of their volume
+    ratio = float(line.split('solid volume ')[1].split()[0])
+    assert 0.85 < ratio < 0.95, line
+    assert 'consolidated at step' in summary
+    phi = float(next(l for l in summary.splitlines() if l.startswith('peak friction angle ')).split()[3])
+    assert math.isfinite(phi) and 10 < phi < 60, summary
+    assert "'nonConverged': 0," in summary
+    with open(out / 'loading.csv') as f:
+        rows = list(csv.DictReader(f))
+    consolidated = [row for row in rows if row['stage'] == 'consolidation'][-1]
+    for key in ('sigmaX', 'sigmaY', 'sigmaZ'):
+        assert abs(float(consolidated[key]) / SIGMA3 - 1) < 0.02, (key, consolidated[key])
+    assert all(0 < float(row['porosity']) < 1 for row in rows)
+    # no particle escapes a periodic cell, but one that tunnelled through another would leave
+    # contact lines longer than half the cell: none is
+    cell = next(ln for ln in summary.splitlines() if ln.startswith('cell '))
+    h = [float(x) for x in cell.split()[1:10]]
+    lines = (out / 'contacts.vtk').read_text().splitlines()
+    k = next(i for i, ln in enumerate(lines) if ln.startswith('POINTS'))
+    pts = [[float(x) for x in ln.split()] for ln in lines[k + 1:k + 1 + int(lines[k].split()[1])]]
+    assert pts and all(0 < math.dist(a, b) < 0.5 * min(h[0], h[4], h[8]) for a, b in zip(pts[0::2], pts[1::2]))
+
+
+@pytest.mark.parametrize('level', ['5', '2.5', '-1'])
+def test_bad_angularity_is_refused_before_anything_is_written(tmp_path, level):
+    out = tmp_path / 'bad'
+    r = _runArgs(_args(out) + ['angularity=' + level], timeout=60)
+    assert r.returncode != 0 and 'ValueError' in r.stderr and 'angularity = %s ' % level in r.stderr, r.stderr[-2000:]
+    assert not out.exists()

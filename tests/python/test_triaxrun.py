@@ -255,3 +255,39 @@ def test_vtk_files_read_back_with_vtk(tmp_path):
         for i in range(cd.GetNumberOfArrays()):
             assert cd.GetArray(i).GetNumberOfTuples() == d.GetNumberOfCells()
     O.reset()
+
+
+def test_place_sample_swaps_shapes_only_and_checks_the_level():
+    import types
+    import polyellipsoid as pe
+    from yade import wrapper
+    mat = wrapper.FrictMat(density=2650.)
+    P = types.SimpleNamespace(seed=4, spheres=0, shapeSpread=0.2, nParticles=12, dMin=3e-3, dMax=6e-3, density=2650.,
+                              angularity=0)
+    library, sizes, _ = triaxrun.sample(P)
+    box = ((0, 0, 0), (0.03, 0.03, 0.03))
+    ids0, ids2 = [], []
+    smooth = triaxrun.placeSample(P, library, sizes, box, mat, cylinder=(0.015, 0.015, 0.015), shapeIds=ids0)
+    # level 0 is randomPacking itself, body for body
+    from polyellipsoid import pack
+    ref = pack.randomPacking(library, sizes, box, seed=4, material=mat, cylinder=(0.015, 0.015, 0.015))
+    assert [(b.state.pos, b.state.ori, b.state.mass) for b in smooth.bodies] == \
+        [(b.state.pos, b.state.ori, b.state.mass) for b in ref]
+    assert smooth.shapes is smooth.smooth and smooth.volumeRatio == 1
+    P.angularity = 2
+    angular = triaxrun.placeSample(P, library, sizes, box, mat, cylinder=(0.015, 0.015, 0.015), shapeIds=ids2)
+    assert ids2 == ids0
+    for s, a, b0, b2 in zip(smooth.smooth, angular.shapes, smooth.bodies, angular.bodies):
+        assert a.level == 2 and a.semiAxes == s.semiAxes and isinstance(a, pe.AngularPolyEllipsoid)
+        # the same shape frame at the same place and turn: only the shape differs
+        (x0, q0), (x2, q2) = pe.shapePose(b0, s), pe.shapePose(b2, a)
+        assert [x2[k] for k in range(3)] == pytest.approx([x0[k] for k in range(3)], abs=1e-15)
+        R0, R2 = q0.toRotationMatrix(), q2.toRotationMatrix()
+        assert [R2[i, j] for i in range(3) for j in range(3)] == \
+            pytest.approx([R0[i, j] for i in range(3) for j in range(3)], abs=1e-12)
+    assert angular.solidVolume == pytest.approx(sum(a.volume for a in angular.shapes))
+    assert 0.85 < angular.volumeRatio < 0.95
+    for bad in (5, -1, 2.5, True, '2'):
+        P.angularity = bad
+        with pytest.raises(ValueError, match='myScript: angularity = %r must be an integer level 0..4' % (bad,)):
+            triaxrun.checkAngularity(P, 'myScript')
