@@ -28,19 +28,8 @@ int BodyRegistry::addMaterial(const FrictMat& m) {
     return int(bodies_.materials.size()) - 1;
 }
 
-namespace {
-void throwMixed(int smoothId, int angularId) {
-    throw std::invalid_argument("angular poly-ellipsoid " + std::to_string(angularId) +
-                                " and smooth poly-ellipsoid " + std::to_string(smoothId) +
-                                " in one engine: contacts between angular and smooth particles are not "
-                                "implemented (make both angular, or both smooth)");
-}
-} // namespace
-
 int BodyRegistry::addPolyEllipsoid(int id, const PolyEllipsoid& shape, int material, Real mass) {
     checkMaterialIndex(material, bodies_);
-    if (firstAngularId_ >= 0) throwMixed(id, firstAngularId_);
-    if (firstSmoothId_ < 0) firstSmoothId_ = id;
     // Bodies of equal semi-axes share one library entry.
     const auto found = shapeIndex_.try_emplace(shape.semiAxes(), int(bodies_.shapes.size()));
     const int idx = found.first->second;
@@ -56,11 +45,9 @@ int BodyRegistry::addPolyEllipsoid(int id, const PolyEllipsoid& shape, int mater
 int BodyRegistry::addAngularPolyEllipsoid(int id, const AngularPolyEllipsoid& shape, int material,
                                           Real mass) {
     checkMaterialIndex(material, bodies_);
-    if (firstSmoothId_ >= 0) throwMixed(firstSmoothId_, id);
     if (!(std::isfinite(mass) && mass >= 0))
         throw std::invalid_argument("angular poly-ellipsoid " + std::to_string(id) +
                                     ": mass = " + std::to_string(mass) + " must be >= 0");
-    if (firstAngularId_ < 0) firstAngularId_ = id;
     const auto found =
         angularIndex_.try_emplace({shape.semiAxes(), shape.level()}, int(bodies_.angularShapes.size()));
     const int idx = found.first->second;

@@ -28,8 +28,7 @@ class BodyRegistry {
     // PolyEllipsoidEngine's add* (its header documents them): each returns the body's slot.
     int addMaterial(const FrictMat& m);
     int addPolyEllipsoid(int id, const PolyEllipsoid& shape, int material, Real mass);
-    // An angular poly-ellipsoid. Smooth and angular particles in one engine are refused (whichever
-    // comes second throws, naming both ids): no exact contact of the two is implemented.
+    // An angular poly-ellipsoid (beside smooth ones or not: Ig2_PolyEllipsoid_AngularPolyEllipsoid_ScGeom).
     int addAngularPolyEllipsoid(int id, const AngularPolyEllipsoid& shape, int material, Real mass);
     int addSphere(int id, Real radius, int material, Real mass);
     int addBox(int id, const Vector3r& extents, int material);
@@ -72,7 +71,6 @@ class BodyRegistry {
         }
     };
     std::unordered_map<std::pair<std::array<Real, 6>, int>, int, AngularKeyHash> angularIndex_;
-    int firstSmoothId_ = -1, firstAngularId_ = -1; // YADE ids, -1: none yet
     EngineBodies bodies_;
     std::vector<char> inBroad_;
     std::vector<int> particles_, walls_;

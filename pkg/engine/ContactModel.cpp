@@ -6,6 +6,7 @@
 #include "geom/Ig2_Box_PolyEllipsoid_ScGeom.hpp"
 #include "geom/Ig2_Facet_AngularPolyEllipsoid_ScGeom.hpp"
 #include "geom/Ig2_Facet_PolyEllipsoid_ScGeom.hpp"
+#include "geom/Ig2_PolyEllipsoid_AngularPolyEllipsoid_ScGeom.hpp"
 #include "geom/Ig2_Sphere_AngularPolyEllipsoid_ScGeom.hpp"
 #include "geom/Ig2_Sphere_PolyEllipsoid_ScGeom.hpp"
 #include "geom/Ig2_Wall_AngularPolyEllipsoid_ScGeom.hpp"
@@ -40,7 +41,8 @@ void mirrorForces(const MindlinPhys& m, FrictPhys& p) {
 // is solved from a cold start, a facet's warm normal only ends a separated call sooner; an angular
 // particle's new contacts are all solved cold); walls, boxes and spheres are cheap already. The
 // angular functors' gaps are such bounds too: bounding spheres, the circumscribing smooth particles
-// along a direction, or GJK's distance. The margin covers the rounding of the sums of travel.
+// along a direction, GJK's distance, or (smooth-angular) the overlap g < 0 along a direction. The
+// margin covers the rounding of the sums of travel.
 Real sleepUntil(const EnginePair& c, const ScGeom& geom, const EngineBodies& bodies, Real moved) {
     const BodyKind k1 = bodies.kind[c.b1];
     if (c.real || !geom.converged || !(geom.penetrationDepth < 0) ||
@@ -207,9 +209,23 @@ bool ContactModel::geometry(const EnginePair& p, ScGeom& geom, FacetFeature& fea
         touching = Ig2_Facet_PolyEllipsoid_ScGeom::go(scene.poses.facets()[p.b1], st1.pos, s2, p2, geom,
                                                       &feature, true, warm);
         break;
+    case BodyKind::AngularPolyEllipsoid: {
+        // The angular particle first: the smooth-angular functor with the bodies exchanged. Its warm
+        // start is the pair's normal and the angular particle's support vertex.
+        AngularContactWarm aw;
+        aw.valid = p.hasNormal;
+        if (p.hasNormal) {
+            aw.normal = p.normal;
+            aw.vertex = {p.warmVertex[0], -1};
+        }
+        touching = Ig2_PolyEllipsoid_AngularPolyEllipsoid_ScGeom::goSwapped(
+            bodies.angularShapes[bodies.shape[p.b1]].shape, pose[p.b1], s2, p2, &aw, AngularSmoothParams{},
+            geom);
+        if (aw.valid) warmVertex = {std::int16_t(aw.vertex[0]), -1};
+        break;
+    }
     case BodyKind::Node:
-    case BodyKind::AngularPolyEllipsoid: // never with a smooth particle (BodyRegistry refuses the mix)
-        break;                           // never paired: not in the broad phase
+        break; // never paired: not in the broad phase
     }
     // Functors report touching at depth 0 too; a contact needs overlap, as YADE's Law2 (un < 0 erases).
     return touching && geom.converged && geom.penetrationDepth >= 0;
@@ -287,7 +303,14 @@ bool ContactModel::angularGeometry(const EnginePair& p, const Pose& p2, ScGeom& 
         if (touching) feature = touchedFeature(f, geom.normal);
         break;
     }
-    case BodyKind::PolyEllipsoid: // refused with angular particles (BodyRegistry)
+    case BodyKind::PolyEllipsoid: {
+        // (its contact point is the touching points' midpoint whatever angularContactPoint says: a
+        // smooth particle has no face for a patch)
+        touching = Ig2_PolyEllipsoid_AngularPolyEllipsoid_ScGeom::go(bodies.shapes[bodies.shape[p.b1]].shape,
+                                                                     scene.poses.poses()[p.b1], s2, p2, &warm,
+                                                                     AngularSmoothParams{}, geom);
+        break;
+    }
     case BodyKind::Node:
         break;
     }
@@ -390,9 +413,10 @@ void ContactModel::evaluate(EnginePair& p, EngineContact& c, ContactLawState* ls
     p.created = false;
     const BodyKind k1 = bodies.kind[p.b1];
     // (an angular particle's functors all start from the warm normal or vertices)
-    const bool solvedCold = !p.real && p.hasNormal &&
-                            (k1 == BodyKind::PolyEllipsoid || k1 == BodyKind::Sphere ||
-                             bodies.kind[p.b2] == BodyKind::AngularPolyEllipsoid);
+    const bool solvedCold =
+        !p.real && p.hasNormal &&
+        (k1 == BodyKind::PolyEllipsoid || k1 == BodyKind::Sphere || k1 == BodyKind::AngularPolyEllipsoid ||
+         bodies.kind[p.b2] == BodyKind::AngularPolyEllipsoid);
     std::array<std::int16_t, 2> warmVertex = {-1, -1};
     // (a warm result that is solved again cold is read for nothing but whether it touched)
     bool touching = warmTouching && solvedCold ? true : geometry(p, c.geom, c.feature, warmVertex, scene);

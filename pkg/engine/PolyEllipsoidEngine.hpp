@@ -77,8 +77,7 @@ class PolyEllipsoidEngine {
         return registry_.addPolyEllipsoid(id, shape, material, mass);
     }
     // An angular poly-ellipsoid (mass [mass]). Refused (std::invalid_argument naming the body) under
-    // the Mindlin law, whose Hertz stiffness needs the curvature a flat face has not, and in an engine
-    // that holds smooth poly-ellipsoids too (BodyRegistry::addAngularPolyEllipsoid).
+    // the Mindlin law, whose Hertz stiffness needs the curvature a flat face has not.
     int addAngularPolyEllipsoid(int id, const AngularPolyEllipsoid& shape, int material, Real mass) {
         if (params_.law == ContactLaw::Mindlin)
             throw std::invalid_argument(

@@ -140,12 +140,12 @@ def Engine(label='polyEllipsoidEngine', verletFraction=0.1, tolerance=1e-12, nor
       G* and must be < 1. For equal semi-axes this is YADE's run of spheres.
 
     Angular poly-ellipsoids (``body(AngularPolyEllipsoid(...))``) take the same contacts with
-    everything but smooth poly-ellipsoids (angular-angular, sphere, wall, box, facet, PFacet, the
-    engine's sheet), computed as polytopes (GJK/EPA minimum translation distance, the contact point at
-    the centre of the overlap patch), under the CundallStrack law only. The engine refuses at its
-    bind, with a ValueError naming the bodies: an angular particle under ``law='Mindlin'`` (Hertz needs
-    the curvature a flat face has not), and a scene with both angular and smooth poly-ellipsoids
-    (their contact is not implemented exactly).
+    everything (angular-angular, sphere, wall, box, facet, PFacet, the engine's sheet), computed as
+    polytopes (GJK/EPA minimum translation distance, the contact point at the centre of the overlap
+    patch), and with smooth poly-ellipsoids (the exact minimum translation distance of the polytope and
+    the smooth particle, the contact point midway between the touching points), under the
+    CundallStrack law only. The engine refuses at its bind, with a ValueError naming the body, an
+    angular particle under ``law='Mindlin'`` (Hertz needs the curvature a flat face has not).
 
     Rolling and twisting resistance (either law; YADE's Mindlin includeMoment): moments built up
     incrementally with stiffnesses ``krot``, ``ktwist``; ``rollingFriction`` caps the bending moment at

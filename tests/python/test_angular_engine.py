@@ -1,7 +1,7 @@
 """Angular poly-ellipsoids as bodies of the engine: the YADE body, its contacts with every kind the
 engine knows, resting on a face, settling in a box, bits independent of threads and of a
-checkpoint, energy of an elastic collision, and the refusals (Mindlin, a mix with smooth particles,
-bad shapes)."""
+checkpoint, energy of an elastic collision, a heap mixed with smooth poly-ellipsoids, and the
+refusals (Mindlin, bad shapes)."""
 import math
 import random
 
@@ -115,13 +115,30 @@ def test_mindlin_with_angular_bodies_is_refused():
         O.step()
 
 
-def test_angular_beside_smooth_particles_is_refused_naming_both():
-    i, mat = _oneAngular('CundallStrack')
-    j = O.bodies.append(pe.body(pe.PolyEllipsoid(SHAPE), mat, pos=(0.05, 0, 0.02)))
-    with pytest.raises(ValueError, match='angular poly-ellipsoid %d and smooth poly-ellipsoid %d' % (i, j)):
+def test_angular_beside_smooth_particles_take_the_smooth_angular_contact():
+    """The bind takes both kinds; a smooth pebble and an angular one pressed together get their
+    contact (Ig2_PolyEllipsoid_AngularPolyEllipsoid_ScGeom), whichever comes first in O.bodies:
+    the angular pebble's vertex (-a-, 0, 0) 1e-4 into the smooth one's a+ pole."""
+    for smoothFirst in (False, True):
+        O.reset()
+        mat = O.materials.append(W.FrictMat(young=1e7, poisson=0.3, frictionAngle=0.5, density=2650))
+        smooth = pe.body(pe.PolyEllipsoid(SHAPE), mat, pos=(0, 0, 0))
+        angular = pe.body(pe.AngularPolyEllipsoid(SHAPE, 2), mat, pos=(SHAPE[0] + SHAPE[1] - 1e-4, 0, 0))
+        ids = [O.bodies.append(b) for b in ((smooth, angular) if smoothFirst else (angular, smooth))]
+        O.engines = [W.ForceResetter(), pe.Engine(), W.NewtonIntegrator(gravity=(0, 0, 0))]
+        O.dt = 0.1 * pe.criticalTimeStep()
         pe.refresh()
-    with pytest.raises(Exception, match='angular poly-ellipsoid %d and smooth poly-ellipsoid %d' % (i, j)):
         O.step()
+        c = pe.counters()
+        assert c['nonConverged'] == 0 and c['contacts'] == 1, c
+        cc = pe.contacts()
+        assert (cc['id1'][0], cc['id2'][0]) == tuple(ids)
+        # the vertex's overlap along x (the smooth pole's normal: the minimum translation distance)
+        assert cc['penetrationDepth'][0] == pytest.approx(1e-4, rel=1e-9)
+        # each pushed away from the other along x
+        s, a = smooth.id, angular.id
+        assert O.forces.f(s)[0] < 0 < O.forces.f(a)[0]
+        assert O.forces.f(s)[0] == pytest.approx(-O.forces.f(a)[0], rel=1e-12)
 
 
 # --- resting, settling, bits --------------------------------------------------------------------
@@ -212,8 +229,9 @@ def test_a_sphere_bounces_off_an_angular_particle():
     assert pe.counters()['nonConverged'] == 0
 
 
-def rain(n=30, threads=0, seed=11, level=2, sleeping=True):
-    """n angular particles of random shapes rained into a box of walls."""
+def rain(n=30, threads=0, seed=11, level=2, sleeping=True, mixed=False):
+    """n angular particles of random shapes rained into a box of walls (mixed: every other one a
+    smooth poly-ellipsoid)."""
     O.reset()
     mat = O.materials.append(W.FrictMat(young=5e6, poisson=0.3, frictionAngle=0.4, density=2600))
     rng = random.Random(seed)
@@ -222,7 +240,8 @@ def rain(n=30, threads=0, seed=11, level=2, sleeping=True):
     for k in range(n):
         axes = tuple(a * rng.uniform(0.7, 1.3) for a in SHAPE)
         i, j, l = k % side, (k // side) % side, k // side ** 2
-        b = pe.body(pe.AngularPolyEllipsoid(axes, level), mat,
+        shape = pe.PolyEllipsoid(axes) if mixed and k % 2 else pe.AngularPolyEllipsoid(axes, level)
+        b = pe.body(shape, mat,
                     pos=Vector3(0.022 * (i - 1), 0.022 * (j - 1), 0.015 + 0.022 * l), ori=randomOri(rng))
         b.state.vel = Vector3(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), -0.3)
         ids.append(O.bodies.append(b))
@@ -471,3 +490,80 @@ def test_a_rebind_that_changes_nothing_changes_no_bit():
         assert pe.counters()['contacts'] > 5
         got.append(states(ids))
     assert got[0] == got[1]
+
+
+# --- a heap of smooth and angular pebbles -------------------------------------------------------
+
+def smoothAngularPairs(ids):
+    cc = pe.contacts()
+    return sum(1 for a, b in zip(cc['id1'], cc['id2'])
+               if a in ids and b in ids and pe.isAngular(int(a)) != pe.isAngular(int(b)))
+
+
+def test_a_mixed_heap_of_smooth_and_angular_pebbles_settles():
+    ids, walls, half = rain(threads=2, mixed=True)
+    assert sum(pe.isAngular(i) for i in ids) == 15
+    O.run(15000, True)
+    for chunk in range(10):
+        if pe.unbalancedForce() < 0.05:
+            break
+        O.run(5000, True)
+    c = pe.counters()
+    assert pe.unbalancedForce() < 0.05
+    assert c['nonConverged'] == 0
+    for i in ids:
+        st = O.bodies[i].state
+        assert all(math.isfinite(x) for x in tuple(st.pos) + tuple(st.vel) + tuple(st.angVel))
+        assert abs(st.pos[0]) < half and abs(st.pos[1]) < half and st.pos[2] > 0
+    assert smoothAngularPairs(ids) > 5   # smooth pebbles rest on angular ones and the other way round
+    cc = pe.contacts()
+    assert cc['penetrationDepth'].max() < 0.1 * min(SHAPE)
+    weight = sum(O.bodies[i].state.mass for i in ids) * 9.81
+    assert -sum(O.forces.f(w)[2] for w in walls) == pytest.approx(weight, rel=0.1)
+
+
+def test_a_mixed_heap_on_one_and_two_threads_ends_on_identical_bits():
+    runs = []
+    for threads in (1, 2):
+        ids, _, _ = rain(threads=threads, mixed=True)
+        O.run(10000, True)
+        assert smoothAngularPairs(ids) > 2
+        runs.append(states(ids))
+    assert runs[0] == runs[1]
+
+
+def test_a_mixed_heap_resumes_a_checkpoint_exactly(tmp_path):
+    ids, _, _ = rain(mixed=True)
+    O.run(10000, True)
+    assert smoothAngularPairs(ids) > 2
+    path = str(tmp_path / 'mixed.yade.gz')
+    pe.save(path)
+    O.run(3000, True)
+    straight = states(ids)
+    O.load(path)
+    assert O.iter == 10000
+    O.run(3000, True)
+    assert states(ids) == straight
+
+
+def test_a_rebind_of_a_mixed_heap_changes_no_bit():
+    got = []
+    for rebind in (False, True):
+        ids, _, _ = rain(mixed=True)
+        O.run(9000, True)
+        if rebind:
+            pe.refresh()
+        O.run(2000, True)
+        assert smoothAngularPairs(ids) > 2
+        got.append(states(ids))
+    assert got[0] == got[1]
+
+
+def test_sleeping_pairs_of_a_mixed_heap_change_no_bit():
+    got = []
+    for sleeping in (False, True):
+        ids, _, _ = rain(sleeping=sleeping, mixed=True)
+        O.run(5000, True)
+        got.append((states(ids), pe.counters()['pairsAsleep']))
+    assert got[0][0] == got[1][0]
+    assert got[0][1] == 0 and got[1][1] > 0

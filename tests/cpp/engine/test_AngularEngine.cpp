@@ -1,8 +1,11 @@
-// Angular poly-ellipsoids in the engine: refusals at bind, exact boxes, bits independent of the
-// thread count and of a checkpoint's round trip, and a particle resting on a wall face for 1e5 steps
-// (the host's integration done here: leapfrog with NewtonIntegrator's local damping and YADE's
-// aspherical rotation from the angular momentum).
+// Angular poly-ellipsoids in the engine: the Mindlin refusal at bind, the contact beside smooth ones, exact
+// boxes, bits independent of the thread count and of a checkpoint's round trip, and a particle resting on a
+// wall face for 1e5 steps (the host's integration done here: leapfrog with NewtonIntegrator's local damping
+// and YADE's aspherical rotation from the angular momentum).
 #include "engine/PolyEllipsoidEngine.hpp"
+#include "geom/Ig2_PolyEllipsoid_AngularPolyEllipsoid_ScGeom.hpp"
+#include "shape/AngularMassProperties.hpp"
+#include "shape/MassProperties.hpp"
 #include "support/RandomShapes.hpp"
 
 #include <gtest/gtest.h>
@@ -74,27 +77,47 @@ TEST(AngularEngine, MindlinIsRefusedNamingTheBody) {
     }
 }
 
-TEST(AngularEngine, AngularBesideSmoothIsRefusedNamingBothEitherWay) {
+TEST(AngularEngine, AngularBesideSmoothTakesTheSmoothAngularContactEitherWay) {
+    // A smooth and an angular particle pressed together, in either slot order: the engine's contact is
+    // the smooth-angular functor's (goSwapped when the angular particle is body 1), under the same law.
+    const AngularPolyEllipsoid ang(kAxes, 2);
+    const PolyEllipsoid smooth(kAxes);
+    const Eigen::Quaterniond qa(Eigen::AngleAxisd(0.4, Vector3r(1, 2, 3).normalized())),
+        qs(Eigen::AngleAxisd(-0.9, Vector3r(3, -1, 2).normalized()));
+    const Vector3r ca(0, 0, 0), cs(1.35, 0.1, -0.05);
     for (bool angularFirst : {true, false}) {
         PolyEllipsoidEngine e;
         const int mat = e.addMaterial(material());
+        int sa, ss;
         if (angularFirst) {
-            e.addAngularPolyEllipsoid(3, AngularPolyEllipsoid(kAxes, 2), mat, 1.0);
-            e.addSphere(4, 1.0, mat, 1.0); // spheres, walls & co. are fine
+            sa = e.addAngularPolyEllipsoid(3, ang, mat, 1.0);
+            ss = e.addPolyEllipsoid(5, smooth, mat, 1.0);
         } else {
-            e.addPolyEllipsoid(3, PolyEllipsoid(kAxes), mat, 1.0);
+            ss = e.addPolyEllipsoid(3, smooth, mat, 1.0);
+            sa = e.addAngularPolyEllipsoid(5, ang, mat, 1.0);
         }
-        try {
-            if (angularFirst)
-                e.addPolyEllipsoid(5, PolyEllipsoid(kAxes), mat, 1.0);
-            else
-                e.addAngularPolyEllipsoid(5, AngularPolyEllipsoid(kAxes, 2), mat, 1.0);
-            FAIL() << "no throw";
-        } catch (const std::invalid_argument& x) {
-            const std::string want = angularFirst ? "angular poly-ellipsoid 3 and smooth poly-ellipsoid 5"
-                                                  : "angular poly-ellipsoid 5 and smooth poly-ellipsoid 3";
-            EXPECT_NE(std::string(x.what()).find(want), std::string::npos) << x.what();
-        }
+        e.setState(sa, stateAt(massProperties(ang), ca, qa));
+        e.setState(ss, stateAt(massProperties(smooth), cs, qs));
+        e.step(1e-5);
+        ASSERT_EQ(e.pairs().size(), 1u);
+        ASSERT_EQ(e.counters().contacts, 1);
+        EXPECT_EQ(e.counters().nonConverged, 0);
+        const EngineContact& c = e.contactOf(0);
+        const Pose pa{ca, qa, ca + qa * massProperties(ang).centroid},
+            ps{cs, qs, cs + qs * massProperties(smooth).centroid};
+        ScGeom g;
+        ASSERT_TRUE(angularFirst
+                        ? Ig2_PolyEllipsoid_AngularPolyEllipsoid_ScGeom::goSwapped(
+                              ang, pa, smooth, ps, nullptr, AngularSmoothParams{}, g)
+                        : Ig2_PolyEllipsoid_AngularPolyEllipsoid_ScGeom::go(smooth, ps, ang, pa, nullptr, g));
+        // (the state's round trip through the principal frame costs a few ulps)
+        EXPECT_NEAR(c.geom.penetrationDepth, g.penetrationDepth, 1e-12);
+        EXPECT_LT((c.geom.normal - g.normal).norm(), 1e-10);
+        EXPECT_LT((c.geom.contactPoint - g.contactPoint).norm(), 1e-10);
+        EXPECT_GT(c.phys.normalForce.norm(), 0);
+        EXPECT_GT(c.phys.normalForce.dot(g.normal), 0); // YADE: on body 2 along the normal
+        EXPECT_FALSE(e.pairs()[0].sphereLike);
+        EXPECT_GE(e.pairs()[0].warmVertex[angularFirst ? 0 : 1], 0);
     }
 }
 
