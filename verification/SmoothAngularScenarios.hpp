@@ -4,9 +4,10 @@
 // vertex-surface, edge-surface, face-surface (a vertex, an edge's bisector or a face of B turned
 // against A's support point along a random direction and overlapping by 1e-9..0.3 of the size; the
 // face tilted up to 1e-3 rad), shallow (random turns, overlap or gap 1e-9..1e-2 of the size), deep
-// (random turns, overlap 0.05..0.5 of the size), separated (gap 1e-6..1 of the size). Overlaps are
-// set along the placing direction, so the minimum translation distance is at most that. "size" is the
-// smaller least semi-axis.
+// (random turns, overlap 0.05..0.5 of the size), separated (gap 1e-6..1 of the size); in the last
+// three the two support points along the random direction are aligned to 0.3 of the size. Overlaps
+// are set along the placing direction, so the minimum translation distance is at most that. "size"
+// is the smaller least semi-axis.
 #include "shape/AngularPolyEllipsoid.hpp"
 #include "shape/PolyEllipsoid.hpp"
 
@@ -124,7 +125,15 @@ inline Config draw(int cls, int level, std::mt19937_64& rng) {
         const Real delta = cls == Deep      ? (0.05 + 0.45 * u01(rng)) * c.size
                            : cls == Shallow ? (u01(rng) < 0.5 ? -1 : 1) * logUniform(rng, 1e-9, 1e-2) * c.size
                                             : -logUniform(rng, 1e-6, 1) * c.size;
-        place(c, up, delta, Vector3r(gauss(rng), gauss(rng), gauss(rng)) * 0.3 * c.size);
+        // B's support point along -up laterally at A's along up, give or take 0.3 of the size: the
+        // overlap (or gap) delta is then between the two bodies, not only their shadows (placing the
+        // centres on a line along up leaves elongated, turned bodies apart).
+        const Matrix3r Rb = c.oriB.toRotationMatrix();
+        int low = 0;
+        for (int j = 1; j < c.B.vertexCount(); ++j)
+            if (up.dot(Rb * c.B.vertex(j)) < up.dot(Rb * c.B.vertex(low))) low = j;
+        const Vector3r off = Vector3r(gauss(rng), gauss(rng), gauss(rng)) * 0.3 * c.size;
+        place(c, up, delta, c.B.vertex(low) + Rb.transpose() * (off - up * up.dot(off)));
         break;
     }
     }

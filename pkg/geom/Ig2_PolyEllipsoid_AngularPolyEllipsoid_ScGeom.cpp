@@ -247,6 +247,7 @@ SmoothAngularMtd smoothAngularMtd(const PolyEllipsoid& a, const Pose& pa, const 
     const Frame f{a, b, Ra.transpose() * Rb, Ra.transpose() * dG};
     const Real scale = std::min(a.minSemiAxis(), *std::min_element(b.semiAxes().begin(), b.semiAxes().end()));
     const Real stopBelow = prm.stopWhenSeparated ? Real(-1e-13) * scale : -INFINITY;
+    const Real progress = Real(1e-13) * scale; // a decrease of g that is not rounding [length]
 
     Vector3r n0;
     int j0 = -1;
@@ -292,6 +293,7 @@ SmoothAngularMtd smoothAngularMtd(const PolyEllipsoid& a, const Pose& pa, const 
     Walker w{f, stopBelow};
     const auto walk = [&](Vector3r n, int j, SmoothAngularMtd& res) {
         std::uint64_t seen[130];
+        Real seenAt[130]; // g where each feature was last entered
         const int maxSteps = std::min(prm.maxFeatureSteps, 128);
         int nSeen = 0;
         Outcome cur = w.vertex(j, n);
@@ -301,15 +303,24 @@ SmoothAngularMtd smoothAngularMtd(const PolyEllipsoid& a, const Pose& pa, const 
             if (cur.next != Next::Done && cur.next != Next::Separated && cur.g < best.g) best = cur;
             if (cur.next == Next::Done || cur.next == Next::Separated) break;
             const std::uint64_t key = featureKey(cur.next, cur.v);
-            if (std::find(seen, seen + nSeen, key) != seen + nSeen) {
-                // A feature again: rounding ties it with the one that sent the walk there, and no
-                // feature lowers g by more than rounding. The lowest point found is the minimum.
+            const int q = int(std::find(seen, seen + nSeen, key) - seen);
+            if (q < nSeen && !(cur.g < seenAt[q] - progress)) {
+                // A feature again with no lower g than when it was last entered: rounding ties it with
+                // the one that sent the walk there, and no feature lowers g by more than that. The
+                // lowest point found is the minimum. (Entered again lower, it is solved again from
+                // there: a cone solve stops at the first boundary point it meets, its arc's minimum
+                // may send the walk back inside.)
                 cur = best;
                 cur.next = Next::Done;
                 break;
             }
             if (step >= maxSteps) return false;
-            seen[nSeen++] = key;
+            if (q < nSeen) {
+                seenAt[q] = cur.g;
+            } else {
+                seen[nSeen] = key;
+                seenAt[nSeen++] = cur.g;
+            }
             res.steps = step + 1;
             if (cur.next == Next::Vertex)
                 cur = w.vertex(cur.v[0], cur.n);

@@ -28,9 +28,11 @@
 //    projects into the triangle (barycentric coordinates >= 0): a local minimum. Otherwise the
 //    steepest descent leaves towards the triangle's point nearest that projection: its edge, or its
 //    vertex.
-// Every move lowers g, so no feature comes twice unless rounding ties two of them; a revisit ends the
-// walk at the lowest point found (no feature lowers it by more than rounding). Each answer is a KKT
-// point of g: depth and normal to the sub-solvers' accuracy (Newton steps below 1e-11 rad).
+// Every move lowers g. A vertex may come again lower (its cone solve stops at the first boundary point
+// it meets, and the arc's minimum may send the walk back inside) and is solved again from there; a
+// feature that comes again with no lower g (by 1e-13 of the size) ends the walk at the lowest point
+// found: rounding ties it with the feature that sent the walk there. Each answer is a KKT point of g:
+// depth and normal to the sub-solvers' accuracy (Newton steps below 1e-11 rad).
 // Why not GJK/EPA: GJK on the smooth support mapping converges only linearly near a curved closest
 // point, and EPA needs a polytope; the walk serves overlap and separation alike (min g < 0 is minus
 // the distance) and converges quadratically in each feature.

@@ -53,7 +53,7 @@ TEST(Ig2_PolyEllipsoid_AngularPolyEllipsoid_ScGeom, MatchesBruteForcePerLevelAnd
     for (int level = 0; level <= OctahedronMesh::maxLevel; ++level)
         for (int cls = 0; cls < sas::NumClasses; ++cls) {
             std::mt19937_64 rng(1000 * level + cls);
-            Real cellDepth = 0, cellNormal = 0;
+            Real cellDepth = 0, cellNormal = 0, deepest = -INFINITY, shallowest = INFINITY;
             for (int i = 0; i < n; ++i) {
                 const sas::Config c = sas::draw(cls, level, rng);
                 const SmoothAngularMtd r = solveExact(c);
@@ -67,6 +67,8 @@ TEST(Ig2_PolyEllipsoid_AngularPolyEllipsoid_ScGeom, MatchesBruteForcePerLevelAnd
                     continue;
                 }
                 ++byFeature[int(r.feature)];
+                deepest = std::max(deepest, r.depth / c.size);
+                shallowest = std::min(shallowest, r.depth / c.size);
                 const Real de = (r.depth - Real(ref.depth)) / c.size;
                 // The solver below the reference: the reference's samples missed the basin (its value is
                 // a true g too, so the solver's is the better minimum).
@@ -88,8 +90,9 @@ TEST(Ig2_PolyEllipsoid_AngularPolyEllipsoid_ScGeom, MatchesBruteForcePerLevelAnd
             }
             worstDepth = std::max(worstDepth, cellDepth);
             worstNormal = std::max(worstNormal, cellNormal);
-            std::printf("level %d %-15s depth error %.2e normal error %.2e rad\n", level, sas::className(cls),
-                        cellDepth, cellNormal);
+            std::printf(
+                "level %d %-15s depth error %.2e normal error %.2e rad (depths %.2g..%.2g of the size)\n",
+                level, sas::className(cls), cellDepth, cellNormal, shallowest, deepest);
         }
     std::printf("%ld configurations (vertex %ld, edge %ld, face %ld contacts): worst depth error %.2e of the "
                 "size, normal %.2e rad; %ld failures, %ld not converged, %ld where the reference missed\n",
