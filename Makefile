@@ -3,7 +3,7 @@ PY      := /usr/bin/python3
 BUILD   := build
 JOBS    ?= 2
 
-.PHONY: all deps build format test test-cpp test-python demo demo-walls demo-periodic demo-cyclic demo-pluviation paper bench bench-contact bench-engine bench-sheet bench-main bench-paper bench-scale stress clean
+.PHONY: all deps build format test test-cpp test-python demo demo-walls demo-periodic demo-cyclic demo-pluviation paper bench bench-contact bench-engine bench-sheet bench-main bench-paper bench-scale bench-angular stress clean
 
 all: build
 
@@ -70,6 +70,19 @@ bench-scale: build
 
 bench-engine: build
 	@$(PY) scripts/bench/bench_engine.py --out $(BUILD)/bench
+
+# Angular particles (issue 22). Pairs: bench_angular_pairs, warm and cold contact times at levels
+# 0-3 for separated, touching and penetrating pairs as ratios to sphere-sphere and to the smooth
+# pair, errors against CGAL (200 configurations a class and level, ~1 min). Scenes: bench_angular.py,
+# settled depositions of 1000 and 4000 angular particles (levels 1-3) beside smooth ones and YADE
+# spheres, and at 1000 YADE's Polyhedra of the level-2 ones: us per particle-step, the engine's
+# memory per particle, the issue's two targets. About 15 minutes on a quiet machine, 50 on a busy one.
+bench-angular: build
+	@mkdir -p $(BUILD)/bench
+	@t=$$(date +%s); $(BUILD)/bench_angular_pairs 200 $(BUILD)/bench/angular_pairs.csv && \
+	  echo "pair level: $$(( $$(date +%s) - t )) s"
+	@t=$$(date +%s); $(PY) scripts/bench/bench_angular.py --out $(BUILD)/bench && \
+	  echo "scene level: $$(( $$(date +%s) - t )) s"
 
 # Longer checks than make test allows (~10 min on an idle machine): the settled sphere-limit
 # deposition against YADE; needles, discs and half-domes deposited together, then hit by a needle at

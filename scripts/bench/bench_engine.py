@@ -27,62 +27,43 @@ Writes build/bench/engine.csv and build/bench/engine.png; prints the table.
 """
 import argparse
 import csv
-import math
 import os
-import random
 import sys
 import time
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', 'py'))
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, '..', '..', 'py'))
+sys.path.insert(1, HERE)
 import polyellipsoid as pe  # noqa: E402
+import deposition  # noqa: E402
 from yade import wrapper as W, utils  # noqa: E402
-from yade.minieigenHP import Vector3, Quaternion  # noqa: E402
+from yade.minieigenHP import Vector3  # noqa: E402,F401  (warm_angles.py takes it from here)
 
 O = W.Omega()
-BASE = (1.0, 0.7, 0.6, 0.5, 0.5, 0.35)
-SCALE = 0.005
 
 
 def scene(n, spheres, seed=1):
-    """A column of particles on a loose lattice (spacing 1.02 of the longest extent), falling
-    into a box. Each lattice site is shifted sideways at random (the same shifts for both scenes):
-    spheres on an exact lattice would fall in straight columns and settle as chains with two
-    contacts each, no packing at all."""
+    """A column of particles on deposition.lattice's sites (a loose, jittered lattice) falling into a
+    box: poly-ellipsoids, or YADE spheres of equal volume at the same sites."""
     O.reset()
     mat = O.materials.append(W.FrictMat(young=5e6, poisson=0.3, frictionAngle=0.5, density=2600))
-    rng = random.Random(seed)
-    shapes = [pe.PolyEllipsoid(tuple(SCALE * a * rng.uniform(0.85, 1.15) for a in BASE)) for _ in range(16)]
-    pitch = 2.04 * SCALE
-    side = max(2, int(round((n / 4.) ** (1 / 3.))))   # a column four times as tall as wide
-    nz = int(math.ceil(n / float(side * side)))
-    jitter = 0.04 * pitch
-    k = 0
-    for l in range(nz):
-        for j in range(side):
-            for i in range(side):
-                if k == n:
-                    break
-                s = shapes[k % len(shapes)]
-                pos = Vector3(pitch * (i + 0.5) + rng.uniform(-jitter, jitter),
-                              pitch * (j + 0.5) + rng.uniform(-jitter, jitter), pitch * (l + 0.5))
-                q = Quaternion(Vector3(rng.gauss(0, 1), rng.gauss(0, 1), rng.gauss(0, 1)).normalized(), rng.uniform(0, 6.28))
-                if spheres:
-                    O.bodies.append(utils.sphere(pos, s.equivalentRadius, material=mat))
-                else:
-                    O.bodies.append(pe.body(s, mat, pos=pos, ori=q))
-                k += 1
-    O.bodies.append(utils.aabbWalls([Vector3(0, 0, 0), Vector3(pitch * side, pitch * side, pitch * (nz + 2))],
-                                    thickness=pitch, material=mat))
-    # Strong gravity packs the column within the settling time; the timing does not depend on it.
-    g = (0, 0, -200.)
+    shapes, sites, box = deposition.lattice(n, seed)
+    for k, pos, q in sites:
+        if spheres:
+            O.bodies.append(utils.sphere(pos, shapes[k].equivalentRadius, material=mat))
+        else:
+            O.bodies.append(pe.body(shapes[k], mat, pos=pos, ori=q))
+    O.bodies.append(deposition.boxWalls(box, mat))
     if spheres:
         O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Box_Aabb()]),
                      W.InteractionLoop([W.Ig2_Sphere_Sphere_ScGeom(), W.Ig2_Box_Sphere_ScGeom()],
-                                       [W.Ip2_FrictMat_FrictMat_FrictPhys()], [W.Law2_ScGeom_FrictPhys_CundallStrack()]),
-                     W.NewtonIntegrator(damping=0.4, gravity=g)]
+                                       [W.Ip2_FrictMat_FrictMat_FrictPhys()],
+                                       [W.Law2_ScGeom_FrictPhys_CundallStrack()]),
+                     W.NewtonIntegrator(damping=0.4, gravity=deposition.GRAVITY)]
         O.dt = 0.5 * utils.PWaveTimeStep()
     else:
-        O.engines = [W.ForceResetter(), pe.Engine(threads=1), W.NewtonIntegrator(damping=0.4, gravity=g)]
+        O.engines = [W.ForceResetter(), pe.Engine(threads=1),
+                     W.NewtonIntegrator(damping=0.4, gravity=deposition.GRAVITY)]
         O.dt = 0.5 * pe.criticalTimeStep()
 
 
