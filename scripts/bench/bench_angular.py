@@ -152,11 +152,10 @@ def stepsOf(case, a):
 
 
 def polyhedraChunk(n, path, steps):
-    """One chunk of a saved Polyhedra scene, after one untimed step (the collider's first sort);
-    saved again after it (bench_engine's sphere chunk takes two untimed steps: a Polyhedra step
-    costs hundreds of times the engine's)."""
+    """One chunk of a saved Polyhedra scene, saved again after it. Unlike bench_engine's sphere chunk
+    it takes no untimed step after the load: a Polyhedra step costs minutes at N = 1000, and the
+    collider's first sort, which the first step then includes, a small fraction of a second."""
     O.load(path)
-    O.step()
     row = be.timed(n, True, steps)
     O.save(path)
     return row
