@@ -76,7 +76,7 @@ bench-engine: build
 # pair, errors against CGAL (200 configurations a class and level, ~1 min). Scenes: bench_angular.py,
 # settled depositions of 1000 and 4000 angular particles (levels 1-3) beside smooth ones and YADE
 # spheres, and at 1000 YADE's Polyhedra of the level-2 ones: us per particle-step, the engine's
-# memory per particle, the issue's two targets. About 15 minutes on a quiet machine, 50 on a busy one.
+# memory per particle, the issue's two targets. About 12 minutes (20 on a busy machine).
 bench-angular: build
 	@mkdir -p $(BUILD)/bench
 	@t=$$(date +%s); $(BUILD)/bench_angular_pairs 200 $(BUILD)/bench/angular_pairs.csv && \

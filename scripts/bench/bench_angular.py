@@ -14,8 +14,11 @@ Scenes (deposition.py: bench_engine's column on a jittered lattice, its box and 
   shape at its place, the box's six inner faces YADE Walls, InsertionSortCollider(Bo1_Polyhedra_Aabb,
   Bo1_Wall_Aabb), Ig2_Polyhedra_Polyhedra_PolyhedraGeom and Ig2_Wall_Polyhedra_PolyhedraGeom,
   Ip2_PolyhedraMat_PolyhedraMat_PolyhedraPhys, Law2_PolyhedraGeom_PolyhedraPhys_Volumetric. It is
-  not settled again (a step costs YADE tens of times the engine's); its PolyhedraMat stiffness
-  (--poly-young) keeps the angular scene's overlaps near equilibrium at the angular time step.
+  not settled again (a step costs YADE thousands of times the engine's, about a minute at N = 1000),
+  but stepped once before it is saved, so that its interactions exist when it is timed. Its
+  PolyhedraMat young (--poly-young; kn = young / 2 [N/m^3] on the overlap volume) gives the angular
+  overlaps forces of the order of the weights, at the angular scene's time step; it is not in
+  equilibrium (its unbalanced force is in the table) and keeps most, not all, of the contacts.
 Each scene's contacts per particle (2 x contacts / N, the box's included) and unbalanced force are
 in the table, so that the comparison is between dense packings in contact.
 
@@ -141,6 +144,9 @@ def build(n, a, where):
         if n in a.poly_n and level in a.poly_levels:
             t = time.time()
             polyhedraScene(poses(), box, a.poly_young, O.dt)
+            # One step before the save makes every interaction (without it the first chunk cost 2.7
+            # times a later one), so that every chunk times steps alike.
+            O.step()
             case = 'polyhedra%d' % level
             got[case] = (os.path.join(where, '%d-%s.yade.gz' % (n, case)), level, time.time() - t)
             O.save(got[case][0])
@@ -153,8 +159,9 @@ def stepsOf(case, a):
 
 def polyhedraChunk(n, path, steps):
     """One chunk of a saved Polyhedra scene, saved again after it. Unlike bench_engine's sphere chunk
-    it takes no untimed step after the load: a Polyhedra step costs minutes at N = 1000, and the
-    collider's first sort, which the first step then includes, a small fraction of a second."""
+    it takes no untimed step after the load (a Polyhedra step costs about a minute at N = 1000): the
+    scene was saved after a step (build), so its interactions exist and the first step after the
+    load differs from the others by the collider's first sort alone."""
     O.load(path)
     row = be.timed(n, True, steps)
     O.save(path)
