@@ -59,6 +59,7 @@ COLUMNS = ['case', 'level', 'n', 'us_per_particle_step', 'median_us', 'ratio_to_
 
 
 def frictMat():
+    """bench_engine's FrictMat (young 5e6 Pa, density 2600 kg/m^3), appended to O.materials: its id."""
     return O.materials.append(W.FrictMat(young=5e6, poisson=0.3, frictionAngle=0.5, density=2600))
 
 
@@ -113,6 +114,7 @@ def polyhedraScene(angular, box, young, dt):
 
 
 def settle(seconds):
+    """Runs the scene for `seconds` of simulated time [s] (at least one step)."""
     O.run(max(1, int(round(seconds / O.dt))), True)
 
 
@@ -154,6 +156,7 @@ def build(n, a, where):
 
 
 def stepsOf(case, a):
+    """Steps in one chunk of the scene `case`."""
     return a.poly_steps if case.startswith('polyhedra') else max(1, a.steps // a.chunks)
 
 
@@ -244,6 +247,7 @@ def targets(rows, n):
 
 
 def write(rows, a):
+    """Writes the rows to a.out/angular.csv (COLUMNS; '' where a column does not apply): its path."""
     path = os.path.join(a.out, 'angular.csv')
     with open(path + '.tmp', 'w', newline='') as f:
         w = csv.DictWriter(f, COLUMNS)
@@ -255,6 +259,7 @@ def write(rows, a):
 
 
 def show(rows):
+    """Prints the table: us per particle-step, its ratios, contacts, unbalanced force, engine memory."""
     print('%-11s %5s %8s %8s %8s %8s %8s %9s %6s %8s %8s %8s' % (
         'case', 'n', 'us/p-st', 'median', '/smooth', '(median)', '/spheres', 'contacts', 'unbal', 'eng_B/p',
         'exchange', 'compiled'))
@@ -269,6 +274,7 @@ def show(rows):
 
 
 def plot(rows, a):
+    """a.out/angular.png: us per particle-step of every scene, one bar per N (log scale)."""
     try:
         import matplotlib
         matplotlib.use('Agg')
