@@ -150,7 +150,9 @@ TEST(Ig2_AngularPolyEllipsoid_AngularPolyEllipsoid_ScGeom, SwapRigidMotionScaleA
         ScGeom gs;
         EXPECT_TRUE(solve(s, gs));
         EXPECT_NEAR(gs.penetrationDepth, g1.penetrationDepth, 1e-12 * c.size) << as::className(cls);
-        if (ref.normalComparable) EXPECT_LT(normalError(ref, -gs.normal), normalTol) << as::className(cls);
+        if (ref.normalComparable) {
+            EXPECT_LT(normalError(ref, -gs.normal), normalTol) << as::className(cls);
+        }
         EXPECT_LT((gs.contactPoint - g1.contactPoint).norm(), 1e-9 * c.size) << as::className(cls);
 
         const Eigen::Quaterniond q = as::randomRotation(rng);
@@ -163,7 +165,9 @@ TEST(Ig2_AngularPolyEllipsoid_AngularPolyEllipsoid_ScGeom, SwapRigidMotionScaleA
         ScGeom gm;
         EXPECT_TRUE(solve(m, gm));
         EXPECT_NEAR(gm.penetrationDepth, g1.penetrationDepth, 1e-12 * c.size) << as::className(cls);
-        if (ref.normalComparable) EXPECT_LT(normalError(ref, q.inverse() * gm.normal), normalTol);
+        if (ref.normalComparable) {
+            EXPECT_LT(normalError(ref, q.inverse() * gm.normal), normalTol);
+        }
         EXPECT_LT((q.inverse() * (gm.contactPoint - t) - g1.contactPoint).norm(), 1e-9 * c.size)
             << as::className(cls);
 
@@ -179,7 +183,9 @@ TEST(Ig2_AngularPolyEllipsoid_AngularPolyEllipsoid_ScGeom, SwapRigidMotionScaleA
                 A, poseOf(scale * c.posA, c.oriA), B, poseOf(scale * c.posB, c.oriB), nullptr, gk));
             EXPECT_NEAR(gk.penetrationDepth / scale, g1.penetrationDepth, depthTol * c.size)
                 << as::className(cls) << " scale " << scale;
-            if (ref.normalComparable) EXPECT_LT(normalError(ref, gk.normal), normalTol);
+            if (ref.normalComparable) {
+                EXPECT_LT(normalError(ref, gk.normal), normalTol);
+            }
             EXPECT_LT((gk.contactPoint / scale - g1.contactPoint).norm(), 1e-8 * c.size)
                 << as::className(cls);
         }
@@ -380,7 +386,9 @@ TEST(Ig2_Boundary_AngularPolyEllipsoid_ScGeom, MatchesCgalMinkowskiHull) {
             const bool k = Ig2_Sphere_AngularPolyEllipsoid_ScGeom::go(sp, s, poseOf(c, q), nullptr, g);
             check(sphere, "sphere", {sp.center}, r, g, k);
             // The overlap along u bounds the minimum over directions.
-            if (k) EXPECT_LE(g.penetrationDepth, delta + 1e-12 * size);
+            if (k) {
+                EXPECT_LE(g.penetrationDepth, delta + 1e-12 * size);
+            }
         }
         {
             const Real r = i % 3 == 0 ? 0.0 : 0.05;
@@ -447,7 +455,7 @@ TEST(Ig2_Wall_AngularPolyEllipsoid_ScGeom, RockingFromFaceToEdgeMovesContactPoin
     const Vector3r faceCentre = c.posB + c.oriB * as::faceCentroid(s, f);
     const Wall wall{2, 0, 1};
     const auto largestStep = [&](int steps) {
-        Vector3r last;
+        Vector3r last = Vector3r::Zero();
         Real maxStep = 0;
         int warm = -1;
         for (int k = -steps; k <= steps; ++k) {
