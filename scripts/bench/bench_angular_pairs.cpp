@@ -19,6 +19,7 @@
 // over the seven classes of AngularScenarios) at the levels named, no timing (the reference takes
 // ~0.1, 0.5, 4, 50 ms per configuration at levels 0..3); failures = converged but off by more than 1e-10 of
 // the size in depth or 1e-8 rad in normal, or the contact reported wrong; unconverged counted apart.
+#include "BenchTiming.hpp"
 #include "geom/Ig2_AngularPolyEllipsoid_AngularPolyEllipsoid_ScGeom.hpp"
 #include "geom/Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom.hpp"
 #include "verification/AngularScenarios.hpp"
@@ -37,26 +38,10 @@
 using namespace pe;
 namespace as = pe::angular_scenario;
 
+using pe::bench::median;
+using pe::bench::nsPerCall;
+
 namespace {
-
-double nsPerCall(const std::function<void()>& f) {
-    using clock = std::chrono::steady_clock;
-    int reps = 1;
-    for (;;) {
-        const auto t0 = clock::now();
-        for (int i = 0; i < reps; ++i)
-            f();
-        const double ns = std::chrono::duration<double, std::nano>(clock::now() - t0).count();
-        if (ns > 2e4 || reps >= 1 << 12) return ns / reps;
-        reps *= 4;
-    }
-}
-
-double median(std::vector<double> v) {
-    if (v.empty()) return 0;
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    return v[v.size() / 2];
-}
 
 Real angle(const Vector3r& a, const Vector3r& b) {
     return std::atan2(a.cross(b).norm(), a.dot(b));

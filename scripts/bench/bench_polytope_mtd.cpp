@@ -15,6 +15,7 @@
 // included); allocations counted over all timed calls. The yardstick row times a sphere-sphere
 // overlap test with a ScGeom-like fill (normal, depth, contact point) the same way.
 #include "AllocationCounter.hpp"
+#include "BenchTiming.hpp"
 #include "geom/ConvexPolytopeMtd.hpp"
 #include "verification/PolytopeMtdReference.hpp"
 #include "verification/PolytopeScenarios.hpp"
@@ -31,26 +32,10 @@
 using namespace pe;
 namespace ps = pe::polytope_scenario;
 
+using pe::bench::median;
+using pe::bench::nsPerCall;
+
 namespace {
-
-double nsPerCall(const std::function<void()>& f) {
-    using clock = std::chrono::steady_clock;
-    int reps = 1;
-    for (;;) {
-        const auto t0 = clock::now();
-        for (int i = 0; i < reps; ++i)
-            f();
-        const double ns = std::chrono::duration<double, std::nano>(clock::now() - t0).count();
-        if (ns > 2e4 || reps >= 1 << 12) return ns / reps;
-        reps *= 4;
-    }
-}
-
-double median(std::vector<double> v) {
-    if (v.empty()) return 0;
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    return v[v.size() / 2];
-}
 
 Real angle(const Vector3r& a, const Vector3r& b) {
     return std::atan2(a.cross(b).norm(), a.dot(b));

@@ -9,6 +9,7 @@
 // the per-call time. Classes (verification/SmoothAngularScenarios.hpp): vertex-, edge-, face-surface,
 // shallow (half of them a hair apart), deep, separated (as the engine meets them: bound rejections
 // included).
+#include "BenchTiming.hpp"
 #include "geom/Ig2_AngularPolyEllipsoid_AngularPolyEllipsoid_ScGeom.hpp"
 #include "geom/Ig2_PolyEllipsoid_AngularPolyEllipsoid_ScGeom.hpp"
 #include "geom/Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom.hpp"
@@ -26,26 +27,10 @@
 using namespace pe;
 namespace sas = pe::smooth_angular_scenario;
 
+using pe::bench::median;
+using pe::bench::nsPerCall;
+
 namespace {
-
-double nsPerCall(const std::function<void()>& f) {
-    using clock = std::chrono::steady_clock;
-    int reps = 1;
-    for (;;) {
-        const auto t0 = clock::now();
-        for (int i = 0; i < reps; ++i)
-            f();
-        const double ns = std::chrono::duration<double, std::nano>(clock::now() - t0).count();
-        if (ns > 2e4 || reps >= 1 << 12) return ns / reps;
-        reps *= 4;
-    }
-}
-
-double median(std::vector<double> v) {
-    if (v.empty()) return 0;
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    return v[v.size() / 2];
-}
 
 Pose poseOf(const Vector3r& c, const Eigen::Quaterniond& q) {
     return {c, q, c};
