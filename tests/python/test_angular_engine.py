@@ -313,18 +313,24 @@ def test_two_threads_share_a_large_angular_scene_on_the_bits_of_one():
     assert runs[0] == runs[1]
 
 
-def test_checkpoint_resumes_exactly(tmp_path):
-    ids, _, _ = rain()
-    O.run(8000, True)
-    assert pe.counters()['contacts'] > 5
-    path = str(tmp_path / 'rain.yade.gz')
+def checkpointResumes(path, ids):
+    """Saves the scene to `path`, runs 3000 steps, loads it and runs the same 3000 steps: True if the
+    bodies `ids` end in the same states, to the bit."""
+    saved = O.iter
     pe.save(path)
     O.run(3000, True)
     straight = states(ids)
     O.load(path)
-    assert O.iter == 8000
+    assert O.iter == saved
     O.run(3000, True)
-    assert states(ids) == straight
+    return states(ids) == straight
+
+
+def test_checkpoint_resumes_exactly(tmp_path):
+    ids, _, _ = rain()
+    O.run(8000, True)
+    assert pe.counters()['contacts'] > 5
+    assert checkpointResumes(str(tmp_path / 'rain.yade.gz'), ids)
 
 
 def test_sleeping_pairs_change_no_bit():
@@ -536,14 +542,7 @@ def test_a_mixed_heap_resumes_a_checkpoint_exactly(tmp_path):
     ids, _, _ = rain(mixed=True)
     O.run(10000, True)
     assert smoothAngularPairs(ids) > 2
-    path = str(tmp_path / 'mixed.yade.gz')
-    pe.save(path)
-    O.run(3000, True)
-    straight = states(ids)
-    O.load(path)
-    assert O.iter == 10000
-    O.run(3000, True)
-    assert states(ids) == straight
+    assert checkpointResumes(str(tmp_path / 'mixed.yade.gz'), ids)
 
 
 def test_a_rebind_of_a_mixed_heap_changes_no_bit():
