@@ -3,7 +3,8 @@
 // tests/cpp/geom/test_ConvexPolytopeMtd.cpp and scripts/bench/bench_polytope_mtd.cpp; needs CGAL).
 //
 // The Minkowski difference A - B is CGAL's convex hull (exact predicates) of all vertex differences
-// a - b (taken in double, as the solver takes them). The origin inside: the depth is the least
+// a - b (taken in double, as the solver takes them; for large pairs only those that can be its
+// vertices, MinkowskiVertexFilter.hpp). The origin inside: the depth is the least
 // distance from it to a facet plane, the normal that facet's outward normal. Outside: minus the
 // distance from the origin to the hull (the nearest facet triangle), the normal pointing from the
 // hull to the origin. Planes of the facets that decide are computed in exact rational arithmetic
@@ -11,6 +12,7 @@
 // Every facet within tieMargin of the least gives a candidate normal: where two facets tie, the
 // solver may return either.
 #include "base/Types.hpp"
+#include "verification/MinkowskiVertexFilter.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Exact_rational.h>
@@ -82,18 +84,27 @@ inline void exactPlane(const Vector3r& p, const Vector3r& q, const Vector3r& r, 
 }
 } // namespace detail
 
+// Above this many vertex differences (levels 3 and 4 of the angular mesh: 66,564 and 1,052,676) the
+// hull is taken of MinkowskiVertexFilter.hpp's candidates, a superset of its vertices: the same hull.
+constexpr std::size_t minkowskiFilterAbove = 20000;
+
 inline PolytopeMtdRef polytopeMtdReference(const std::vector<Vector3r>& A, const std::vector<Vector3r>& B,
                                            Real tieMargin, Real size) {
     using K = CGAL::Exact_predicates_inexact_constructions_kernel;
     using detail::Ld;
     using detail::V3l;
     std::vector<K::Point_3> pts;
-    pts.reserve(A.size() * B.size());
-    for (const auto& a : A)
-        for (const auto& b : B) {
-            const Vector3r w = a - b;
+    if (A.size() * B.size() > minkowskiFilterAbove && std::min(A.size(), B.size()) >= 64) {
+        for (const Vector3r& w : minkowskiVertexCandidates(A, B))
             pts.emplace_back(w.x(), w.y(), w.z());
-        }
+    } else {
+        pts.reserve(A.size() * B.size());
+        for (const auto& a : A)
+            for (const auto& b : B) {
+                const Vector3r w = a - b;
+                pts.emplace_back(w.x(), w.y(), w.z());
+            }
+    }
     CGAL::Surface_mesh<K::Point_3> hull;
     CGAL::convex_hull_3(pts.begin(), pts.end(), hull);
     V3l centroid = V3l::Zero();

@@ -4,7 +4,7 @@
 // run, with the error against the exact reference (CGAL's hull of all vertex differences).
 //
 //   bench_angular_pairs [configurations per class and level = 200] [csv = build/bench/angular_pairs.csv]
-//   bench_angular_pairs --sweep N [csv = build/bench/angular_sweep.csv] [levels = 0123]
+//   bench_angular_pairs --sweep N [csv = build/bench/angular_sweep.csv] [levels = 0123, any of 01234]
 //
 // Timed: the functor on the pair after a small motion (1e-5 of the size, 1e-5 rad) from a solved pose,
 // cold (no warm start) and warm (the previous call's AngularContactWarm); the median over
@@ -17,7 +17,8 @@
 // reference resolves them) on all configurations at levels 0..2 and on every fourth at level 3 (its
 // hulls have 66564 points). --sweep: the accuracy sweep alone, N configurations per level (split evenly
 // over the seven classes of AngularScenarios) at the levels named, no timing (the reference takes
-// ~0.1, 0.5, 4, 50 ms per configuration at levels 0..3); failures = converged but off by more than 1e-10 of
+// ~0.1, 0.5, 4, 15, 50 ms per configuration at levels 0..4, the last two on the filtered hull of
+// verification/MinkowskiVertexFilter.hpp); failures = converged but off by more than 1e-10 of
 // the size in depth or 1e-8 rad in normal, or the contact reported wrong; unconverged counted apart.
 #include "BenchTiming.hpp"
 #include "geom/Ig2_AngularPolyEllipsoid_AngularPolyEllipsoid_ScGeom.hpp"
@@ -94,7 +95,7 @@ int sweep(int perLevel, const std::string& csvPath, const std::string& levels) {
            "failures,unconverged\n";
     std::printf("%5s %-12s %8s %10s %10s %8s %8s %8s %11s\n", "level", "class", "configs", "depth_err",
                 "normal_err", "compared", "rejected", "failures", "unconverged");
-    for (int level = 0; level <= 3; ++level) {
+    for (int level = 0; level <= 4; ++level) {
         if (levels.find(char('0' + level)) == std::string::npos) continue;
         std::mt19937_64 prng(900 + level);
         const as::Pool pool(prng, level, 16);
