@@ -110,7 +110,8 @@ inline std::vector<Vector3r> minkowskiVertexCandidates(const std::vector<Vector3
     std::vector<Vector3r> out;
     for (int i = 0; i < int(A.size()); ++i) {
         if (ca[i].radius < 0) continue;
-        const double ax = double(ca[i].centre.x()), ay = double(ca[i].centre.y()), az = double(ca[i].centre.z());
+        const double ax = double(ca[i].centre.x()), ay = double(ca[i].centre.y()),
+                     az = double(ca[i].centre.z());
         const double cosA = double(std::cos(ca[i].radius)), sinA = double(std::sin(ca[i].radius));
         const double radA = double(ca[i].radius);
         for (int j = 0; j < nb; ++j) {

@@ -40,7 +40,8 @@ double checkLevel(int level, int perClass) {
         std::mt19937_64 rng(7000 + 10 * level + cls);
         for (int i = 0; i < perClass; ++i) {
             const as::Config c = as::draw(cls, rng, pool);
-            const auto A = as::worldVertices(*c.A, c.posA, c.oriA), B = as::worldVertices(*c.B, c.posB, c.oriB);
+            const auto A = as::worldVertices(*c.A, c.posA, c.oriA),
+                       B = as::worldVertices(*c.B, c.posB, c.oriB);
             std::vector<Vector3r> every;
             for (const auto& a : A)
                 for (const auto& b : B)
