@@ -4,7 +4,8 @@
 // run, with the error against the exact reference (CGAL's hull of all vertex differences).
 //
 //   bench_angular_pairs [configurations per class and level = 200] [csv = build/bench/angular_pairs.csv]
-//   bench_angular_pairs --sweep N [csv = build/bench/angular_sweep.csv] [levels = 0123, any of 01234]
+//   bench_angular_pairs --sweep N [csv = build/bench/angular_sweep.csv] [levels = 0123, any of 01234] [skip =
+//   0]
 //
 // Timed: the functor on the pair after a small motion (1e-5 of the size, 1e-5 rad) from a solved pose,
 // cold (no warm start) and warm (the previous call's AngularContactWarm); the median over
@@ -18,8 +19,10 @@
 // hulls have 66564 points). --sweep: the accuracy sweep alone, N configurations per level (split evenly
 // over the seven classes of AngularScenarios) at the levels named, no timing (the reference takes
 // ~0.1, 0.5, 4, 15, 50 ms per configuration at levels 0..4, the last two on the filtered hull of
-// verification/MinkowskiVertexFilter.hpp); failures = converged but off by more than 1e-10 of
-// the size in depth or 1e-8 rad in normal, or the contact reported wrong; unconverged counted apart.
+// verification/MinkowskiVertexFilter.hpp; skip: configurations of each class drawn and passed over
+// first, so that runs side by side cover disjoint parts of one sequence); failures = converged but off by
+// more than 1e-10 of the size in depth or 1e-8 rad in normal, or the contact reported wrong; unconverged
+// counted apart.
 #include "BenchTiming.hpp"
 #include "geom/Ig2_AngularPolyEllipsoid_AngularPolyEllipsoid_ScGeom.hpp"
 #include "geom/Ig2_PolyEllipsoid_PolyEllipsoid_ScGeom.hpp"
@@ -86,7 +89,7 @@ struct Errors {
     }
 };
 
-int sweep(int perLevel, const std::string& csvPath, const std::string& levels) {
+int sweep(int perLevel, const std::string& csvPath, const std::string& levels, int skipPerClass) {
     const int perClass = (perLevel + as::NumClasses - 1) / as::NumClasses;
     std::filesystem::create_directories(std::filesystem::path(csvPath).parent_path());
     std::ofstream csv(csvPath);
@@ -102,6 +105,8 @@ int sweep(int perLevel, const std::string& csvPath, const std::string& levels) {
         for (int cls = 0; cls < as::NumClasses; ++cls) {
             std::mt19937_64 rng(1000 * level + cls);
             Errors e;
+            for (int i = 0; i < skipPerClass; ++i)
+                as::draw(cls, rng, pool);
             for (int i = 0; i < perClass; ++i) {
                 const as::Config c = as::draw(cls, rng, pool);
                 ScGeom g;
@@ -125,7 +130,8 @@ int sweep(int perLevel, const std::string& csvPath, const std::string& levels) {
 int main(int argc, char** argv) {
     if (argc > 1 && std::strcmp(argv[1], "--sweep") == 0)
         return sweep(argc > 2 ? std::stoi(argv[2]) : 100000,
-                     argc > 3 ? argv[3] : "build/bench/angular_sweep.csv", argc > 4 ? argv[4] : "0123");
+                     argc > 3 ? argv[3] : "build/bench/angular_sweep.csv", argc > 4 ? argv[4] : "0123",
+                     argc > 5 ? std::stoi(argv[5]) : 0);
     const int perClass = argc > 1 ? std::stoi(argv[1]) : 200;
     const std::string csvPath = argc > 2 ? argv[2] : "build/bench/angular_pairs.csv";
     std::filesystem::create_directories(std::filesystem::path(csvPath).parent_path());
