@@ -88,10 +88,10 @@ void ForceSums::sum(const std::vector<EnginePair>& pairs, const std::vector<Cont
     });
 }
 
-void ForceSums::listLoaded() {
+void ForceSums::listLoaded(const std::vector<char>* writes) {
     loaded_.clear();
     for (int s = 0; s < int(hit_.size()); ++s)
-        if (hit_[s]) loaded_.push_back(s);
+        if (hit_[s] && (!writes || (*writes)[s])) loaded_.push_back(s);
 }
 
 } // namespace pe

@@ -34,8 +34,9 @@ class ForceSums {
         torque_[slot] += t;
         hit_[slot] = 1;
     }
-    // Lists the slots that got any force this step (after every load is added).
-    void listLoaded();
+    // Lists the slots that got any force this step (after every load is added); with writes (per
+    // slot), only those it marks.
+    void listLoaded(const std::vector<char>* writes = nullptr);
 
     const std::vector<Vector3r>& forces() const { return force_; }
     const std::vector<Vector3r>& torques() const { return torque_; }

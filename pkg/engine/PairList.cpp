@@ -6,13 +6,15 @@
 
 namespace pe {
 
-void PairList::findWallPairs(Real margin, const BodyRegistry& registry, const std::vector<Aabb>& boxes) {
+void PairList::findWallPairs(Real margin, const BodyRegistry& registry, const std::vector<Aabb>& boxes,
+                             const Ownership& own) {
     const EngineBodies& bodies = registry.bodies();
     wallIds_.clear();
     for (int w : registry.walls()) {
         const int ax = bodies.wallAxis[w], sense = bodies.wallSense[w];
         const Real x = bodies.state[w].pos[ax];
         for (int p : registry.particles()) {
+            if (!own.follows(w, p)) continue;
             const Aabb& b = boxes[p];
             const bool reachesFromAbove = b.min[ax] - margin <= x && sense >= 0;
             const bool reachesFromBelow = b.max[ax] + margin >= x && sense <= 0;
@@ -24,8 +26,9 @@ void PairList::findWallPairs(Real margin, const BodyRegistry& registry, const st
 }
 
 bool PairList::update(const std::vector<CandidatePair>& candidates, bool rebuilt, Real margin,
-                      const BodyRegistry& registry, const std::vector<Aabb>& boxes, bool withLawState) {
-    findWallPairs(margin, registry, boxes);
+                      const BodyRegistry& registry, const std::vector<Aabb>& boxes, bool withLawState,
+                      const Ownership& own) {
+    findWallPairs(margin, registry, boxes, own);
     // Between broad-phase rebuilds the candidates are the same list; if the particles near walls are
     // too, the pair records are already right and merging them again would only copy them.
     wallKeys_.clear();
@@ -34,12 +37,12 @@ bool PairList::update(const std::vector<CandidatePair>& candidates, bool rebuilt
     if (!rebuilt && valid_ && wallKeys_ == lastWallKeys_) return false;
     std::swap(wallKeys_, lastWallKeys_);
     valid_ = true;
-    merge(candidates, registry.bodies(), withLawState);
+    merge(candidates, registry.bodies(), withLawState, own);
     return true;
 }
 
 void PairList::merge(const std::vector<CandidatePair>& candidates, const EngineBodies& bodies,
-                     bool withLawState) {
+                     bool withLawState, const Ownership& own) {
     const auto& kind = bodies.kind;
     // The new list is the broad-phase candidates (sorted by (id1, id2), i.e. by key) merged with the
     // wall pairs, a wall pair after a candidate of the same key. It is walked twice, forwards and
@@ -50,7 +53,7 @@ void PairList::merge(const std::vector<CandidatePair>& candidates, const EngineB
                                         : PairIdentity{cp.id1, cp.id2, cp.cellDist};
     };
     const auto paired = [&](const CandidatePair& cp) {
-        return !(isBoundary(kind[cp.id1]) && isBoundary(kind[cp.id2]));
+        return !(isBoundary(kind[cp.id1]) && isBoundary(kind[cp.id2])) && own.follows(cp.id1, cp.id2);
     };
     const std::size_t nc = candidates.size(), nw = wallIds_.size();
     std::size_t m = nw;

@@ -13,6 +13,7 @@
 #include "engine/BroadPhase.hpp"
 #include "engine/EngineContact.hpp"
 #include "engine/MemoryUse.hpp"
+#include "engine/Ownership.hpp"
 
 #include <Eigen/Core>
 #include <vector>
@@ -33,10 +34,12 @@ class PairList {
 
     // This step's list from the broad phase's candidates (rebuilt: whether it rebuilt them this
     // step) and the walls' neighbours (tight boxes within margin [length] of the plane, on an
-    // interacting side). True if the pairs were listed anew; false if last step's are this step's
-    // already (same candidates, same wall pairs), which leaves them untouched.
+    // interacting side), less the pairs with no body of this rank's (own: serial by default). True if
+    // the pairs were listed anew; false if last step's are this step's already (same candidates,
+    // same wall pairs), which leaves them untouched.
     bool update(const std::vector<CandidatePair>& candidates, bool rebuilt, Real margin,
-                const BodyRegistry& bodies, const std::vector<Aabb>& boxes, bool withLawState);
+                const BodyRegistry& bodies, const std::vector<Aabb>& boxes, bool withLawState,
+                const Ownership& own = Ownership());
 
     std::vector<EnginePair>& pairs() { return pairs_; }
     const std::vector<EnginePair>& pairs() const { return pairs_; }
@@ -75,8 +78,10 @@ class PairList {
         Eigen::Vector3i cellDist;
         long long key() const { return pairKey(b1, b2); }
     };
-    void findWallPairs(Real margin, const BodyRegistry& bodies, const std::vector<Aabb>& boxes);
-    void merge(const std::vector<CandidatePair>& candidates, const EngineBodies& bodies, bool withLawState);
+    void findWallPairs(Real margin, const BodyRegistry& bodies, const std::vector<Aabb>& boxes,
+                       const Ownership& own);
+    void merge(const std::vector<CandidatePair>& candidates, const EngineBodies& bodies, bool withLawState,
+               const Ownership& own);
     // The records moved into the order of the pairs that hold them, the free ones after them (and
     // listed in free_, taken from the lowest).
     void sortContacts(bool withLawState);

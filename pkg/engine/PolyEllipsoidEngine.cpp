@@ -32,6 +32,22 @@ void PolyEllipsoidEngine::setThreads(int threads) {
     params_.threads = threads;
 }
 
+void PolyEllipsoidEngine::setOwnership(int rank, std::vector<int> owners) {
+    if (sheet_.attached())
+        throw std::invalid_argument(
+            "ownership: the engine's own membrane (sheet) cannot be split over processes");
+    if (int(owners.size()) != registry_.bodies().size())
+        throw std::invalid_argument("ownership: " + std::to_string(owners.size()) + " owners for " +
+                                    std::to_string(registry_.bodies().size()) + " bodies");
+    Ownership own(rank, std::move(owners)); // checks the values before anything changes
+    ownership_ = std::move(own);
+    writes_.assign(ownership_.size(), 0);
+    for (int s = 0; s < int(ownership_.size()); ++s)
+        writes_[s] = ownership_.takesForces(s);
+    pairList_.invalidate();
+    pairsChanged();
+}
+
 void PolyEllipsoidEngine::setUp() {
     registry_.sortRoles();
     const Real size = registry_.smallestSize();
@@ -74,6 +90,10 @@ void PolyEllipsoidEngine::step(Real dt) {
     if (!(std::isfinite(dt) && dt > 0))
         throw std::invalid_argument("dt = " + std::to_string(dt) + " must be > 0");
     if (!setUp_ || !registry_.rolesCurrent()) setUp();
+    if (ownership_.distributed() && int(ownership_.size()) != registry_.bodies().size())
+        throw std::logic_error("engine: bodies were added after setOwnership (" +
+                               std::to_string(ownership_.size()) + " owners, " +
+                               std::to_string(registry_.bodies().size()) + " bodies)");
     WorkerPool* pool = threads_.forStep(params_.threads);
     broad_.setPool(pool);
     const EngineBodies& bodies = registry_.bodies();
@@ -87,7 +107,7 @@ void PolyEllipsoidEngine::step(Real dt) {
     const std::vector<CandidatePair>& candidates = broad_.update(poses_.boxes(), registry_.inBroad());
     if (broad_.rebuiltLastStep()) ++counters_.broadRebuilds;
     if (pairList_.update(candidates, broad_.rebuiltLastStep(), broad_.params().verletDist, registry_,
-                         poses_.boxes(), params_.hasLawState()))
+                         poses_.boxes(), params_.hasLawState(), ownership_))
         pairsChanged();
     const int m = int(pairList_.pairs().size());
     const auto t2 = WallClock::now();
@@ -114,7 +134,7 @@ void PolyEllipsoidEngine::step(Real dt) {
     sums_.sum(pairs, pairSum_, pairLive_, bodies, pool);
     membrane_.addLoads(pairs, contacts, pairSum_, bodies, registry_.hasFacets(), poses_.facets(), sums_);
     if (sheet_.attached()) sheet_.step(sums_, dt);
-    sums_.listLoaded();
+    sums_.listLoaded(ownership_.distributed() ? &writes_ : nullptr);
     ++counters_.steps;
     const auto t4 = WallClock::now();
     counters_.posesSeconds += seconds(t0, t1);

@@ -31,6 +31,7 @@
 #include "engine/MembraneLoads.hpp"
 #include "engine/MemoryUse.hpp"
 #include "engine/MeshContacts.hpp"
+#include "engine/Ownership.hpp"
 #include "engine/PairList.hpp"
 #include "engine/PeriodicCell.hpp"
 #include "law/ContactForces.hpp"
@@ -139,6 +140,14 @@ class PolyEllipsoidEngine {
     void setCell(const Matrix3r* hSize, const Matrix3r& velGrad = Matrix3r::Zero(),
                  const Matrix3r* prevHSize = nullptr);
 
+    // A scene split over processes (yade.mpy; engine/Ownership.hpp): owners holds, per slot, the rank
+    // that owns the body (Body.subdomain), rank is this process's. From the next step on, only pairs
+    // with a body of this rank's are followed, and loadedSlots() lists only the bodies this rank
+    // writes forces to. Set after every body is added (a new core per body set); std::invalid_argument
+    // if owners does not cover the bodies, an engine sheet is attached, or a rank is negative.
+    void setOwnership(int rank, std::vector<int> owners);
+    const Ownership& ownership() const { return ownership_; }
+
     void step(Real dt);
     // Threads from the next step on; 0 = OpenMP's default (std::invalid_argument if < 0, as
     // EngineParams::threads in the constructor).
@@ -239,8 +248,10 @@ class PolyEllipsoidEngine {
     MembraneLoads membrane_;
     EngineSheet sheet_;
     EngineCounters counters_;
-    bool setUp_ = false;   // the roles and the broad phase were set up for these bodies (setUp)
-    long stepsBefore_ = 0; // steps of the run before this engine's (a restored state's), for stateToText
+    Ownership ownership_;
+    std::vector<char> writes_; // per slot, under an ownership: its forces are written back
+    bool setUp_ = false;       // the roles and the broad phase were set up for these bodies (setUp)
+    long stepsBefore_ = 0;     // steps of the run before this engine's (a restored state's), for stateToText
     EngineThreads threads_;
 };
 

@@ -345,8 +345,8 @@ bp::dict contacts(const PyEngine& e) {
     const PolyEllipsoidEngine& eng = e.engine;
     const auto& yid = eng.bodies().yadeId;
     std::vector<std::size_t> real;
-    for (std::size_t i = 0; i < eng.pairs().size(); ++i)
-        if (eng.pairs()[i].real) real.push_back(i);
+    for (std::size_t i = 0; i < eng.pairs().size(); ++i) // under an ownership: those this rank counts
+        if (eng.pairs()[i].real && eng.ownership().counts(eng.pairs()[i])) real.push_back(i);
     const int n = int(real.size());
     const bp::object empty = bp::import("numpy").attr("empty");
     bp::dict d;
@@ -395,8 +395,8 @@ Real coordination(const PyEngine& e, bool withBoundaries, bool skipFree) {
 }
 // ids: YADE ids of the dynamic poly-ellipsoids; their resultant is O.forces (forces) plus mass
 // times gravity, as YADE's Shop::unbalancedForce makes it.
-Real unbalanced(const PyEngine& e, const bp::object& forces, const bp::object& ids, const Vector3r& gravity,
-                bool useMaxForce) {
+std::vector<Vector3r> resultantsOf(const PyEngine& e, const bp::object& forces, const bp::object& ids,
+                                   const Vector3r& gravity) {
     const EngineBodies& b = e.engine.bodies();
     std::vector<int> slotOf;
     for (int s = 0; s < e.engine.yadeSlots(); ++s) { // a sheet's ids are no YADE body's
@@ -416,7 +416,53 @@ Real unbalanced(const PyEngine& e, const bp::object& forces, const bp::object& i
                                         " is not a poly-ellipsoid of the engine");
         resultants.push_back(bp::extract<Vector3r>(f(id))() + b.mass[s] * gravity);
     }
-    return unbalancedForce(e.engine, resultants, useMaxForce);
+    return resultants;
+}
+Real unbalanced(const PyEngine& e, const bp::object& forces, const bp::object& ids, const Vector3r& gravity,
+                bool useMaxForce) {
+    return unbalancedForce(e.engine, resultantsOf(e, forces, ids, gravity), useMaxForce);
+}
+// (sumF, maxF, nF, sumC, nC): what unbalancedForce is made of, for a sum over ranks.
+bp::tuple unbalancedSumsOf(const PyEngine& e, const bp::object& forces, const bp::object& ids,
+                           const Vector3r& gravity) {
+    const UnbalancedSums u = unbalancedSums(e.engine, resultantsOf(e, forces, ids, gravity));
+    return bp::make_tuple(u.sumF, u.maxF, u.nF, u.sumC, u.nC);
+}
+// (sum n_b, N, N0, N1) over this rank's particles, for a sum over ranks.
+bp::tuple coordinationCountsOf(const PyEngine& e, bool withBoundaries) {
+    const CoordinationCounts c = coordinationCounts(e.engine, withBoundaries);
+    return bp::make_tuple(c.sum, c.N, c.N0, c.N1);
+}
+// owners: per slot (ids() order), the rank owning the body.
+void setOwnership(PyEngine& e, int rank, const bp::object& owners) {
+    std::vector<int> o;
+    const int n = int(bp::len(owners));
+    o.reserve(n);
+    for (int i = 0; i < n; ++i)
+        o.push_back(bp::extract<int>(owners[i])());
+    e.engine.setOwnership(rank, std::move(o));
+}
+// Under an ownership: the real contacts this rank counts, the followed pairs another worker computes
+// too, and the real ones among them (the decomposition's redundant work).
+bp::dict ownershipCounts(const PyEngine& e) {
+    const PolyEllipsoidEngine& eng = e.engine;
+    const Ownership& own = eng.ownership();
+    long counted = 0, cross = 0, crossReal = 0, local = 0;
+    for (const EnginePair& p : eng.pairs()) {
+        counted += p.real && own.counts(p);
+        cross += own.crossRank(p);
+        crossReal += p.real && own.crossRank(p);
+    }
+    for (int s = 0; s < eng.bodies().size(); ++s)
+        local += isParticle(eng.bodies().kind[s]) && own.local(s);
+    bp::dict d;
+    d["contacts"] = counted;
+    d["crossRankPairs"] = cross;
+    d["crossRankContacts"] = crossReal;
+    d["pairs"] = long(eng.pairs().size());
+    d["localParticles"] = local;
+    d["bodies"] = eng.bodies().size();
+    return d;
 }
 bp::list forcesOf(const PyEngine& e) {
     bp::list l;
@@ -521,6 +567,15 @@ void exportEngine() {
         .def("unbalancedForce", &unbalanced,
              (bp::arg("forces"), bp::arg("ids"), bp::arg("gravity"), bp::arg("useMaxForce")),
              "YADE's unbalanced force over the bodies ids (polyellipsoid.unbalancedForce).")
+        .def("unbalancedSums", &unbalancedSumsOf, (bp::arg("forces"), bp::arg("ids"), bp::arg("gravity")),
+             "(sumF, maxF, nF, sumC, nC) of unbalancedForce, this rank's part under an ownership.")
+        .def("coordinationCounts", &coordinationCountsOf, bp::arg("withBoundaries"),
+             "(sum of contacts per particle, N, N0, N1) over this rank's particles.")
+        .def("setOwnership", &setOwnership, (bp::arg("rank"), bp::arg("owners")),
+             "Under yade.mpy: per slot (ids() order) the rank owning the body, and this process's rank.")
+        .def("ownershipCounts", &ownershipCounts,
+             "Under an ownership: contacts counted here, cross-rank pairs and contacts, pairs, local "
+             "particles.")
         .def("forces", &forcesOf, "[(force, torque)] per slot, this step's contact sums.")
         .def("adoptContacts", &adoptContacts,
              (bp::arg("other"), bp::arg("refreshFriction") = false, bp::arg("goneIds") = bp::list()),

@@ -25,7 +25,9 @@ clump bodies (erase, insertAtId, clear, replace, clump, appendClumped, addToClum
 deleteClumpMember, deleteClumpBody), for every scene of the process: each calls YADE's own method,
 then counts the change, so that the engine rebinds at its next step (keeping its contacts) at the cost
 of an O(1) check per step. Erasures made by YADE's C++ engines are not seen this way (see
-``polyellipsoid.engine``).
+``polyellipsoid.engine``). It also wraps yade.mpy's splitScene, parallelCollide and mergeScene when
+mpy is imported (before or after the package; a meta path finder waits for it), so that
+poly-ellipsoid scenes run under ``mp.mpirun`` (``polyellipsoid.distributed`` says what they do).
 
 Read-outs of the engine's contacts (which are not in O.interactions): ``getStress``,
 ``fabricTensor``, ``avgNumInteractions``, ``unbalancedForce``, ``contacts`` (numpy arrays),
@@ -47,3 +49,5 @@ __all__ += ['Engine', 'save', 'counters', 'criticalTimeStep', 'getStress', 'fabr
             'unbalancedForce', 'contacts', 'CONTACT_COLUMNS', 'norms', 'setMembranePressure', 'setThreads', 'refresh']
 from .driver import run  # noqa: E402,F401
 __all__ += ['run']
+from . import distributed  # noqa: E402
+distributed.install()

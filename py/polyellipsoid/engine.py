@@ -37,9 +37,9 @@ import random
 import sys
 import time
 
-from ._yade import Vector3, wrapper
+from ._yade import Matrix3, Vector3, wrapper
 from ._polyellipsoid import EngineCore
-from . import registry
+from . import distributed, registry
 
 _TAG = 'polyellipsoid.engine'
 # One pyOmega for the module's per-step paths: it reaches the current scene at every use (after
@@ -245,10 +245,23 @@ class _Handle:
         self.seconds = 0.  # wall time of the engine's steps, exchange with YADE included [s]
         self.sub = wrapper.Subdomain()
         self.generation = self.erasedMark = self.redirected = None
+        self.epoch = None  # distributed.epoch at the last bind (yade.mpy's collisions change it)
+        self.mpyShapes = None  # under yade.mpy: {id: shape} of every poly-ellipsoid of the whole scene
 
-    def _knownShapes(self, O):
+    def _knownShapes(self, O, mp=None):
         """{id: PolyEllipsoid} for this bind: the ones bound last (less those erased since), or at a
-        first bind the map the scene carries, then the bodies pe.body() made, found by identity."""
+        first bind the map the scene carries, then the bodies pe.body() made, found by identity. Under
+        yade.mpy (mp): the scene's map, which names every poly-ellipsoid of all ranks (mirrors come
+        and go), read once."""
+        if mp is not None:
+            if self.mpyShapes is None:
+                made = {}
+                self.mpyShapes = {}
+                for i, a in registry.taggedAxes(O).items():
+                    if a not in made:
+                        made[a] = registry.shapeFromKey(a)
+                    self.mpyShapes[i] = made[a]
+            return self.mpyShapes
         gone = _erased[self.erasedMark:] if self.shapes is not None else []
         if None in gone:
             known = {}
@@ -275,12 +288,20 @@ class _Handle:
         O = wrapper.Omega()
         core = EngineCore(**self.params)
         mats = {}
-        known = self._knownShapes(O)
+        mp = distributed.splitMpy()
+        if mp is not None:
+            self._checkMpy(O)
+        # mpy's master may keep clones of the workers' bodies whose states nobody updates: only its own.
+        master = mp is not None and mp.rank == 0
+        known = self._knownShapes(O, mp)
         shapes = {}
         # GridNodes that span PFacets are membrane nodes: they touch nothing themselves (their
         # PFacets do, as in YADE, where such nodes have mask 0 and no bound) and take the PFacets' forces.
         pfacets = [b for b in O.bodies if b is not None and isinstance(b.shape, wrapper.PFacet)
                    and (only is None or b.id in only)]
+        if mp is not None and pfacets:
+            raise ValueError('engine %r: body %d is a PFacet; PFacet membranes are not supported under yade.mpy'
+                             % (self.label, pfacets[0].id))
         membraneNodes = {n.id for b in pfacets for n in (b.shape.node1, b.shape.node2, b.shape.node3)}
         slotOf = {}
         bodies = O.bodies
@@ -300,7 +321,7 @@ class _Handle:
             if b is None:
                 continue
             i = b.id
-            if only is not None and i not in only:
+            if only is not None and i not in only or master and b.subdomain != 0:
                 continue
             s = known.get(i)
             sh = b.shape
@@ -351,10 +372,14 @@ class _Handle:
         self._applyMembrane()
         self.ids = core.ids()
         self.stateIds = core.stateIds()
+        if mp is not None:
+            core.setOwnership(mp.rank, [bodies[i].subdomain for i in self.ids])
         self.nBodies = len(bodies) if only is None else -1
         self.generation, self.erasedMark, self.redirected = _generation, len(_erased), bodies.useRedirection
-        # The scene's map, where a loaded scene finds its shapes: written only when it changed.
-        if shapes != self.shapes or not O.tags.has_key(registry.SHAPES_TAG):
+        self.epoch = distributed.epoch
+        # The scene's map, where a loaded scene finds its shapes: written only when it changed (under
+        # yade.mpy never: it names the bodies of every rank, and a rank holds only some).
+        if mp is None and (shapes != self.shapes or not O.tags.has_key(registry.SHAPES_TAG)):
             registry.tagShapes(O, shapes)
         self.shapes = shapes
         self.storeParams()
@@ -362,6 +387,20 @@ class _Handle:
         # another step than the handle expects next.
         self.token = '%016x' % random.getrandbits(64)
         O.tags[_TAG + '.' + self.label + '.token'] = self.token
+
+    def _checkMpy(self, O):
+        """What the engine cannot do under yade.mpy, refused with a ValueError that names it."""
+        if O.periodic:
+            raise ValueError('engine %r: a periodic scene is not supported under yade.mpy' % self.label)
+        if self.label in _sheets and _sheets[self.label]._inScene(O):
+            raise ValueError("engine %r: the engine's own membrane is not supported under yade.mpy" % self.label)
+        if O.tags.has_key(_TAG + '.' + self.label + '.membrane'):
+            raise ValueError('engine %r: a membrane pressure (PFacets) is not supported under yade.mpy' % self.label)
+
+    def local(self, i):
+        """True when this process owns body i (always, unless the scene is split by yade.mpy)."""
+        mp = distributed.splitMpy()
+        return mp is None or _O.bodies[i].subdomain == mp.rank
 
     def storeParams(self):
         """Writes the engine's parameters into O.tags, where a loaded checkpoint finds them."""
@@ -408,8 +447,10 @@ class _Handle:
         bodies = O.bodies
         # O(1): len grows with every append; the watched methods count erasures and the rest; YADE's
         # useRedirection turns true at a scene's first erasure, whoever made it.
+        # yade.mpy's collisions send and take mirrors in C++, unseen by the watched methods: its
+        # wrapped collide, split and merge change distributed.epoch.
         if self.core is None or len(bodies) != self.nBodies or _generation != self.generation \
-                or bodies.useRedirection != self.redirected:
+                or bodies.useRedirection != self.redirected or distributed.epoch != self.epoch:
             self.refresh()
         t0 = time.perf_counter()
         states = self.sub.getStateValuesFromIds(self.stateIds)
@@ -632,7 +673,7 @@ def refresh(label='polyEllipsoidEngine', refreshFriction=False):
     handle(label).refresh(bool(refreshFriction))
 
 
-def counters(label='polyEllipsoidEngine'):
+def counters(label='polyEllipsoidEngine', reduce=True):
     """The engine's counters: steps, pairsTested, pairsAsleep (of those, pairs not solved: asleep, see
     Engine's sleepingPairs), contacts, newContacts, nonConverged,
     broadPhaseRebuilds, candidatePairs, stepSeconds (the engine's wall time), computeSeconds (its
@@ -644,6 +685,12 @@ def counters(label='polyEllipsoidEngine'):
     through rebinds (bodies added or erased, refresh, triaxial.setFriction): the compiled core
     hands them on.
 
+    Under yade.mpy (collective: every rank calls it) the counts are summed over the ranks and the
+    times are the slowest rank's; ``contacts`` counts each contact once, and ``crossRankPairs``,
+    ``crossRankContacts`` are the pairs and contacts between two workers' bodies (each computed on
+    both ranks: the decomposition's redundant work), ``ranks`` the number of processes. With
+    ``reduce=False``: this rank's own counters (not collective; cross-rank pairs not halved).
+
     >>> counters()['nonConverged']
     0
     """
@@ -653,7 +700,19 @@ def counters(label='polyEllipsoidEngine'):
     # parsing them, and the addF/addT calls.
     c['stepSeconds'] = h.seconds
     c['bridgeSeconds'] = max(0., h.seconds - c['computeSeconds'])
-    return c
+    if distributed.splitMpy() is None or not reduce:
+        return c
+    own = h.core.ownershipCounts()
+    c['contacts'] = own['contacts']
+    c['crossRankPairs'] = own['crossRankPairs']
+    c['crossRankContacts'] = own['crossRankContacts']
+    times = [k for k in c if k.endswith('Seconds')]
+    out = {k: distributed.allreduce(v, 'max' if k in times else 'sum') for k, v in sorted(c.items())}
+    # Each counted once, on one rank, except these: computed on both of their ranks.
+    out['crossRankPairs'] //= 2
+    out['crossRankContacts'] //= 2
+    out['ranks'] = distributed.allreduce(1)
+    return out
 
 
 def setThreads(threads, label='polyEllipsoidEngine'):
@@ -687,17 +746,24 @@ def criticalTimeStep():
     simultaneous contacts need; scripts usually take a further factor, as the YADE habit
     ``O.dt = .5 * PWaveTimeStep()``.
 
+    Under yade.mpy after the split: collective, the smallest over every rank's own particles.
+
     >>> O.dt = 0.5 * criticalTimeStep()
     """
     O = wrapper.Omega()
     dt = math.inf
-    for bid, s in registry.inScene(O.bodies).items():
+    mp = distributed.splitMpy()
+    found = registry.inScene(O.bodies) if mp is None else \
+        {i: s for i, s in sceneShapes().items() if O.bodies[i].subdomain == mp.rank}
+    for bid, s in found.items():
         b = O.bodies[bid]
         kn = b.material.young * s.equivalentRadius
         L = s.maxSemiAxis + s.centroid.norm()
         m = b.state.mass
         Imin = min(b.state.inertia)
         dt = min(dt, math.sqrt(m / kn), math.sqrt(Imin / (kn * L * L)))
+    if mp is not None:
+        dt = distributed.allreduce(dt, 'min')
     if math.isinf(dt):
         raise ValueError('criticalTimeStep: no poly-ellipsoid in O.bodies')
     return dt
@@ -717,6 +783,9 @@ def getStress(volume=0, label='polyEllipsoidEngine'):
     >>> s = getStress()                    # periodic: over the cell
     >>> s = getStress(0.1 * 0.1 * 0.2)     # a sample in a box
     >>> p = -s.trace() / 3                 # mean stress, compression positive [Pa]
+
+    Under yade.mpy: collective (every rank calls it), the sum of the ranks' parts, each particle's
+    side of a contact on the particle's own rank.
     """
     O = wrapper.Omega()
     volume = float(volume)
@@ -724,7 +793,10 @@ def getStress(volume=0, label='polyEllipsoidEngine'):
         if not O.periodic:
             raise ValueError('getStress: give the volume [m^3] of a non-periodic sample')
         volume = O.cell.volume
-    return handle(label).core.stress(volume)
+    s = handle(label).core.stress(volume)
+    if distributed.splitMpy() is None:
+        return s
+    return Matrix3(*[distributed.allreduce(s[i, j]) for i in range(3) for j in range(3)])
 
 
 def fabricTensor(label='polyEllipsoidEngine'):
@@ -734,10 +806,18 @@ def fabricTensor(label='polyEllipsoidEngine'):
     n the unit contact normal. F is a symmetric Matrix3 of trace 1 [-]; zero, and n = 0, without
     contacts.
 
+    Under yade.mpy: collective, over every rank's contacts, each counted once.
+
     >>> F, n = fabricTensor()
     >>> anisotropy = F[1, 1] - 0.5 * (F[0, 0] + F[2, 2])   # y against the lateral axes [-]
     """
-    return handle(label).core.fabric()
+    F, n = handle(label).core.fabric()
+    if distributed.splitMpy() is None:
+        return F, n
+    # Each rank's mean over its counted contacts, weighted back to a sum (rounding of a few ulp).
+    total = distributed.allreduce(n)
+    sums = [distributed.allreduce(F[i, j] * n) for i in range(3) for j in range(3)]
+    return (Matrix3(*[x / total for x in sums]) if total else Matrix3.Zero), total
 
 
 def avgNumInteractions(skipFree=False, withBoundaries=False, label='polyEllipsoidEngine'):
@@ -753,10 +833,19 @@ def avgNumInteractions(skipFree=False, withBoundaries=False, label='polyEllipsoi
     len(O.bodies), boundaries included; its skipFree counts interactions per body from
     O.interactions. Neither sees these contacts, which live in the engine.
 
+    Under yade.mpy: collective, over every rank's own particles.
+
     >>> Z = avgNumInteractions()
     >>> Zm = avgNumInteractions(skipFree=True)
     """
-    return handle(label).core.coordinationNumber(bool(withBoundaries), bool(skipFree))
+    core = handle(label).core
+    if distributed.splitMpy() is None:
+        return core.coordinationNumber(bool(withBoundaries), bool(skipFree))
+    total, N, N0, N1 = (distributed.allreduce(x) for x in core.coordinationCounts(bool(withBoundaries)))
+    if not skipFree:
+        return total / N if N > 0 else math.nan
+    free = N - N0 - N1
+    return (total - N1) / free if free > 0 else math.nan
 
 
 def unbalancedForce(useMaxForce=False, label='polyEllipsoidEngine'):
@@ -774,14 +863,26 @@ def unbalancedForce(useMaxForce=False, label='polyEllipsoidEngine'):
 
     :param useMaxForce: the largest resultant instead of the mean.
 
+    Under yade.mpy: collective, over every rank's own particles and contacts, each once.
+
     >>> unbalancedForce() < 0.01        # settled
     >>> unbalancedForce(useMaxForce=True)
     """
     O = wrapper.Omega()
     h = handle(label)
     gravity = next((e.gravity for e in O.engines if isinstance(e, wrapper.NewtonIntegrator)), Vector3(0, 0, 0))
-    ids = [i for i in sorted(h.shapes) if O.bodies[i].dynamic]
-    return h.core.unbalancedForce(O.forces, ids, Vector3(gravity), bool(useMaxForce))
+    mp = distributed.splitMpy()
+    if mp is None:
+        ids = [i for i in sorted(h.shapes) if O.bodies[i].dynamic]
+        return h.core.unbalancedForce(O.forces, ids, Vector3(gravity), bool(useMaxForce))
+    # A rank's own bodies only: a mirror's O.forces here are not its forces.
+    ids = [i for i in sorted(h.shapes) if O.bodies[i].dynamic and O.bodies[i].subdomain == mp.rank]
+    sumF, maxF, nF, sumC, nC = h.core.unbalancedSums(O.forces, ids, Vector3(gravity))
+    sumF, nF, sumC, nC = (distributed.allreduce(x) for x in (sumF, nF, sumC, nC))
+    maxF = distributed.allreduce(maxF, 'max')
+    if nF == 0 or nC == 0 or sumC == 0:
+        return math.nan
+    return (maxF if useMaxForce else sumF / nF) / (sumC / nC)
 
 
 CONTACT_COLUMNS = ('id1', 'id2', 'contactPoint', 'normal', 'penetrationDepth', 'normalForce', 'shearForce',
@@ -804,12 +905,22 @@ def contacts(label='polyEllipsoidEngine'):
       image of body 2 that touches body 1.
 
     The keys are CONTACT_COLUMNS. The arrays are the caller's (a copy of this step's state).
+    Under yade.mpy: collective, every rank's contacts (each once), in the serial run's order.
 
     >>> c = contacts()
     >>> fn = norms(c['normalForce'])   # [N]
     >>> c['id1'][fn > 0]
     """
-    return handle(label).core.contacts()
+    c = handle(label).core.contacts()
+    if distributed.splitMpy() is None:
+        return c
+    import numpy as np
+    parts = distributed.allgather(c)
+    out = {k: np.concatenate([p[k] for p in parts]) for k in CONTACT_COLUMNS}
+    # The serial run's pair order: by the lower id, then the higher (a rank's ids are in scene order).
+    lo, hi = np.minimum(out['id1'], out['id2']), np.maximum(out['id1'], out['id2'])
+    order = np.lexsort((hi, lo))
+    return {k: v[order] for k, v in out.items()}
 
 
 def norms(vectors):
