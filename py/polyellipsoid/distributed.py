@@ -13,7 +13,8 @@ after this package):
   O.engines has none (mpy needs one), its Bo1_Sphere_Aabb enlarged so that the proxy sphere's box
   covers the particle in any orientation (``aabbEnlargeFactor`` = the largest reach from the
   centroid over the equivalent radius), and ``PARTICLE_MASK`` is added to its
-  avoidSelfInteractionMask;
+  avoidSelfInteractionMask; a negative collider.verletDist (YADE's default, relative to the
+  smallest sphere) is made absolute, relative to the smallest proxy or YADE sphere, as YADE would;
 - before each of mpy's collisions (``mpy.parallelCollide``): mpy's Subdomain bodies take
   ``SHARED_MASK`` too. So YADE's collider pairs a particle with the subdomains (what mpy's
   intersections are made of) but never with another particle (same mask, in
@@ -148,6 +149,12 @@ def prepare(mp):
     # A margin of rounding: the box must contain the particle, not end on it.
     sphere.aabbEnlargeFactor = max(sphere.aabbEnlargeFactor, enlarge * (1 + 1e-12))
     collider.avoidSelfInteractionMask |= PARTICLE_MASK
+    if collider.verletDist < 0:
+        # YADE makes a negative verletDist relative to the smallest sphere when the collider first runs,
+        # but mpy hands it to the bound dispatcher before (a negative sweep: bounds shrunk, a collision
+        # every step), and the master, which keeps no particle, finds no sphere (a sweep of 0).
+        radii = [b.shape.radius for b in O.bodies if b is not None and isinstance(b.shape, wrapper.Sphere)]
+        collider.verletDist = -collider.verletDist * min(radii)
 
 
 def _beforeCollide(mp):

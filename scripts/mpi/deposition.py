@@ -32,7 +32,8 @@ per rank, 1), gravity (1000 m/s^2).
 The JSON has, per pebble id, pos, ori (x, y, z, w), vel and angVel as exact floats, and the
 read-outs every rank computes together: unbalancedForce, contacts (their number), coordination
 (avgNumInteractions), stress (getStress over the box's volume, Pa), floorForce (the floor's z
-force, N), and the engine's counters (crossRankPairs: the pairs computed on two ranks).
+force, N), the engine's counters (crossRankPairs: the pairs computed on two ranks), and collisions
+(mpy's collisions, split and merges: the engine's rebinds to a new set of mirrors).
 """
 import json
 import os
@@ -56,12 +57,13 @@ def lattice(n):
     return nx, nx, nz
 
 
-def build(nParticles, seed=1, threads=1, gravity=1000.):
-    """The scene (module text); returns (ids of the pebbles, the floor's id, the box's volume [m^3])."""
+def build(nParticles, seed=1, threads=1, gravity=1000., spacing=SPACING):
+    """The scene (module text), the lattice's pitch spacing [m]; returns (ids of the pebbles, the floor's
+    id, the box's volume [m^3])."""
     O.reset()
     mat = O.materials.append(wrapper.FrictMat(young=1e7, poisson=0.3, frictionAngle=0.5, density=2650))
     nx, ny, nz = lattice(nParticles)
-    half = 0.5 * nx * SPACING
+    half = 0.5 * nx * spacing
     floor = O.bodies.append(utils.wall(0, axis=2, sense=1, material=mat))
     for axis in (0, 1):
         O.bodies.append(utils.wall(-half, axis=axis, sense=1, material=mat))
@@ -71,7 +73,7 @@ def build(nParticles, seed=1, threads=1, gravity=1000.):
     for k in range(nParticles):
         i, j, l = k % nx, k // nx % ny, k // (nx * ny)
         axes = tuple(1e-3 * rng.uniform(0.5, 0.9) for _ in range(6))
-        pos = Vector3(-half + (i + 0.5) * SPACING, -half + (j + 0.5) * SPACING, 1.1e-3 + l * SPACING)
+        pos = Vector3(-half + (i + 0.5) * spacing, -half + (j + 0.5) * spacing, 1.1e-3 + l * spacing)
         ori = Quaternion(Vector3(rng.random(), rng.random(), rng.random() + 1e-3).normalized(), rng.uniform(0, 3))
         b = pe.body(pe.PolyEllipsoid(axes), mat, pos=pos, ori=ori)
         b.state.vel = Vector3(*(rng.uniform(-0.1, 0.1) for _ in range(3)))
@@ -79,7 +81,7 @@ def build(nParticles, seed=1, threads=1, gravity=1000.):
     O.engines = [wrapper.ForceResetter(), pe.Engine(threads=threads),
                  wrapper.NewtonIntegrator(gravity=(0, 0, -gravity), damping=0.3)]
     O.dt = 0.5 * pe.criticalTimeStep()
-    return ids, floor, (2 * half) ** 2 * (nz + 1) * SPACING
+    return ids, floor, (2 * half) ** 2 * (nz + 1) * spacing
 
 
 def subdomains(ids, ranks):
@@ -120,7 +122,7 @@ def main():
     for part in pe.distributed.allgather(states(ids)):
         got.update(part)
     counters = pe.counters()
-    result = dict(ranks=ranks, steps=O.iter, seconds=seconds, states={str(i): got[i] for i in sorted(got)},
+    result = dict(ranks=ranks, steps=O.iter, seconds=seconds, collisions=pe.distributed.epoch, states={str(i): got[i] for i in sorted(got)},
                   unbalancedForce=pe.unbalancedForce(), contacts=len(pe.contacts()['id1']),
                   coordination=pe.avgNumInteractions(), stress=[list(r) for r in pe.getStress(volume)],
                   # rank 0's: mpy added the workers' parts to it (theirs are partial)

@@ -60,6 +60,8 @@ def test_runs_are_what_they_claim(runs):
     assert serial['contacts'] > 100
     assert mpi['counters']['crossRankContacts'] > 5
     assert serial['floorForce'] < 0  # the pebbles push the floor down
+    # mpy collided again (mirrors came and went, the engine rebound), but not at every step.
+    assert 3 <= mpi['collisions'] < STEPS // 10, mpi['collisions']
 
 
 def test_states_match_serial(runs):
