@@ -3,7 +3,7 @@ PY      := /usr/bin/python3
 BUILD   := build
 JOBS    ?= 2
 
-.PHONY: all deps build format test test-cpp test-python demo demo-walls demo-periodic demo-cyclic demo-pluviation paper bench bench-contact bench-engine bench-sheet bench-main bench-paper bench-scale bench-angular stress clean
+.PHONY: all deps build format test test-cpp test-python demo demo-walls demo-periodic demo-cyclic demo-pluviation paper bench bench-contact bench-engine bench-sheet bench-main bench-paper bench-scale bench-angular bench-mpy stress clean
 
 all: build
 
@@ -83,6 +83,13 @@ bench-angular: build
 	  echo "pair level: $$(( $$(date +%s) - t )) s"
 	@t=$$(date +%s); $(PY) scripts/bench/bench_angular.py --out $(BUILD)/bench && \
 	  echo "scene level: $$(( $$(date +%s) - t )) s"
+
+# yade.mpy strong scaling (scripts/mpi/deposition.py's scene, slabs along x): no mpy, then 1, 2 and 4
+# workers (mpiexec -np workers+1, oversubscribed here); per rank time, mirrors, cross-rank pairs, bytes
+# sent per step, and a model of 64 ranks. MPY_N pebbles (1e5: about 15 minutes on 2 cores).
+MPY_N ?= 1e5
+bench-mpy: build
+	@$(PY) scripts/bench/bench_mpy.py --n $(MPY_N) --out $(BUILD)/bench
 
 # Longer checks than make test allows (~10 min on an idle machine): the settled sphere-limit
 # deposition against YADE; needles, discs and half-domes deposited together, then hit by a needle at

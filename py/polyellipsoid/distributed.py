@@ -161,10 +161,16 @@ def _beforeCollide(mp):
     """Every rank, before each of mpy's collisions: the Subdomain bodies take SHARED_MASK, mpy's
     ``collider`` is the scene's InsertionSortCollider (a worker's scene is rank 0's copy, new objects),
     and its avoidSelfInteractionMask has PARTICLE_MASK."""
-    from . import registry
+    from . import engine, registry
     O = wrapper.Omega()
     if not O.tags.has_key(registry.SHAPES_TAG):
         return
+    # A worker's scene is rank 0's copy now, whose tags name rank 0's engine: an engine that stepped
+    # before the split (every rank under mpiexec ran the same steps, to the same bits) goes on with its
+    # own contacts, its mark put back; a rebind then drops the bodies mpy erases.
+    for h in engine._engines.values():
+        if h.core is not None and h.nextIter is not None and O.iter in (h.nextIter - 1, h.nextIter):
+            O.tags[h.tokenKey] = h.token
     collider = _collider(O)
     if collider is not None:
         mp.collider = collider
@@ -173,6 +179,18 @@ def _beforeCollide(mp):
         b = O.bodies[i]
         if b is not None:
             b.groupMask |= SHARED_MASK
+
+
+def _keepReturned(engine, mark):
+    """Bodies mpy erased and received again in one collision are the same bodies (at the first split it
+    erases every other rank's body, then receives the mirrors back): not erased for the engine, so
+    that their pairs keep their history (an engine that stepped before the split goes on exactly)."""
+    O = wrapper.Omega()
+    n = len(O.bodies)
+    gone = engine._erased[mark:]
+    back = {i for i in gone if i is not None and 0 <= i < n and O.bodies[i] is not None}
+    if back:
+        engine._erased[mark:] = [i for i in gone if i not in back]
 
 
 def _bump():
@@ -195,10 +213,13 @@ def _patch(mp):
             _bump()
 
     def parallelCollide():
+        from . import engine
         _beforeCollide(mp)
+        mark = len(engine._erased)
         try:
             return collide()
         finally:
+            _keepReturned(engine, mark)
             _bump()
 
     def mergeScene():

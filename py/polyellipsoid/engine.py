@@ -397,11 +397,6 @@ class _Handle:
         if O.tags.has_key(_TAG + '.' + self.label + '.membrane'):
             raise ValueError('engine %r: a membrane pressure (PFacets) is not supported under yade.mpy' % self.label)
 
-    def local(self, i):
-        """True when this process owns body i (always, unless the scene is split by yade.mpy)."""
-        mp = distributed.splitMpy()
-        return mp is None or _O.bodies[i].subdomain == mp.rank
-
     def storeParams(self):
         """Writes the engine's parameters into O.tags, where a loaded checkpoint finds them."""
         wrapper.Omega().tags[_TAG + '.' + self.label + '.params'] = json.dumps(self.params)
@@ -531,6 +526,10 @@ def _restore(label):
         from . import membrane
         membrane._restoreSheet(label, O.tags[sheetKey])
     if not fresh and O.iter > 0:
+        if distributed.splitMpy() is not None:
+            raise ValueError('engine %r: this process joined a scene split by yade.mpy at step %d without the '
+                             "engine's contacts (a worker spawned after the engine ran): start every rank with "
+                             'mpiexec, or make the first step inside mp.mpirun' % (label, O.iter))
         if not O.tags.has_key(tagState):
             raise ValueError('engine %r: the scene is at step %d but holds no engine state; save '
                              'checkpoints with polyellipsoid.save(path), not O.save' % (label, O.iter))

@@ -78,6 +78,9 @@ def rankMain(args):
     row = dict(workers=ranks - 1, rank=rank, n=args.n, build_s=build, warm_s=warm, steps=args.steps,
                wall_ms_per_step=1e3 * wall / args.steps,
                engine_ms_per_step=1e3 * (c1['stepSeconds'] - c0['stepSeconds']) / args.steps,
+               # what every body held costs, owned or mirrored: its state read, pose, box, broad phase
+               perBody_ms_per_step=1e3 * sum(c1[k] - c0[k] for k in ('posesSeconds', 'broadPhaseSeconds',
+                                                                     'bridgeSeconds')) / args.steps,
                own=own['localParticles'], mirrors=len(h.shapes) - own['localParticles'], pairs=own['pairs'],
                crossRankPairs=own['crossRankPairs'], crossRankContacts=own['crossRankContacts'],
                contacts=own['contacts'], collisions=distributed.epoch - e0,
@@ -99,14 +102,14 @@ def model(rows, n, ranks=64):
         if r['workers'] >= 2 and r['rank'] > 0:
             faces[r['workers'], r['rank']] = 1 if r['rank'] in (1, r['workers']) else 2
     split = [r for r in rows if (r['workers'], r['rank']) in faces]
-    if split:
-        mirrorsPerFace = max(r['mirrors'] / faces[r['workers'], r['rank']] for r in split)
-        crossPerFace = max(r['crossRankPairs'] / faces[r['workers'], r['rank']] for r in split)
-        # a mirror's cost, from the engine's time beyond its owned particles' (inflated on a loaded machine)
-        b = sorted(max(0., r['engine_ms_per_step'] - a * r['own']) / max(1, r['mirrors']) for r in split)
-        b = b[len(b) // 2]
-    else:
-        b, mirrorsPerFace, crossPerFace = a, 0., 0.
+    # A mirror costs what any held body costs (state read, pose, box, broad phase; the serial run's
+    # share of those phases per body), not its pairs' sums or force writes.
+    b = serial['perBody_ms_per_step'] / serial['own']
+    mirrorsPerFace = max([r['mirrors'] / faces[r['workers'], r['rank']] for r in split] or [0.])
+    crossPerFace = max([r['crossRankPairs'] / faces[r['workers'], r['rank']] for r in split] or [0.])
+    # mpy's own cost of a step (its PyRunners, the messages, two collectives), measured on one worker
+    one = [r for r in rows if r['workers'] == 1 and r['rank'] == 1]
+    mpyStep = max(0., one[0]['wall_ms_per_step'] - one[0]['engine_ms_per_step']) if one else 0.
     # 64 workers as 4 x 4 x 4 blocks of n/64 particles: a block's face holds (n/64)^(2/3) particles
     # where a slab's held n^(2/3): the measured mirror layer scaled by that ratio, six faces.
     own = n / ranks
@@ -120,11 +123,13 @@ def model(rows, n, ranks=64):
     compute = a * own + b * mirrors
     comm = messages * latency + stateBytes / bandwidth + collective
     return dict(ranks=ranks, own=own, mirrors=mirrors, crossRankPairs=cross, a_ms=a, b_ms=b, compute_ms=compute,
-                comm_ms=comm, total_ms=compute + comm, serial_ms=a * n, speedup=a * n / (compute + comm),
-                assumptions='a = %.3g ms per owned particle-step (serial engine), b = %.3g ms a mirror (measured, '
-                            'median), 4x4x4 blocks, %.0f us latency, %.0f GB/s, 27 messages and 2 collectives a '
-                            'step; mpy\'s Python per step and its collisions not counted' % (a, b, latency * 1e3,
-                                                                                             bandwidth / 1e6))
+                comm_ms=comm, mpy_ms=mpyStep, total_ms=compute + comm, totalWithMpy_ms=compute + comm + mpyStep,
+                serial_ms=a * n, speedup=a * n / (compute + comm), speedupWithMpy=a * n / (compute + comm + mpyStep),
+                assumptions='a = %.3g ms per owned particle-step (the serial engine), b = %.3g ms a mirror (the '
+                            'serial per-body phases), 4x4x4 blocks, %.0f us latency, %.0f GB/s, 27 messages and 2 '
+                            'collectives a step; mpy\'s Python and waits per step as measured on one worker here '
+                            '(%.1f ms, a loaded 2-core machine), collisions not counted'
+                            % (a, b, latency * 1e3, bandwidth / 1e6, mpyStep))
 
 
 def main():
@@ -175,9 +180,10 @@ def main():
     for r in rows:
         print('| ' + ' | '.join(('%.1f' % r[k]) if isinstance(r[k], float) else str(r[k]) for k in head) + ' |')
     print('\nModel at 64 workers: %.0f own and %.0f mirrored particles a rank, %.0f cross-rank pairs; '
-          'compute %.2f ms + communication %.3f ms = %.2f ms a step against %.1f ms serial (speed-up %.0f)\n(%s)'
+          'compute %.2f ms + communication %.3f ms = %.2f ms a step against %.1f ms serial (speed-up %.0f); '
+          'with mpy\'s own %.1f ms a step, %.2f ms (speed-up %.1f)\n(%s)'
           % (m['own'], m['mirrors'], m['crossRankPairs'], m['compute_ms'], m['comm_ms'], m['total_ms'],
-             m['serial_ms'], m['speedup'], m['assumptions']))
+             m['serial_ms'], m['speedup'], m['mpy_ms'], m['totalWithMpy_ms'], m['speedupWithMpy'], m['assumptions']))
 
 
 if __name__ == '__main__':
