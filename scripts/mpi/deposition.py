@@ -27,7 +27,8 @@ package has, and this package built on a shared file system).
 
 Parameters (name=value, Python literals): nParticles (200), steps (2000), seed (1), out (a JSON file
 of the final states and read-outs, written by rank 0; '' for none), threads (the engine's threads
-per rank, 1), gravity (1000 m/s^2).
+per rank, 1), gravity (1000 m/s^2), serialFirst (under MPI: steps every rank runs with O.run before
+mpy splits the scene, 0).
 
 The JSON has, per pebble id, pos, ori (x, y, z, w), vel and angVel as exact floats, and the
 read-outs every rank computes together: unbalancedForce, contacts (their number), coordination
@@ -106,14 +107,17 @@ def states(ids):
 
 
 def main():
-    P = triaxrun.params('deposition', nParticles=200, steps=2000, seed=1, out='', threads=1, gravity=1000.)
+    P = triaxrun.params('deposition', nParticles=200, steps=2000, seed=1, out='', threads=1, gravity=1000.,
+                        serialFirst=0)
     ranks = int(os.environ.get('OMPI_COMM_WORLD_SIZE', '1'))
     ids, floor, volume = build(P.nParticles, P.seed, P.threads, P.gravity)
     t0 = time.perf_counter()
     if ranks > 1:
         from yade import mpy as mp
+        # Every rank runs these steps alike, then mpy splits the scene with the engine's contacts in it.
+        O.run(P.serialFirst, True)
         subdomains(ids, ranks)
-        mp.mpirun(P.steps)
+        mp.mpirun(P.steps - P.serialFirst)
     else:
         O.run(P.steps, True)
     seconds = time.perf_counter() - t0

@@ -27,9 +27,9 @@ def _env():
     return env
 
 
-def _run(cmd, out):
-    r = subprocess.run(cmd + ['steps=%d' % STEPS, "out='%s'" % out], env=_env(), cwd=TOP, capture_output=True,
-                       text=True, timeout=900)
+def _run(cmd, out, steps=STEPS, extra=()):
+    r = subprocess.run(cmd + ['steps=%d' % steps, "out='%s'" % out] + list(extra), env=_env(), cwd=TOP,
+                       capture_output=True, text=True, timeout=900)
     assert r.returncode == 0, 'command %s failed (%d):\n%s\n%s' % (cmd, r.returncode, r.stdout[-3000:],
                                                                    r.stderr[-3000:])
     with open(out) as f:
@@ -38,12 +38,27 @@ def _run(cmd, out):
 
 @pytest.fixture(scope='module')
 def runs(tmp_path_factory):
-    mpiexec = shutil.which('mpiexec')
-    assert mpiexec, "mpiexec not found: install openmpi-bin (Debian's yade depends on it)"
     d = tmp_path_factory.mktemp('mpy')
     serial = _run([PYTHON, SCRIPT], str(d / 'serial.json'))
-    mpi = _run([mpiexec, '--allow-run-as-root', '--oversubscribe', '-np', '3', PYTHON, SCRIPT], str(d / 'mpi.json'))
+    mpi = _run(_mpiexec(), str(d / 'mpi.json'))
     return serial, mpi
+
+
+def _mpiexec():
+    mpiexec = shutil.which('mpiexec')
+    assert mpiexec, "mpiexec not found: install openmpi-bin (Debian's yade depends on it)"
+    return [mpiexec, '--allow-run-as-root', '--oversubscribe', '-np', '3', PYTHON, SCRIPT]
+
+
+def test_engine_that_stepped_before_the_split_goes_on_exactly(tmp_path):
+    """300 steps on every rank alike, then 200 under mpy: the engine's contacts (shear history with the
+    floor, the walls, other pebbles) carry over the split, which erases every other rank's body and
+    sends the mirrors back."""
+    serial = _run([PYTHON, SCRIPT], str(tmp_path / 'serial.json'), 500)
+    mpi = _run(_mpiexec(), str(tmp_path / 'mpi.json'), 500, ['serialFirst=300'])
+    assert mpi['ranks'] == 3 and mpi['steps'] == 500
+    assert serial['contacts'] > 10
+    assert mpi['states'] == serial['states']  # bit for bit
 
 
 def _relative(a, b):
