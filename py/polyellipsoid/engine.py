@@ -25,6 +25,12 @@ Shapes: a poly-ellipsoid is found at bind by identity (the Body that ``polyellip
 or by id from the map the scene carries in O.tags (registry.SHAPES_TAG, written at each bind that
 found new bodies), so a scene loaded from a file needs no special path.
 
+Under yade.mpy (``polyellipsoid.distributed``): each rank's engine binds the bodies the rank holds,
+its own and mpy's mirrors (the master only its own), rebinds after each of mpy's collisions
+(distributed.epoch), follows the pairs with a body of its own, and writes forces to its own bodies
+and, on a worker, to rank 0's (mpy sends those to the master); read-outs are then collective and
+count every contact once.
+
 Checkpoints: ``polyellipsoid.save(path)`` stores the engine's contact state in the scene (O.tags) and
 calls O.save; after ``O.load(path)`` the engine resumes from it as if never stopped. A scene saved
 with plain O.save after the engine ran has a stale or no engine state, and the engine refuses it

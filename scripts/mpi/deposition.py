@@ -1,9 +1,10 @@
 """Poly-ellipsoids deposited in a box of walls, on one process or split over several by yade.mpy.
 
 The scene: nParticles pebbles (random semi-axes, 0.5-0.9 mm, and orientations, seeded) on a lattice
-in a box of five walls (a floor and four sides), thrown with random velocities up to 0.1 m/s a component and
-falling under a centrifuge's gravity (1000 m/s^2, so that 2000 steps of 3.5 us settle them), with friction (frictionAngle 0.5 rad) and local damping 0.3. The script is
-the same for both runs; under MPI it adds only what yade.mpy asks of any script: each pebble's
+in a box of five walls (a floor and four sides), thrown with random velocities up to 0.1 m/s a
+component and falling under a centrifuge's gravity (1000 m/s^2, so that 2000 steps of 3.5 us settle
+them), with friction (frictionAngle 0.5 rad) and local damping 0.3. The script is the same for both
+runs; under MPI it adds only what yade.mpy asks of any script: each pebble's
 ``subdomain`` (slabs along x, ranks 1..np-1; rank 0, mpy's master, keeps the walls) and
 ``mp.mpirun(steps)`` in place of ``O.run``. polyellipsoid does the rest (its module
 ``polyellipsoid.distributed``: bounds and masks, a collider, the engine's locality).
@@ -15,15 +16,14 @@ PYTHONPATH=py):
     mpiexec -np 3 /usr/bin/python3 scripts/mpi/deposition.py out="'mpi.json'"        # 3 ranks
     mpiexec --allow-run-as-root --oversubscribe -np 3 ...   # as root, or with more ranks than cores
 
-or with YADE's launcher, `mpiexec -np 3 yade -n -x scripts/mpi/deposition.py`. On a cluster,
-the same command inside the batch job, e.g. with Slurm (one rank per core; rank 0 holds only the
-walls, so ask for one rank more than the particles' subdomains):
+On a cluster, the same command inside the batch job, e.g. with Slurm (one rank per core; rank 0
+holds only the walls, so ask for one rank more than the particles' subdomains):
 
     #SBATCH --ntasks=65
-    srun /usr/bin/python3 scripts/mpi/deposition.py nParticles=100000 steps=20000 out="'run.json'"
+    mpiexec -np $SLURM_NTASKS /usr/bin/python3 scripts/mpi/deposition.py nParticles=100000 out="'run.json'"
 
-(or `mpiexec -np $SLURM_NTASKS ...`; each node needs YADE with mpi4py, as Debian's yade
-package has, and this package built on a shared file system).
+(OpenMPI's mpiexec: the script counts its ranks from OMPI_COMM_WORLD_SIZE; each node needs YADE
+with mpi4py, as Debian's yade package has, and this package built on a shared file system).
 
 Parameters (name=value, Python literals): nParticles (200), steps (2000), seed (1), out (a JSON file
 of the final states and read-outs, written by rank 0; '' for none), threads (the engine's threads
@@ -126,7 +126,8 @@ def main():
     for part in pe.distributed.allgather(states(ids)):
         got.update(part)
     counters = pe.counters()
-    result = dict(ranks=ranks, steps=O.iter, seconds=seconds, collisions=pe.distributed.epoch, states={str(i): got[i] for i in sorted(got)},
+    result = dict(ranks=ranks, steps=O.iter, seconds=seconds, collisions=pe.distributed.epoch,
+                  states={str(i): got[i] for i in sorted(got)},
                   unbalancedForce=pe.unbalancedForce(), contacts=len(pe.contacts()['id1']),
                   coordination=pe.avgNumInteractions(), stress=[list(r) for r in pe.getStress(volume)],
                   # rank 0's: mpy added the workers' parts to it (theirs are partial)
