@@ -123,13 +123,16 @@ def prepare(mp):
             raise ValueError('yade.mpy: body %d is a PFacet; PFacet membranes are not supported under mpy' % b.id)
     if engine._sheets:
         raise ValueError("yade.mpy: the engine's own membrane (membrane.elasticMembrane) is not supported under mpy")
-    enlarge = 1.
-    for i, s in shapes.items():
+    for i in sorted(shapes):
         b = O.bodies[i]
         if b.subdomain == 0 and b.dynamic and not mp.MASTER_UPDATE_STATES:
             raise ValueError('yade.mpy: poly-ellipsoid %d is dynamic and on subdomain 0 (the master), whose '
                              'states mpy sends to no worker (mpy.MASTER_UPDATE_STATES is False): give it a '
                              'subdomain >= 1' % i)
+    # Checked first: a refused scene is left as it was.
+    enlarge = 1.
+    for i, s in shapes.items():
+        b = O.bodies[i]
         b.groupMask = both
         b.bounded = True
         enlarge = max(enlarge, _reach(s) / b.shape.radius)

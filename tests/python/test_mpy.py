@@ -109,3 +109,37 @@ def test_readouts_match_serial(runs):
     for rm, rs in zip(mpi['stress'], serial['stress']):
         for x, y in zip(rm, rs):
             assert abs(x - y) <= 1e-9 * scale, (mpi['stress'], serial['stress'])
+
+
+BAD_SCENE = r'''
+import sys
+sys.path.insert(0, SCRIPTS)
+sys.argv = ['x']
+import deposition
+from yade import wrapper
+ids, floor, volume = deposition.build(20)
+from yade import mpy as mp
+deposition.subdomains(ids, 3)
+wrapper.Omega().bodies[ids[0]].subdomain = 0
+try:
+    mp.mpirun(5)
+except ValueError as e:
+    sys.stdout.write('refused: %s\n' % e)  # one write: the ranks share the pipe
+    sys.stdout.flush()
+    mp.MPI.Finalize()
+    sys.exit(0)
+print('ran on', flush=True)
+'''
+
+
+def test_a_dynamic_pebble_on_the_master_is_refused(tmp_path):
+    """mpy sends the master's states to no worker: every rank refuses the scene with a ValueError that
+    names the body, before mpy splits it, rather than running a pebble the workers see frozen."""
+    script = tmp_path / 'bad.py'
+    script.write_text(BAD_SCENE.replace('SCRIPTS', repr(os.path.join(TOP, 'scripts', 'mpi'))))
+    cmd = _mpiexec()
+    r = subprocess.run(cmd[:-2] + [PYTHON, str(script)], env=_env(), cwd=TOP, capture_output=True, text=True,
+                       timeout=300)
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
+    assert r.stdout.count('refused: yade.mpy: poly-ellipsoid 5 is dynamic and on subdomain 0') == 3, r.stdout[-2000:]
+    assert 'ran on' not in r.stdout
