@@ -31,7 +31,8 @@ per rank, 1), gravity (1000 m/s^2), serialFirst (under MPI: steps every rank run
 mpy splits the scene, 0).
 
 The JSON has, per pebble id, pos, ori (x, y, z, w), vel and angVel as exact floats, and the
-read-outs every rank computes together: unbalancedForce, contacts (their number), coordination
+read-outs every rank computes together: unbalancedForce, contacts (their number), contactList (id1,
+id2 and the force on id2 [N] of each, in pe.contacts()' order), coordination
 (avgNumInteractions), stress (getStress over the box's volume, Pa), floorForce (the floor's z
 force, N), the engine's counters (crossRankPairs: the pairs computed on two ranks), and collisions
 (mpy's collisions, split and merges: the engine's rebinds to a new set of mirrors).
@@ -126,9 +127,12 @@ def main():
     for part in pe.distributed.allgather(states(ids)):
         got.update(part)
     counters = pe.counters()
+    c = pe.contacts()
     result = dict(ranks=ranks, steps=O.iter, seconds=seconds, collisions=pe.distributed.epoch,
                   states={str(i): got[i] for i in sorted(got)},
-                  unbalancedForce=pe.unbalancedForce(), contacts=len(pe.contacts()['id1']),
+                  unbalancedForce=pe.unbalancedForce(), contacts=len(c['id1']),
+                  contactList=[[int(a), int(b)] + [float(x) for x in f] for a, b, f in zip(c['id1'], c['id2'],
+                                                                                          c['force'])],
                   coordination=pe.avgNumInteractions(), stress=[list(r) for r in pe.getStress(volume)],
                   # rank 0's: mpy added the workers' parts to it (theirs are partial)
                   floorForce=pe.distributed.allgather(O.forces.f(floor)[2] if O.bodies[floor] else 0.)[0],

@@ -103,6 +103,9 @@ def test_readouts_match_serial(runs):
     assert mpi['contacts'] == serial['contacts']
     assert mpi['counters']['contacts'] == serial['counters']['contacts'] == serial['contacts']
     assert mpi['counters']['nonConverged'] == serial['counters']['nonConverged'] == 0
+    # pe.contacts(): every rank's contacts gathered in the serial order, each pair's force computed
+    # from the same bits on whichever rank counts it
+    assert mpi['contactList'] == serial['contactList']
     for k in ('unbalancedForce', 'coordination', 'floorForce'):
         assert abs(mpi[k] - serial[k]) <= 1e-9 * abs(serial[k]), (k, mpi[k], serial[k])
     scale = max(abs(x) for r in serial['stress'] for x in r)
