@@ -12,12 +12,16 @@ mirrors), pairs followed, pairs and contacts shared with another worker (compute
 redundant work), mpy's collisions in the timed steps, and what it sends per step: the states of its
 bodies that other workers mirror (13 doubles each, mpy's sendRecvStates, counted from
 O.subD.intersections) and the forces on the master's bodies (the pickled list isendRecvForces sends,
-measured with pickle). From the per-rank numbers a model gives the cost at 64 ranks (printed with
-its assumptions): t = a n_own + b n_mirror + messages (latency + bytes / bandwidth) + a collective.
+measured with pickle). From the per-rank numbers a model gives the cost of a step at 64 workers in
+4 x 4 x 4 blocks (printed with its assumptions): t = a n_own + b n_mirror + r (n_own + n_mirror) +
+messages (latency + bytes / bandwidth) + two collectives, a the serial engine's time per particle, b
+its per-body phases (state read, pose, box, broad phase: what a mirror costs), r the rest of a step
+per body held (NewtonIntegrator, the collider's check, mpy's Python and waits, measured on one
+worker), the mirrors from the slabs' measured layer scaled to a block's faces.
 
 Run: /usr/bin/python3 scripts/bench/bench_mpy.py [--n 100000] [--workers 1,2,4] [--steps 20]
 (`make bench-mpy`). Writes build/bench/mpy.csv (one row per case and rank) and mpy.json; prints the
-table. On a 2-core machine 2 and 4 workers are oversubscribed: their wall times measure the machine,
+table. `--model build/bench/mpy.json` prints an earlier run's table and model again. On a 2-core machine 2 and 4 workers are oversubscribed: their wall times measure the machine,
 not the method; the work and message columns do not depend on it.
 """
 import argparse
@@ -107,9 +111,11 @@ def model(rows, n, ranks=64):
     b = serial['perBody_ms_per_step'] / serial['own']
     mirrorsPerFace = max([r['mirrors'] / faces[r['workers'], r['rank']] for r in split] or [0.])
     crossPerFace = max([r['crossRankPairs'] / faces[r['workers'], r['rank']] for r in split] or [0.])
-    # mpy's own cost of a step (its PyRunners, the messages, two collectives), measured on one worker
+    # What a step costs besides the engine (NewtonIntegrator, the collider's check, mpy's PyRunners and
+    # waits), per body held, measured on one worker (no mirrors); the serial run's share is YADE's own.
     one = [r for r in rows if r['workers'] == 1 and r['rank'] == 1]
-    mpyStep = max(0., one[0]['wall_ms_per_step'] - one[0]['engine_ms_per_step']) if one else 0.
+    other = max(0., one[0]['wall_ms_per_step'] - one[0]['engine_ms_per_step']) / n if one else 0.
+    yade = max(0., serial['wall_ms_per_step'] - serial['engine_ms_per_step']) / n
     # 64 workers as 4 x 4 x 4 blocks of n/64 particles: a block's face holds (n/64)^(2/3) particles
     # where a slab's held n^(2/3): the measured mirror layer scaled by that ratio, six faces.
     own = n / ranks
@@ -122,14 +128,32 @@ def model(rows, n, ranks=64):
     collective = 2 * latency * 6  # mpy's allreduce and barrier every step, log2(64) = 6 stages
     compute = a * own + b * mirrors
     comm = messages * latency + stateBytes / bandwidth + collective
+    rest = other * (own + mirrors)
     return dict(ranks=ranks, own=own, mirrors=mirrors, crossRankPairs=cross, a_ms=a, b_ms=b, compute_ms=compute,
-                comm_ms=comm, mpy_ms=mpyStep, total_ms=compute + comm, totalWithMpy_ms=compute + comm + mpyStep,
-                serial_ms=a * n, speedup=a * n / (compute + comm), speedupWithMpy=a * n / (compute + comm + mpyStep),
+                comm_ms=comm, other_ms=rest, total_ms=compute + comm + rest, serial_ms=(a + yade) * n,
+                speedup=(a + yade) * n / (compute + comm + rest),
                 assumptions='a = %.3g ms per owned particle-step (the serial engine), b = %.3g ms a mirror (the '
-                            'serial per-body phases), 4x4x4 blocks, %.0f us latency, %.0f GB/s, 27 messages and 2 '
-                            'collectives a step; mpy\'s Python and waits per step as measured on one worker here '
-                            '(%.1f ms, a loaded 2-core machine), collisions not counted'
-                            % (a, b, latency * 1e3, bandwidth / 1e6, mpyStep))
+                            'serial per-body phases), the rest of a step (Newton, the collider check, mpy\'s '
+                            'Python and waits) %.3g ms a body held (one worker here; serially %.3g), 4x4x4 blocks, '
+                            '%.0f us latency, %.0f GB/s, 27 messages and 2 collectives a step, collisions not '
+                            'counted' % (a, b, other, yade, latency * 1e3, bandwidth / 1e6))
+
+
+def report(rows, n, steps):
+    """Prints the table of rows and the model."""
+    m = model(rows, n)
+    print('\nN = %d pebbles, %d timed steps; per rank (rank 0 = master: walls only)' % (n, steps))
+    head = ('workers', 'rank', 'own', 'mirrors', 'pairs', 'crossRankPairs', 'crossRankContacts', 'wall_ms_per_step',
+            'engine_ms_per_step', 'stateBytesPerStep', 'forceBytesPerStep', 'collisions')
+    print('| ' + ' | '.join(head) + ' |')
+    print('|' + '---|' * len(head))
+    for r in rows:
+        print('| ' + ' | '.join(('%.1f' % r[k]) if isinstance(r[k], float) else str(r[k]) for k in head) + ' |')
+    print('\nModel at 64 workers: %.0f own and %.0f mirrored particles a rank, %.0f cross-rank pairs; '
+          'engine %.2f ms + messages %.3f ms + the rest %.2f ms = %.2f ms a step against %.0f ms serial '
+          '(speed-up %.0f)\n(%s)' % (m['own'], m['mirrors'], m['crossRankPairs'], m['compute_ms'], m['comm_ms'],
+                                     m['other_ms'], m['total_ms'], m['serial_ms'], m['speedup'], m['assumptions']))
+    return m
 
 
 def main():
@@ -142,10 +166,18 @@ def main():
     ap.add_argument('--out', default=os.path.join(TOP, 'build', 'bench'))
     ap.add_argument('--rank', action='store_true', help=argparse.SUPPRESS)
     ap.add_argument('--rankOut', help=argparse.SUPPRESS)
+    ap.add_argument('--model', help='print the table and model of an earlier mpy.json, run nothing')
     args = ap.parse_args()
     args.n = int(args.n)
     if args.rank:
         return rankMain(args)
+    if args.model:
+        with open(args.model) as f:
+            d = json.load(f)
+        rows = d['rows']
+        n = d.get('n', rows[0]['n'])
+        report(rows, n, d.get('steps', rows[0]['steps']))
+        return
     os.makedirs(args.out, exist_ok=True)
     env = dict(os.environ, OMP_NUM_THREADS='1')
     env['PYTHONPATH'] = os.path.join(TOP, 'py') + (os.pathsep + env['PYTHONPATH'] if env.get('PYTHONPATH') else '')
@@ -169,22 +201,9 @@ def main():
         wr = csv.DictWriter(f, keys)
         wr.writeheader()
         wr.writerows(rows)
-    m = model(rows, args.n)
     with open(os.path.join(args.out, 'mpy.json'), 'w') as f:
-        json.dump(dict(rows=rows, model64=m), f, indent=1)
-    print('\nN = %d pebbles, %d timed steps; per rank (rank 0 = master: walls only)' % (args.n, args.steps))
-    head = ('workers', 'rank', 'own', 'mirrors', 'pairs', 'crossRankPairs', 'crossRankContacts', 'wall_ms_per_step',
-            'engine_ms_per_step', 'stateBytesPerStep', 'forceBytesPerStep', 'collisions')
-    print('| ' + ' | '.join(head) + ' |')
-    print('|' + '---|' * len(head))
-    for r in rows:
-        print('| ' + ' | '.join(('%.1f' % r[k]) if isinstance(r[k], float) else str(r[k]) for k in head) + ' |')
-    print('\nModel at 64 workers: %.0f own and %.0f mirrored particles a rank, %.0f cross-rank pairs; '
-          'compute %.2f ms + communication %.3f ms = %.2f ms a step against %.1f ms serial (speed-up %.0f); '
-          'with mpy\'s own %.1f ms a step, %.2f ms (speed-up %.1f)\n(%s)'
-          % (m['own'], m['mirrors'], m['crossRankPairs'], m['compute_ms'], m['comm_ms'], m['total_ms'],
-             m['serial_ms'], m['speedup'], m['mpy_ms'], m['totalWithMpy_ms'], m['speedupWithMpy'], m['assumptions']))
-
+        json.dump(dict(n=args.n, steps=args.steps, rows=rows, model64=model(rows, args.n)), f, indent=1)
+    report(rows, args.n, args.steps)
 
 if __name__ == '__main__':
     main()

@@ -45,11 +45,6 @@ std::vector<int> owners(const PolyEllipsoidEngine& e) {
     return o;
 }
 
-void copyStates(const PolyEllipsoidEngine& from, PolyEllipsoidEngine& to) {
-    for (int s = 0; s < from.bodies().size(); ++s)
-        to.setState(s, from.bodies().state[s]);
-}
-
 // The host's integration of the pebbles: gravity and the forces of the engine that owns each.
 void integrate(std::vector<BodyState>& st, const std::vector<const PolyEllipsoidEngine*>& byOwner,
                const std::vector<int>& owner, Real dt) {
