@@ -48,8 +48,13 @@ class Ownership {
     // The body's forces are written to YADE here: its own, and on a worker rank 0's, which mpy sends
     // to the master (isendRecvForces) for it to add up.
     bool takesForces(int slot) const { return local(slot) || (rank_ != 0 && owner_[slot] == 0); }
-    // The pair is followed here: it has a body of this rank's.
-    bool follows(int b1, int b2) const { return local(b1) || local(b2); }
+    // The pair is followed here: on a worker, it has a body of the worker's; on rank 0 both bodies are
+    // rank 0's (a pair of its wall and a worker's body is that worker's, and the master keeps no
+    // up-to-date state of the workers' bodies anyway).
+    bool follows(int b1, int b2) const {
+        if (!distributed_ || rank_ != 0) return local(b1) || local(b2);
+        return owner_[b1] == 0 && owner_[b2] == 0;
+    }
     // The rank that counts a pair in read-outs: the lower owner of two workers' bodies, the worker of a
     // pair with a rank-0 body (only that worker computes it), rank 0 for two rank-0 bodies.
     int countingRank(int b1, int b2) const {

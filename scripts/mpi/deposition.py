@@ -115,8 +115,10 @@ def main():
     t0 = time.perf_counter()
     if ranks > 1:
         from yade import mpy as mp
-        # Every rank runs these steps alike, then mpy splits the scene with the engine's contacts in it.
-        O.run(P.serialFirst, True)
+        # Every rank runs these steps alike, then mpy splits the scene with the engine's contacts in it
+        # (O.run(0) would run for ever).
+        if P.serialFirst > 0:
+            O.run(P.serialFirst, True)
         subdomains(ids, ranks)
         mp.mpirun(P.steps - P.serialFirst)
     else:

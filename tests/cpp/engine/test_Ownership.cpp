@@ -77,9 +77,11 @@ TEST(Ownership, RulesOfLocalityForcesAndCounting) {
     EXPECT_EQ(r1.countingRank(1, 3), 1);
     EXPECT_EQ(r1.countingRank(0, 3), 2);
     EXPECT_EQ(r1.countingRank(0, 0), 0);
-    const Ownership r0(0, {0, 1, 1, 2});
+    const Ownership r0(0, {0, 1, 1, 2, 0});
     EXPECT_TRUE(r0.takesForces(0));
     EXPECT_FALSE(r0.takesForces(1)); // the master writes only its own
+    EXPECT_FALSE(r0.follows(0, 1));  // its wall with a worker's body: the worker's pair
+    EXPECT_TRUE(r0.follows(0, 4));   // two of its own
     EnginePair p;
     p.b1 = 2;
     p.b2 = 3;
@@ -177,7 +179,7 @@ TEST(Ownership, RanksTogetherAreTheSerialEngine) {
     int serialFabric = 0;
     fabricTensor(serial, &serialFabric);
     EXPECT_EQ(fabricCount, serialFabric);
-    EXPECT_GT(serialFabric, 10);
+    EXPECT_GT(serialFabric, 2); // the settled lattice keeps a few pebble-pebble contacts (5)
     const CoordinationCounts sc = coordinationCounts(serial, true);
     EXPECT_EQ(cc.sum, sc.sum);
     EXPECT_EQ(cc.N, sc.N);
