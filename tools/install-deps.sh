@@ -4,7 +4,7 @@
 set -euo pipefail
 pkgs=(yade libeigen3-dev libboost-python1.74-dev libboost-numpy1.74-dev libcgal-dev
       googletest libgtest-dev cmake ninja-build g++ python3-pytest python3-numpy
-      python3-matplotlib python3-tqdm python3-vtk9 valgrind clang-format)
+      python3-matplotlib python3-tqdm python3-vtk9 valgrind clang-format openmpi-bin python3-mpi4py)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
