@@ -36,7 +36,6 @@ Run: /usr/bin/python3 scripts/bench/bench_angular.py [--n 1000 4000] [--levels 1
 Writes build/bench/angular.csv and build/bench/angular.png; prints the table.
 """
 import argparse
-import csv
 import os
 import shutil
 import sys
@@ -47,6 +46,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, '..', '..', 'py'))
 sys.path.insert(1, HERE)
 import polyellipsoid as pe  # noqa: E402
+import csvout  # noqa: E402
 import deposition  # noqa: E402
 import bench_engine as be  # noqa: E402  (its chunk timers and statistics)
 from yade import wrapper as W, utils  # noqa: E402
@@ -249,12 +249,7 @@ def targets(rows, n):
 def write(rows, a):
     """Writes the rows to a.out/angular.csv (COLUMNS; '' where a column does not apply): its path."""
     path = os.path.join(a.out, 'angular.csv')
-    with open(path + '.tmp', 'w', newline='') as f:
-        w = csv.DictWriter(f, COLUMNS)
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: r.get(k, '') for k in COLUMNS})
-    os.replace(path + '.tmp', path)
+    csvout.writeRows(path, COLUMNS, rows)
     return path
 
 

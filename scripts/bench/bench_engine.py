@@ -26,7 +26,6 @@ Run: make bench-engine   (or /usr/bin/python3 scripts/bench/bench_engine.py [--n
 Writes build/bench/engine.csv and build/bench/engine.png; prints the table.
 """
 import argparse
-import csv
 import os
 import sys
 import time
@@ -35,6 +34,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, '..', '..', 'py'))
 sys.path.insert(1, HERE)
 import polyellipsoid as pe  # noqa: E402
+import csvout  # noqa: E402
 import deposition  # noqa: E402
 from yade import wrapper as W, utils  # noqa: E402
 from yade.minieigenHP import Vector3  # noqa: E402,F401  (warm_angles.py takes it from here)
@@ -243,12 +243,7 @@ def main():
     cols = ['case', 'n', 'threads', 'us_per_particle_step', 'contacts_per_particle', 'ratio_to_spheres',
             'bridge_us', 'compute_us', 'unbalanced', 'rebuilds']
     path = os.path.join(a.out, 'engine.csv')
-    with open(path + '.tmp', 'w', newline='') as f:
-        w = csv.DictWriter(f, cols)
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: r.get(k, '') for k in cols})
-    os.replace(path + '.tmp', path)
+    csvout.writeRows(path, cols, rows)
     print('%-22s %6s %7s %10s %9s %8s %9s %10s %10s %8s' % tuple(c[:10] for c in cols))
     for r in rows:
         print('%-22s %6d %7d %10.3f %9.2f %8.2f %9s %10s %10.1e %8s' % (

@@ -30,7 +30,6 @@ Run: /usr/bin/python3 scripts/bench/bench_scale.py [--sizes 1e4,1e5,1e6] [--quic
 Writes build/bench/scale.csv and build/bench/scale.png; prints the table and each phase's time.
 """
 import argparse
-import csv
 import json
 import math
 import os
@@ -38,6 +37,8 @@ import random
 import subprocess
 import sys
 import time
+
+import csvout
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.join(HERE, '..', '..')
@@ -234,12 +235,7 @@ def main():
         for threads in (1, 2):
             rows += run('spheres', n, threads, a)
     path = os.path.join(a.out, 'scale.csv')
-    with open(path + '.tmp', 'w', newline='') as f:
-        w = csv.DictWriter(f, COLUMNS)
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: r.get(k, '') for k in COLUMNS})
-    os.replace(path + '.tmp', path)
+    csvout.writeRows(path, COLUMNS, rows)
     print('%-15s %8s %3s %9s %6s %8s %8s %7s %7s %8s %6s %8s %8s %8s %8s %8s' % (
         'case', 'n', 'thr', 'us/p-step', 'Z', 'bodies_s', 'append_s', 'bind_s', 'step1_s', 'compr_s', 'csteps',
         'setup_s', 'yade_B', 'run_B', 'eng_cpp_B', 'peak_MB'))
